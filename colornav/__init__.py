@@ -1,0 +1,3 @@
+"""colornav: a reference reproduction of a contact-driven, colour-discriminating navigation network."""
+
+__version__ = "0.1.0"

@@ -1,0 +1,3 @@
+from colornav.cli import app
+
+app(prog_name="colornav")
