@@ -29,11 +29,14 @@ import platform
 import re
 import subprocess
 import tempfile
+import zipfile
 from collections.abc import Mapping, Sequence
 from datetime import datetime, timezone
 from importlib import metadata
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 CONFIG = "config.yaml"
 COMMAND = "command.txt"
@@ -109,6 +112,23 @@ def atomic_write_text(path: Path, text: str) -> None:
 def atomic_write_json(path: Path, obj: Any) -> None:
     """Sorted keys and a fixed indent, so equal objects give equal bytes."""
     atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=True, allow_nan=False) + "\n")
+
+
+def save_npz(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
+    """Write an .npz atomically and reproducibly: equal arrays give equal bytes.
+
+    numpy.savez stamps every member with the current time, so two identical runs would differ; here
+    every member carries a fixed date, and object arrays are refused (allow_pickle=False).
+    """
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w", compression=zipfile.ZIP_STORED) as zf:
+        for key, value in arrays.items():
+            member = io.BytesIO()
+            np.lib.format.write_array(member, np.asanyarray(value), allow_pickle=False)
+            info = zipfile.ZipInfo(f"{key}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            info.external_attr = 0o644 << 16
+            zf.writestr(info, member.getvalue())
+    atomic_write_bytes(path, buf.getvalue())
 
 
 def read_json(path: Path) -> dict[str, Any]:

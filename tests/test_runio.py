@@ -88,3 +88,17 @@ def test_run_dir_naming_and_completion(tmp_path: Path) -> None:
     assert runio.require_complete(a) == a
     with pytest.raises(runio.RunDirError, match="not empty"):
         runio.claim_run_dir(a)
+
+
+def test_save_npz_is_reproducible_and_loadable(tmp_path: Path) -> None:
+    import numpy as np
+
+    arrays = {"a/x": np.arange(5, dtype=np.float32), "s": np.array("text")}
+    runio.save_npz(tmp_path / "1.npz", arrays)
+    runio.save_npz(tmp_path / "2.npz", arrays)
+    assert (tmp_path / "1.npz").read_bytes() == (tmp_path / "2.npz").read_bytes()
+    with np.load(tmp_path / "1.npz", allow_pickle=False) as z:
+        assert z["a/x"].dtype == np.float32 and str(z["s"]) == "text"
+    with pytest.raises(ValueError):
+        runio.save_npz(tmp_path / "3.npz", {"o": np.array([object()])})
+    assert not (tmp_path / "3.npz").exists()
