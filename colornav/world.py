@@ -1,0 +1,288 @@
+"""The simulated world of one curriculum stage: objects, the disc robot, sensing, motion, contacts.
+
+Geometry is built once with shapely (`colornav.geometry`); every step runs on NumPy arrays only:
+sensing through the `EdgeGrid` ray kernel, motion and contacts through the swept-disc kernels of
+`colornav.contact`. Object index `k` is the scenario's `objects[k]`; with `walls` set, the arena
+boundary is one more object (last index, id `<walls>`) of the walls' class.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
+
+from colornav.contact import CONTACT_EPS, CONTACT_TOL, closest_points, swept_disc_hits
+from colornav.geometry import ObjectTable, build_objects, extract_edges, reference_cast
+from colornav.sensors import NO_HUE, EdgeGrid, nearest_sensor, sensor_offsets
+
+if TYPE_CHECKING:
+    from colornav.scenario_schema import ClassSpec, RobotSpec, StageSpec
+
+FloatArray = NDArray[np.float64]
+
+MAX_GRID_CELLS = 1 << 16
+"""Upper bound on grid cells, so a huge arena with a short sensor range stays small in memory."""
+STATE_KEYS = ("pose", "alive", "touching", "contact_sensor")
+
+
+def wrap_deg(angle: float) -> float:
+    """Angle in degrees wrapped to (-180, 180]."""
+    a = math.remainder(angle, 360.0)
+    return 180.0 if a == -180.0 else a
+
+
+@dataclass(frozen=True, slots=True)
+class Observation:
+    """What the robot senses, three `(count,)` arrays indexed by sensor (0 = rightmost)."""
+
+    distance: FloatArray  # (hit - radius) / range in [0, 1]; 1 = nothing in range
+    hue: FloatArray  # hue of the object seen, NO_HUE = nothing
+    contact: FloatArray  # 1.0 at the sensor closest to the current contact point, else 0
+
+
+@dataclass(frozen=True, slots=True)
+class StepResult:
+    """Outcome of one `World.step`."""
+
+    contact_obj: int  # object touched after the move (closest one), -1 if none
+    contact_sensor: int  # sensor closest to the contact point, -1 if none
+    behaviour: int  # innate code of the contact: +1 attractive, -1 repulsive, 0 none
+    collision: bool  # first step of a contact episode with a repulsive object
+    captured: int  # attractive object removed by this step, -1 if none
+    moved: float  # distance travelled (speed unless blocked)
+
+
+class World:
+    """One stage's arena with the robot. `reset()` restores the stage as written."""
+
+    def __init__(
+        self,
+        stage: StageSpec,
+        classes: Mapping[str, ClassSpec],
+        robot: RobotSpec,
+        cell: float | None = None,
+    ) -> None:
+        self.stage = stage
+        w, h = stage.world.size
+        self.size = (float(w), float(h))
+        self.objects: ObjectTable = build_objects(stage, classes)
+        self.edges, self.edge_obj = extract_edges(self.objects.geoms)
+        self.radius = float(robot.radius)
+        self.speed = float(robot.speed)
+        self.max_turn = float(robot.max_turn)
+        self.n_sensors = int(robot.sensors.count)
+        self.fov = float(robot.sensors.fov)
+        self.range = float(robot.sensors.range)
+        self.offsets = sensor_offsets(self.n_sensors, self.fov)
+        # `range` is measured from the robot's rim: a ray from the centre sees range + radius.
+        self.max_dist = self.range + self.radius
+        if cell is None:
+            cell = max(self.range / 4.0, math.sqrt(self.size[0] * self.size[1] / MAX_GRID_CELLS))
+        self.grid = EdgeGrid(self.edges, cell)
+        self._seg_t = self.grid.packed
+        n_obj = len(self.objects)
+        # Index -1 (no hit) picks the appended NO_HUE.
+        self._edge_hue = np.append(self.objects.hues[self.edge_obj], NO_HUE)
+        self._edge_obj_ext = np.append(self.edge_obj, -1)
+        self._obj_edges = np.searchsorted(self.edge_obj, np.arange(n_obj + 1))
+        # Without walls the arena edge is an invisible barrier: it blocks, it is never a contact.
+        self._barrier = stage.world.walls is None
+        st = stage.start
+        self._start = np.array([float(st.x), float(st.y), wrap_deg(float(st.heading))])
+        self._pose = self._start.copy()
+        self._alive = np.ones(n_obj, dtype=bool)
+        self._edge_active = np.ones(len(self.edges), dtype=bool)
+        self._touching = np.zeros(n_obj, dtype=bool)
+        self._contact_sensor = -1
+        self.reset()
+
+    @classmethod
+    def from_stage(
+        cls, stage: StageSpec, classes: Mapping[str, ClassSpec], robot: RobotSpec
+    ) -> World:
+        return cls(stage, classes, robot)
+
+    # -- state -------------------------------------------------------------------------------
+    @property
+    def pose(self) -> FloatArray:
+        """Copy of (x, y, heading in degrees, wrapped to (-180, 180])."""
+        return self._pose.copy()
+
+    @property
+    def alive(self) -> NDArray[np.bool_]:
+        """Copy of the per-object mask; False once an attractive object has been captured."""
+        return self._alive.copy()
+
+    @property
+    def touching(self) -> NDArray[np.bool_]:
+        """Copy of the per-object mask of objects the disc touches now."""
+        return self._touching.copy()
+
+    def reset(self) -> None:
+        """Back to the stage as written: all objects alive, start pose, no contact episode."""
+        self._pose[:] = self._start
+        self._alive[:] = True
+        self._edge_active[:] = True
+        self._touching[:] = False
+        self._contact_sensor = -1
+        found = self._touch(self._pose[0], self._pose[1], math.radians(self._pose[2]))
+        if found is not None:
+            self._touching[found[0]] = True
+            self._contact_sensor = found[2]
+
+    def get_state(self) -> dict[str, np.ndarray]:
+        """Everything `step` depends on, as arrays for a checkpoint (bit-exact resume)."""
+        return {
+            "pose": self._pose.copy(),
+            "alive": self._alive.copy(),
+            "touching": self._touching.copy(),
+            "contact_sensor": np.array([self._contact_sensor], dtype=np.int64),
+        }
+
+    def set_state(self, state: Mapping[str, np.ndarray]) -> None:
+        """Restore `get_state()`'s dict; ValueError naming the key if it does not fit this world."""
+        missing = [k for k in STATE_KEYS if k not in state]
+        if missing:
+            raise ValueError(f"world state: missing {', '.join(missing)}")
+        n = len(self.objects)
+        want = {"pose": (3,), "alive": (n,), "touching": (n,), "contact_sensor": (1,)}
+        arrays = {k: np.asarray(state[k]) for k in STATE_KEYS}
+        for k, shape in want.items():
+            if arrays[k].shape != shape:
+                raise ValueError(f"world state: {k} has shape {arrays[k].shape}, expected {shape}")
+        cs = int(arrays["contact_sensor"][0])
+        if not -1 <= cs < self.n_sensors:
+            raise ValueError(f"world state: contact_sensor {cs} outside -1..{self.n_sensors - 1}")
+        pose = arrays["pose"].astype(np.float64)
+        if not np.all(np.isfinite(pose)):
+            raise ValueError("world state: pose is not finite")
+        self._pose[:] = pose
+        self._alive[:] = arrays["alive"].astype(bool)
+        self._edge_active[:] = self._alive[self.edge_obj]
+        self._touching[:] = arrays["touching"].astype(bool)
+        self._contact_sensor = cs
+
+    # -- sensing -----------------------------------------------------------------------------
+    def scan(self) -> tuple[FloatArray, FloatArray, NDArray[np.int64]]:
+        """Raw sweep: absolute ray angles (rad), centre-to-hit distances (inf: none within
+        range + radius) and the object hit (-1)."""
+        angles = math.radians(self._pose[2]) + self.offsets
+        dist, edge = self.grid.cast(self._pose[:2], angles, self.max_dist, self._edge_active)
+        return angles, dist, self._edge_obj_ext[edge]
+
+    def sense(self) -> Observation:
+        """Distance, hue and contact per sensor; captured objects are invisible.
+
+        `contact` reports the contact found by the last `step` (or at `reset`), including a capture
+        in that step, so the brain learns from the sensor that touched the target.
+        """
+        angles = math.radians(self._pose[2]) + self.offsets
+        dist, edge = self.grid.cast(self._pose[:2], angles, self.max_dist, self._edge_active)
+        return self._observation(dist, self._edge_hue[edge])
+
+    def reference_sense(self) -> Observation:
+        """`sense()` computed with shapely, one intersection per ray and object: the test oracle."""
+        angles = math.radians(self._pose[2]) + self.offsets
+        dist, obj = reference_cast(
+            self._pose[:2], angles, self.objects.geoms, self._alive, self.max_dist
+        )
+        hue = np.where(obj >= 0, self.objects.hues[obj], NO_HUE)
+        return self._observation(dist, hue)
+
+    def _observation(self, dist: FloatArray, hue: FloatArray) -> Observation:
+        distance = np.clip((dist - self.radius) / self.range, 0.0, 1.0)
+        contact = np.zeros(self.n_sensors)
+        if self._contact_sensor >= 0:
+            contact[self._contact_sensor] = 1.0
+        return Observation(distance=distance, hue=hue, contact=contact)
+
+    # -- motion ------------------------------------------------------------------------------
+    def _barrier_free(self, x: float, y: float, dx: float, dy: float) -> float:
+        """Travel until the disc reaches the arena edge (the invisible barrier without walls)."""
+        r, (w, h) = self.radius, self.size
+        t = math.inf
+        if dx > 0.0:
+            t = min(t, (w - r - x) / dx)
+        elif dx < 0.0:
+            t = min(t, (x - r) / -dx)
+        if dy > 0.0:
+            t = min(t, (h - r - y) / dy)
+        elif dy < 0.0:
+            t = min(t, (y - r) / -dy)
+        return max(t, 0.0)
+
+    def _touch(
+        self, x: float, y: float, heading_rad: float, cand: NDArray[np.int64] | None = None
+    ) -> tuple[NDArray[np.int64], int, int] | None:
+        """Objects the disc at (x, y) touches, the closest one and its contact sensor, or None."""
+        if cand is None:
+            reach = self.radius + CONTACT_TOL
+            cand = self.grid.query_box(x - reach, y - reach, x + reach, y + reach)
+            cand = cand[self._edge_active[cand]]
+        if cand.size == 0:
+            return None
+        dist, qx, qy = closest_points(x, y, self._seg_t[cand].T)
+        near = dist <= self.radius + CONTACT_TOL
+        if not near.any():
+            return None
+        # Edges are grouped by object in ascending order: argmin's first minimum is the lowest
+        # object index among equally close ones.
+        j = int(np.argmin(dist))
+        rel = math.atan2(qy[j] - y, qx[j] - x) - heading_rad
+        sensor = nearest_sensor(rel, self.n_sensors, self.fov)
+        return self.edge_obj[cand[near]], int(self.edge_obj[cand[j]]), sensor
+
+    def step(self, turn_deg: float) -> StepResult:
+        """Turn by `turn_deg` (clamped to +-max_turn), then move `speed` forward or, if that would
+        make the disc penetrate an object, up to touching it. Then resolve contacts."""
+        turn = float(turn_deg)
+        if not math.isfinite(turn):
+            raise ValueError(f"turn must be finite, got {turn_deg}")
+        turn = min(max(turn, -self.max_turn), self.max_turn)
+        heading = wrap_deg(self._pose[2] + turn)
+        hr = math.radians(heading)
+        dx, dy = math.cos(hr), math.sin(hr)
+        x, y = float(self._pose[0]), float(self._pose[1])
+        # One query covers the whole swept path and the contact test at its end.
+        pad = self.radius + CONTACT_TOL
+        x1, y1 = x + self.speed * dx, y + self.speed * dy
+        cand = self.grid.query_box(
+            min(x, x1) - pad, min(y, y1) - pad, max(x, x1) + pad, max(y, y1) + pad
+        )
+        cand = cand[self._edge_active[cand]]
+        t_free = math.inf
+        if cand.size:
+            t_free = float(swept_disc_hits(x, y, dx, dy, self.radius, self._seg_t[cand].T).min())
+        if self._barrier:
+            t_free = min(t_free, self._barrier_free(x, y, dx, dy))
+        # Stop CONTACT_EPS short of the touching point; a gap of no more than that is kept, not
+        # crept into by rounding-sized moves.
+        moved = min(self.speed, t_free - CONTACT_EPS)
+        if moved < CONTACT_EPS:
+            moved = 0.0
+        x, y = x + moved * dx, y + moved * dy
+        self._pose[0], self._pose[1], self._pose[2] = x, y, heading
+
+        found = self._touch(x, y, hr, cand)
+        if found is None:
+            self._touching[:] = False
+            self._contact_sensor = -1
+            return StepResult(-1, -1, 0, False, -1, moved)
+        touched, obj, sensor = found
+        code = int(self.objects.behaviours[obj])
+        collision = code < 0 and not self._touching[obj]
+        self._touching[:] = False
+        self._touching[touched] = True
+        self._contact_sensor = sensor
+        captured = -1
+        if code > 0:
+            captured = obj
+            self._alive[obj] = False
+            self._touching[obj] = False
+            self._edge_active[self._obj_edges[obj] : self._obj_edges[obj + 1]] = False
+        return StepResult(obj, sensor, code, collision, captured, moved)
