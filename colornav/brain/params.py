@@ -1,15 +1,182 @@
-"""Brain parameters: the scenario's `brain:` block. Defaults are the paper's (section IV)."""
+"""Brain parameters: the scenario's `brain:` block.
+
+Every number and every choice the paper leaves open is a field here. Field defaults are the
+`default` preset (the configuration that learns); `preset: literal` selects the paper's values and
+the most literal reading of each open choice. A preset fills only the fields the block does not
+give, so `brain: {preset: literal, eta: 0.2}` is the literal model with eta 0.2.
+See docs/model.md for the reason behind each default.
+"""
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict, Field
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+PresetName = Literal["default", "literal"]
+
+# Values a preset changes relative to the field defaults (which are the `default` preset).
+PRESETS: dict[str, dict[str, Any]] = {
+    "default": {},
+    "literal": {
+        "u0": 1.0,
+        "directions": "paper",
+        "no_hue_value": 0.0,
+        "ci_silent": "never",
+        "pi_map_rate": 0.0,
+        "colour_learning": "contact",
+        "credit": "all_active",
+        "teacher": "onehot",
+        "attract_target": "contact",
+        "repel_target": "reflex",
+        "actuator_inputs": "reasoning",
+        "reflex_hold": 0,
+    },
+}
 
 
 class BrainParams(BaseModel):
-    """Validated parameters of the network (initial version; the brain module extends it)."""
+    """Validated parameters of the network (paper section IV plus every open choice)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
+    preset: PresetName = Field(
+        "default", description="base configuration; explicitly given fields override it"
+    )
+
+    # --- PI / CI repertoires (section III-B/C, values of section IV) ---
     columns: int = Field(25, ge=1, le=1000, description="q: columns in PI and CI")
     neurons: int = Field(12, ge=1, le=1000, description="l: neurons per column")
+    window: int = Field(
+        5, ge=1, le=1000, description="m: neighbouring sensors seen by every neuron of a column"
+    )
+    e0: float = Field(0.06, ge=0, le=100, description="e(0): initial degree of activity")
+    e_max: float = Field(2.0, gt=0, le=100, description="upper bound of e (e in [0, e_max])")
+    gain: float = Field(0.028, ge=0, le=10, description="varphi of eq. (3): winner's e gain")
+    loss: float = Field(0.013, ge=0, le=1, description="sigma of eq. (3): loser's e loss")
+    u0: float = Field(
+        0.0, ge=0, le=1, description="u(0): initial activation potential (paper: 1, a no-op)"
+    )
+    m0: float = Field(50.0, gt=0, le=1e6, description="m(0): initial CI acceptance radius")
+
+    # --- AR / RR repertoires (eq. 5) ---
+    alpha: float = Field(1.3, gt=0, le=100, description="slope of eq. (5)")
+    phi_ar: float = Field(1.1, ge=0, le=10, description="threshold phi of eq. (5) for AR")
+    phi_rr: float = Field(1.1, ge=0, le=10, description="threshold phi of eq. (5) for RR")
+
+    # --- learning ---
     eta: float = Field(0.4, gt=0, le=1, description="learning rate of every rule")
+    weight_init_max: float = Field(
+        0.07, ge=0, lt=1, description="AR/RR (CI side) and actuator weights start in [0, this]"
+    )
+
+    # --- actuator network (eqs. 6-7) ---
+    tanh_slope: float = Field(2.5, gt=0, le=100, description="slope of the tanh of eq. (6)")
+    actuators: int = Field(11, ge=1, le=1000, description="r: first-layer actuator neurons")
+    directions: Literal["even", "paper"] = Field(
+        "even",
+        description="even: r values spread over [-max_turn, max_turn]; "
+        "paper: max_turn*(2j - r)/r for j = 1..r (lopsided)",
+    )
+
+    # --- sensor encoding ---
+    no_hue_value: float = Field(
+        -1.0, ge=-10, le=10, description="CI input for a sensor that sees nothing"
+    )
+    ci_silent: Literal["never", "window_empty", "centre_empty"] = Field(
+        "window_empty",
+        description="when a CI column has no winner (outputs all 0): never, when no sensor "
+        "of its window sees a hue, or when its centre sensor sees none",
+    )
+    ci_reasoning: Literal["argmin", "accepted"] = Field(
+        "argmin",
+        description="CI winner in reasoning (eq. 4): plain argmin as eq. (2), or argmin "
+        "among neurons whose acceptance m admits the input (none: column silent)",
+    )
+    ci_acceptance_distance: Literal["before", "after"] = Field(
+        "before", description="eq. (12): m = distance to the winner before or after its update"
+    )
+    ci_empty: Literal["skip", "argmin"] = Field(
+        "skip",
+        description="eq. (11) with no neuron accepting the input: the column does not learn, "
+        "or the plain argmin learns",
+    )
+
+    # --- where learning happens on a contact ---
+    pi_map_rate: float = Field(
+        0.05,
+        ge=0,
+        le=1,
+        description="eq. (9) also applied every iteration in every column at rate "
+        "pi_map_rate*eta (0: only at contacts, as in the paper)",
+    )
+    pi_learning: Literal["contact", "hue"] = Field(
+        "contact",
+        description="columns running PI learning (8)-(10) on a contact: the contact column, "
+        "or every colour-learning column",
+    )
+    colour_learning: Literal["contact", "hue"] = Field(
+        "hue",
+        description="columns running CI/AR/RR learning (11)-(13): the contact column, or also "
+        "every column whose centre sensor sees the touched hue",
+    )
+    hue_match_tol: float = Field(
+        0.02, ge=0, le=1, description="|hue - touched hue| below which a centre sees the hue"
+    )
+    credit: Literal["all_active", "contact", "learning"] = Field(
+        "learning",
+        description="AR/RR inputs credited by eq. (14): all 2q inputs, the contact column's "
+        "neuron, or the neuron of every colour-learning column",
+    )
+    teacher: Literal["onehot", "bump"] = Field(
+        "bump",
+        description="actuator activation y_j imposed by the innate repertoire in eq. (14): "
+        "the direction neuron nearest the target, or a Gaussian bump around it",
+    )
+    bump_width: float = Field(
+        4.0, gt=0, le=180, description="standard deviation (degrees) of the teacher bump"
+    )
+    attract_target: Literal["contact", "column"] = Field(
+        "column",
+        description="attractive teaching direction: towards the contact sensor, or towards "
+        "each credited column's own direction",
+    )
+    repel_target: Literal["reflex", "away_from_contact", "away_from_column"] = Field(
+        "away_from_contact",
+        description="repulsive teaching direction: the executed reflex (with hysteresis), "
+        "away from the contact column, or away from each credited column",
+    )
+    actuator_inputs: Literal["after_learning", "reasoning"] = Field(
+        "after_learning",
+        description="AR/RR outputs x_i used in eq. (14): recomputed after PI/CI/AR/RR learned "
+        "this iteration, or those of this iteration's reasoning",
+    )
+
+    # --- innate repertoire ---
+    reflex_turn: float = Field(
+        1.0, gt=0, le=1, description="innate turn magnitude as a fraction of max_turn"
+    )
+    reflex_hold: int = Field(
+        1,
+        ge=0,
+        le=1_000_000,
+        description="keep the first turn-away direction while the previous repulsive contact "
+        "is at most this many iterations old (0: no hysteresis)",
+    )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _apply_preset(cls, data: Any) -> Any:
+        if not isinstance(data, dict):
+            return data
+        name = data.get("preset", "default")
+        if not isinstance(name, str) or name not in PRESETS:
+            return data  # the field validator reports the bad preset name
+        return {**PRESETS[name], **data}
+
+
+def preset_params(name: str, **overrides: Any) -> BrainParams:
+    """The preset `name` (`default` or `literal`) with `overrides` applied, validated."""
+    if name not in PRESETS:
+        raise ValueError(f"unknown brain preset {name!r}; known: {', '.join(PRESETS)}")
+    return BrainParams.model_validate({"preset": name, **overrides})

@@ -1,0 +1,402 @@
+"""The Brain: one iteration of reasoning (1)-(7), activity (3) and contact learning (8)-(14).
+
+Order of one `step` (docs/model.md, 'Order of an iteration'):
+1. reasoning: PI winners (2) and outputs (1); CI winners and outputs (4); AR and RR (5);
+   actuator activations (6) and the learned turn (7);
+2. degree of activity (3) of every PI neuron, from this iteration's winners;
+3. on a contact (innate != 0): the innate reflex replaces the learned turn (repulsion with
+   hysteresis); with learn=True, learning in the order PI (8)-(10), CI (11)-(12), AR or RR
+   (13), actuator (14);
+4. with learn=True and pi_map_rate > 0: the PI map update (9) at a small rate in every column
+   that did not run PI learning this iteration.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from colornav.brain import actuator as act
+from colornav.brain import innate as reflex
+from colornav.brain import repertoires as rep
+from colornav.brain.params import BrainParams
+from colornav.brain.state import config_hash, validate_state
+from colornav.brain.wiring import (
+    actuator_directions,
+    column_centres,
+    column_windows,
+    neighbourhood,
+    sensor_angles_deg,
+    sensor_to_column,
+)
+
+try:  # the sensor module owns the constant; the brain must not depend on it existing
+    from colornav.sensors import NO_HUE
+except ImportError:  # pragma: no cover - only before colornav.sensors exists
+    NO_HUE = -1.0
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+_SINCE_MAX = np.iinfo(np.int64).max // 2
+
+
+@dataclass(frozen=True)
+class StepTrace:
+    """What the last `step` computed (copies; safe to keep)."""
+
+    pi_winner: IntArray  # (q,) PI winner of each column, eq. (2)
+    ci_winner: IntArray  # (q,) CI winner, -1 where the column is silent, eq. (4)
+    ar: FloatArray  # (q,) AR outputs, eq. (5)
+    rr: FloatArray  # (q,) RR outputs, eq. (5)
+    actuator: FloatArray  # (r,) first-layer actuator activations, eq. (6)
+    learned_turn: float  # eq. (7), before the reflex
+    turn: float  # the turn returned (the reflex's on contact iterations)
+    reflex: bool  # True when the innate reflex replaced the learned turn
+    contact_column: int  # column of the contact sensor, -1 without contact
+    learning_columns: IntArray  # columns that ran colour learning (11)-(13) this step
+
+
+@dataclass
+class _Reasoning:
+    pi_win: IntArray
+    ci_win: IntArray
+    ar: FloatArray
+    rr: FloatArray
+    y: FloatArray
+    turn: float
+
+
+class Brain:
+    """The paper's modular network for `n_sensors` sensor positions spread over `fov` degrees."""
+
+    def __init__(
+        self,
+        params: BrainParams,
+        n_sensors: int,
+        max_turn: float,
+        rng: np.random.Generator,
+        fov: float = 180.0,
+    ) -> None:
+        if not isinstance(n_sensors, int | np.integer) or n_sensors < 1:
+            raise ValueError(f"brain: n_sensors must be a positive integer, got {n_sensors!r}")
+        if not np.isfinite(max_turn) or max_turn <= 0:
+            raise ValueError(f"brain: max_turn must be a positive number, got {max_turn!r}")
+        if not np.isfinite(fov) or not 0 < fov <= 360:
+            raise ValueError(f"brain: fov must be in (0, 360] degrees, got {fov!r}")
+        self.params = params
+        self.n_sensors = int(n_sensors)
+        self.max_turn = float(max_turn)
+        self.fov = float(fov)
+        p = params
+        q, n_neur, m, r = p.columns, p.neurons, p.window, p.actuators
+        self._windows = column_windows(self.n_sensors, q, m)
+        self._centres = column_centres(self.n_sensors, q)
+        self._sensor_column = sensor_to_column(self.n_sensors, q)
+        self._sensor_angles = sensor_angles_deg(self.n_sensors, self.fov)
+        self.column_angles: FloatArray = self._sensor_angles[self._centres]
+        self.directions: FloatArray = actuator_directions(r, self.max_turn, p.directions)
+        self._h = neighbourhood(n_neur)
+        self._mag = p.reflex_turn * self.max_turn
+        self._acceptance_in_reasoning = p.ci_reasoning == "accepted"
+
+        # Learned state. PI and CI prototypes start anywhere in the input range [0, 1].
+        self._pi_w = rng.uniform(0.0, 1.0, (q, n_neur, m))
+        self._pi_u = np.full((q, n_neur), p.u0)
+        self._pi_e = np.full((q, n_neur), p.e0)
+        self._ci_w = rng.uniform(0.0, 1.0, (q, n_neur, m))
+        self._ci_m = np.full((q, n_neur), p.m0)
+        self._ar_w = rng.uniform(0.0, p.weight_init_max, (q, n_neur))
+        self._rr_w = rng.uniform(0.0, p.weight_init_max, (q, n_neur))
+        self._act_w = rng.uniform(0.0, p.weight_init_max, (r, 2 * q))
+        self._reflex_dir = 0.0
+        self._since = _SINCE_MAX
+        self._steps = 0
+
+        self._last: _Reasoning | None = None
+        self._last_turn = 0.0
+        self._last_reflex = False
+        self._last_contact_col = -1
+        self._last_learning_cols = np.zeros(0, dtype=np.int64)
+
+    # ------------------------------------------------------------------ reasoning
+    def _inputs(
+        self, distance: FloatArray, hue: FloatArray
+    ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
+        seen = hue >= 0.0  # NO_HUE (and any negative value) means nothing in range
+        x_d = distance[self._windows]
+        x_h = np.where(seen, hue, self.params.no_hue_value)[self._windows]
+        mode = self.params.ci_silent
+        if mode == "never":
+            silent = np.zeros(self.params.columns, dtype=np.bool_)
+        elif mode == "window_empty":
+            silent = np.logical_not(seen[self._windows].any(axis=1))
+        else:
+            silent = np.logical_not(seen[self._centres])
+        return x_d, x_h, silent
+
+    def _reason(self, x_d: FloatArray, x_h: FloatArray, silent: NDArray[np.bool_]) -> _Reasoning:
+        p = self.params
+        cols = np.arange(p.columns)
+        pi_win = rep.pi_winners(self._pi_w, x_d)  # (2)
+        pi_out = self._pi_u[cols, pi_win]  # (1): the winner's u, the rest 0
+        accept = self._ci_m if self._acceptance_in_reasoning else None
+        ci_win = rep.ci_winners(self._ci_w, x_h, silent, accept)  # (4)
+        ar = rep.association_outputs(
+            rep.association_sums(pi_out, self._ar_w, ci_win), p.alpha, p.phi_ar
+        )  # (5)
+        rr = rep.association_outputs(
+            rep.association_sums(pi_out, self._rr_w, ci_win), p.alpha, p.phi_rr
+        )  # (5)
+        y = act.actuator_activations(self._act_w, np.concatenate((ar, rr)), p.tanh_slope)  # (6)
+        turn = act.read_out(y, self.directions, self.max_turn)  # (7)
+        return _Reasoning(pi_win, ci_win, ar, rr, y, turn)
+
+    # ------------------------------------------------------------------ step
+    def step(
+        self,
+        distance: FloatArray,
+        hue: FloatArray,
+        contact: FloatArray,
+        innate: int,
+        learn: bool = True,
+    ) -> float:
+        """One iteration; returns the turn in degrees (+ = left). See the module docstring."""
+        n = self.n_sensors
+        distance = np.asarray(distance, dtype=np.float64)
+        hue = np.asarray(hue, dtype=np.float64)
+        contact = np.asarray(contact, dtype=np.float64)
+        if distance.shape != (n,) or hue.shape != (n,) or contact.shape != (n,):
+            raise ValueError(
+                f"brain.step: distance, hue and contact must have shape ({n},), got "
+                f"{distance.shape}, {hue.shape}, {contact.shape}"
+            )
+        if innate not in (-1, 0, 1):
+            raise ValueError(f"brain.step: innate must be -1, 0 or +1, got {innate!r}")
+        p = self.params
+        x_d, x_h, silent = self._inputs(distance, hue)
+        res = self._reason(x_d, x_h, silent)
+        learning_now = learn and innate != 0
+        e_before = self._pi_e.copy() if learning_now else self._pi_e
+        rep.activity_update(self._pi_e, res.pi_win, p.gain, p.loss, p.e_max)  # (3)
+        self._since = min(self._since + 1, _SINCE_MAX)
+
+        turn = res.turn
+        contact_col = -1
+        learning_cols = np.zeros(0, dtype=np.int64)
+        pi_cols = learning_cols
+        if innate != 0:
+            sensor = int(np.argmax(contact))
+            if not contact[sensor] > 0.0:
+                raise ValueError(f"brain.step: innate = {innate} but no contact sensor is set")
+            contact_col = int(self._sensor_column[sensor])
+            angle = float(self._sensor_angles[sensor])
+            if innate > 0:
+                turn = reflex.attraction_turn(angle, self._mag)
+            else:
+                self._reflex_dir = reflex.repulsion_direction(
+                    angle, distance, self._reflex_dir, self._since, p.reflex_hold
+                )
+                self._since = 0
+                turn = self._reflex_dir * self._mag
+            if learn:
+                learning_cols, pi_cols = self._learn(
+                    x_d, x_h, silent, hue, e_before, sensor, contact_col, angle, innate, turn, res
+                )
+        if learn and p.pi_map_rate > 0.0:
+            rest = np.ones(p.columns, dtype=np.bool_)
+            rest[pi_cols] = False
+            rc = np.flatnonzero(rest)
+            self._pi_w[rc] += (
+                p.pi_map_rate
+                * p.eta
+                * self._h[res.pi_win[rc]][:, :, None]
+                * (x_d[rc][:, None, :] - self._pi_w[rc])
+            )  # (9) at a small rate: the map orders itself by distance
+
+        self._steps += 1
+        self._last = res
+        self._last_turn = turn
+        self._last_reflex = innate != 0
+        self._last_contact_col = contact_col
+        self._last_learning_cols = learning_cols
+        return turn
+
+    # ------------------------------------------------------------------ learning (III-D)
+    def _learn(
+        self,
+        x_d: FloatArray,
+        x_h: FloatArray,
+        silent: NDArray[np.bool_],
+        hue: FloatArray,
+        e_before: FloatArray,
+        sensor: int,
+        contact_col: int,
+        contact_angle: float,
+        behaviour: int,
+        reflex_turn: float,
+        reasoning: _Reasoning,
+    ) -> tuple[IntArray, IntArray]:
+        """Contact learning PI, CI, AR or RR, actuator; returns (colour columns, PI columns)."""
+        p = self.params
+        q = p.columns
+        contact_cols = np.array([contact_col], dtype=np.int64)
+        # Colour-learning columns: the contact column, plus (colour_learning = "hue") every
+        # column whose centre sensor sees the touched hue. A silent column has no colour input.
+        touched = float(hue[sensor])
+        if p.colour_learning == "hue" and touched >= 0.0:
+            centre_hue = hue[self._centres]
+            match = (centre_hue >= 0.0) & (np.abs(centre_hue - touched) <= p.hue_match_tol)
+            match[contact_col] = True
+            colour_cols = np.flatnonzero(match & ~silent)
+        else:
+            colour_cols = contact_cols[~silent[contact_cols]]
+        if p.pi_learning == "hue":
+            pi_cols = np.union1d(colour_cols, contact_cols).astype(np.int64)
+        else:
+            pi_cols = contact_cols
+
+        rep.pi_learn(
+            self._pi_w, self._pi_u, self._pi_e, e_before, x_d, pi_cols, p.eta, self._h
+        )  # (8)-(10)
+        ci_win = rep.ci_learn(
+            self._ci_w, self._ci_m, x_h, colour_cols, p.eta, p.ci_acceptance_distance, p.ci_empty
+        )  # (11)-(12)
+        assoc = self._ar_w if behaviour > 0 else self._rr_w
+        rep.association_learn(assoc, colour_cols, ci_win, p.eta)  # (13)
+
+        # (14): the innate repertoire imposes the activation y_j of the actuator neurons.
+        if p.actuator_inputs == "after_learning":
+            res = self._reason(x_d, x_h, silent)
+        else:
+            res = reasoning
+        outputs = np.concatenate((res.ar, res.rr))
+        offset = 0 if behaviour > 0 else q
+        if p.credit == "all_active":
+            inputs = np.arange(2 * q, dtype=np.int64)
+            cols = inputs % q
+        else:
+            cols = contact_cols if p.credit == "contact" else colour_cols
+            inputs = cols + offset
+        targets = reflex.teaching_targets(
+            behaviour,
+            self.column_angles[cols],
+            contact_angle,
+            reflex_turn,
+            self._mag,
+            p.attract_target,
+            p.repel_target,
+        )
+        y = act.teacher(self.directions, targets, p.teacher, p.bump_width)
+        act.actuator_learn(self._act_w, inputs, outputs[inputs], y, p.eta)  # (14)
+        return colour_cols, pi_cols
+
+    # ------------------------------------------------------------------ diagnostics
+    @property
+    def last(self) -> StepTrace | None:
+        """The last step's AR/RR outputs, actuator activations, turn and reflex (None before)."""
+        res = self._last
+        if res is None:
+            return None
+        return StepTrace(
+            pi_winner=res.pi_win.copy(),
+            ci_winner=res.ci_win.copy(),
+            ar=res.ar.copy(),
+            rr=res.rr.copy(),
+            actuator=res.y.copy(),
+            learned_turn=res.turn,
+            turn=self._last_turn,
+            reflex=self._last_reflex,
+            contact_column=self._last_contact_col,
+            learning_columns=self._last_learning_cols.copy(),
+        )
+
+    @property
+    def steps(self) -> int:
+        """Iterations run since construction (restored by load_state_dict)."""
+        return self._steps
+
+    @property
+    def pi_weights(self) -> FloatArray:
+        """(q, n_neur, m) PI prototype vectors (copy)."""
+        return self._pi_w.copy()
+
+    @property
+    def pi_u(self) -> FloatArray:
+        """(q, l) activation potentials u of the PI neurons (copy)."""
+        return self._pi_u.copy()
+
+    @property
+    def pi_e(self) -> FloatArray:
+        """(q, l) degrees of activity e of the PI neurons (copy)."""
+        return self._pi_e.copy()
+
+    @property
+    def ci_weights(self) -> FloatArray:
+        """(q, n_neur, m) CI prototype vectors (copy)."""
+        return self._ci_w.copy()
+
+    @property
+    def ci_acceptance(self) -> FloatArray:
+        """(q, l) CI acceptance radii m (copy)."""
+        return self._ci_m.copy()
+
+    @property
+    def ar_weights(self) -> FloatArray:
+        """(q, l) adjustable AR weights from each column's CI neurons (copy)."""
+        return self._ar_w.copy()
+
+    @property
+    def rr_weights(self) -> FloatArray:
+        """(q, l) adjustable RR weights from each column's CI neurons (copy)."""
+        return self._rr_w.copy()
+
+    @property
+    def actuator_weights(self) -> FloatArray:
+        """(r, 2q) actuator first-layer weights; inputs 0..q-1 are AR, q..2q-1 RR (copy)."""
+        return self._act_w.copy()
+
+    @property
+    def column_windows(self) -> IntArray:
+        """(q, m) sensor indices seen by each column (copy)."""
+        return self._windows.copy()
+
+    # ------------------------------------------------------------------ checkpoints
+    def state_dict(self) -> dict[str, NDArray[np.generic]]:
+        """Every array needed for a bit-exact resume (copies)."""
+        return {
+            "pi_w": self._pi_w.copy(),
+            "pi_u": self._pi_u.copy(),
+            "pi_e": self._pi_e.copy(),
+            "ci_w": self._ci_w.copy(),
+            "ci_m": self._ci_m.copy(),
+            "ar_w": self._ar_w.copy(),
+            "rr_w": self._rr_w.copy(),
+            "act_w": self._act_w.copy(),
+            "reflex_dir": np.array(self._reflex_dir, dtype=np.float64),
+            "reflex_since": np.array(self._since, dtype=np.int64),
+            "steps": np.array(self._steps, dtype=np.int64),
+        }
+
+    def load_state_dict(self, state: dict[str, NDArray[np.generic]]) -> None:
+        """Replace the whole state; raises CheckpointError (and changes nothing) if invalid."""
+        new = validate_state(state, self.params)
+        f64 = np.float64  # validate_state guarantees the dtype; astype(copy=False) is free
+        self._pi_w = new["pi_w"].astype(f64, copy=False)
+        self._pi_u = new["pi_u"].astype(f64, copy=False)
+        self._pi_e = new["pi_e"].astype(f64, copy=False)
+        self._ci_w = new["ci_w"].astype(f64, copy=False)
+        self._ci_m = new["ci_m"].astype(f64, copy=False)
+        self._ar_w = new["ar_w"].astype(f64, copy=False)
+        self._rr_w = new["rr_w"].astype(f64, copy=False)
+        self._act_w = new["act_w"].astype(f64, copy=False)
+        self._reflex_dir = float(new["reflex_dir"])
+        self._since = int(new["reflex_since"])
+        self._steps = int(new["steps"])
+        self._last = None
+
+    def config_hash(self) -> str:
+        """sha256 (hex) of the canonical JSON of `config()`."""
+        return config_hash(self.params, self.n_sensors, self.max_turn, self.fov)
