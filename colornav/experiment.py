@@ -1,0 +1,604 @@
+"""The training loop: one brain, learning online through every pass of every stage of a curriculum.
+
+Read `_loop` top to bottom: it is the whole experiment. Per iteration (architecture.md):
+
+    obs  = world.sense()                                          # 67 distance / hue / contact
+    turn = brain.step(obs.distance, obs.hue, obs.contact, innate) # reasoning (1)-(7), learning
+    step = world.step(turn)                                       # move or touch; step.behaviour
+    innate = step.behaviour                                       # feeds the next brain step
+
+Everything else is bookkeeping that a researcher can trace: metrics.csv (a row per window and per
+pass), events.csv (a row per contact step), one trajectory .npz per pass, periodic checkpoints of
+the exact state, and on SIGINT/SIGTERM a last checkpoint and exit status 130 (`resume` goes on
+from it, and the finished run is identical to one never interrupted).
+
+Randomness: one seed. `np.random.SeedSequence(seed).spawn(2)` gives the brain's Generator (its
+random initial weights) and the world's (for any stochastic world feature); nothing else draws.
+"""
+
+from __future__ import annotations
+
+import shlex
+import signal
+import sys
+import threading
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from colornav import runio
+from colornav.brain import Brain
+from colornav.runckpt import write_checkpoint
+from colornav.runstate import FORMAT, Cursor, PassRecord, Tally, cell_of, flatten, pack_json
+from colornav.scenario import Scenario, StageSpec
+from colornav.world import World
+
+DEFAULT_WINDOW = 500  # iterations per metrics.csv window row
+DEFAULT_CHECKPOINT_EVERY = 5000  # iterations between periodic checkpoints (0: none)
+KEEP_CHECKPOINTS = 2
+EXIT_INTERRUPTED = 130  # the shell's code for "stopped by SIGINT"; also used for SIGTERM
+
+
+class Interrupted(Exception):
+    """Training stopped by a signal after saving a checkpoint; `colornav resume` continues it."""
+
+    def __init__(self, run_dir: Path, global_iteration: int) -> None:
+        super().__init__(f"{run_dir}: interrupted at iteration {global_iteration}")
+        self.run_dir = run_dir
+        self.global_iteration = global_iteration
+
+
+# --------------------------------------------------------------------------- set-up helpers
+
+
+def resolve_seed(seed: int | None, scenario: Scenario) -> tuple[int, str]:
+    """The run's seed and where it came from: --seed, else the scenario's `seed`, else 0."""
+    if seed is not None:
+        return int(seed), "--seed"
+    if scenario.seed is not None:
+        return int(scenario.seed), "scenario"
+    return 0, "default"
+
+
+def seed_streams(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
+    """(brain, world) Generators; the same seed always gives the same two streams."""
+    brain_ss, world_ss = np.random.SeedSequence(seed).spawn(2)
+    return np.random.default_rng(brain_ss), np.random.default_rng(world_ss)
+
+
+def new_brain(scenario: Scenario, rng: np.random.Generator) -> Brain:
+    """A fresh, untrained brain for the scenario's robot."""
+    robot = scenario.robot
+    return Brain(scenario.brain, robot.sensors.count, robot.max_turn, rng, fov=robot.sensors.fov)
+
+
+def untrained_brain(scenario: Scenario, seed: int) -> Brain:
+    """Exactly the brain `train(scenario, seed)` starts from: the innate-only control."""
+    return new_brain(scenario, seed_streams(seed)[0])
+
+
+def new_world(stage: StageSpec, scenario: Scenario) -> World:
+    return World(stage, scenario.classes, scenario.robot)
+
+
+def scale_iterations(scenario: Scenario, scale: float) -> Scenario:
+    """Every stage's `iterations` times `scale` (rounded, at least 1): short demo or smoke runs."""
+    if scale == 1.0:
+        return scenario
+    if not scale > 0:
+        raise ValueError(f"--iterations-scale must be > 0 (got {scale})")
+    from colornav.scenario import apply_overrides
+
+    return apply_overrides(
+        scenario,
+        {
+            f"curriculum[{i}].iterations": max(1, round(st.iterations * scale))
+            for i, st in enumerate(scenario.curriculum)
+        },
+    )
+
+
+@dataclass
+class StopFlag:
+    """Set by SIGINT/SIGTERM; the loop checks it after every iteration."""
+
+    signum: int | None = None
+
+    def __call__(self, signum: int, frame: object) -> None:
+        self.signum = signum
+
+
+@contextmanager
+def catch_signals(flag: StopFlag, enabled: bool = True) -> Iterator[None]:
+    """Route SIGINT/SIGTERM to `flag` for the duration; only possible in the main thread."""
+    if not enabled or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = {s: signal.signal(s, flag) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, handler in old.items():
+            signal.signal(s, handler)
+
+
+def _object_table(world: World) -> tuple[list[str], list[str], list[int]]:
+    """Ids, class names and behaviour codes of the world's objects, by object index."""
+    objs = world.objects
+    return list(objs.ids), list(objs.classes), [int(b) for b in objs.behaviours]
+
+
+# --------------------------------------------------------------------------- the run
+
+
+@dataclass
+class _Run:
+    """Everything the loop touches; what a checkpoint saves and `resume` rebuilds."""
+
+    run_dir: Path
+    scenario: Scenario
+    scenario_yaml: str
+    scenario_hash: str
+    seed: int
+    brain: Brain
+    brain_rng: np.random.Generator
+    world_rng: np.random.Generator
+    checkpoint_every: int
+    window_size: int
+    metrics: runio.CsvLog
+    events: runio.CsvLog
+    cursor: Cursor = field(default_factory=Cursor)
+    window: Tally = field(default_factory=Tally)
+    pass_tally: Tally = field(default_factory=Tally)
+    record: PassRecord | None = None
+    world_state: dict[str, Any] | None = None  # restored world state for the open pass
+    stop: StopFlag = field(default_factory=StopFlag)
+    progress: Any = None  # a rich Progress, or None
+
+    def extra_arrays(self, world: World | None) -> dict[str, np.ndarray]:
+        """The run's exact state at an iteration boundary (runckpt's layout), brain aside."""
+        m_size, m_rows = self.metrics.sync()
+        e_size, e_rows = self.events.sync()
+        state = {
+            "cursor": asdict(self.cursor),
+            "seed": self.seed,
+            "scenario_hash": self.scenario_hash,
+            "checkpoint_every": self.checkpoint_every,
+            "window_size": self.window_size,
+            "rng": {
+                "brain": self.brain_rng.bit_generator.state,
+                "world": self.world_rng.bit_generator.state,
+            },
+            "logs": {"metrics": [m_size, m_rows], "events": [e_size, e_rows]},
+            "window": self.window.scalars(),
+            "pass": self.pass_tally.scalars(),
+        }
+        arrays: dict[str, np.ndarray] = {
+            "run/format": np.array(FORMAT),
+            "run/scenario_yaml": np.array(self.scenario_yaml),
+            "run/state_json": pack_json(state),
+            "run/window/cells": self.window.cells_array(),
+            "run/pass/cells": self.pass_tally.cells_array(),
+        }
+        if self.record is not None:
+            for k, v in self.record.arrays().items():
+                arrays[f"run/traj/{k}"] = v
+        if world is not None:
+            flatten("world", world.get_state(), arrays)
+        return arrays
+
+    def save_checkpoint(self, world: World | None) -> Path:
+        g = self.cursor.global_iteration
+        path = self.run_dir / runio.CHECKPOINTS / runio.checkpoint_name(g)
+        write_checkpoint(path, self.brain, self.extra_arrays(world))
+        runio.prune_checkpoints(self.run_dir, self.checkpoint_every, KEEP_CHECKPOINTS)
+        return path
+
+    def metrics_row(self, kind: str, stage: StageSpec, tally: Tally, targets_left: int) -> None:
+        c = self.cursor
+        self.metrics.write(
+            {
+                "kind": kind,
+                "stage": stage.name,
+                "stage_index": c.stage_index,
+                "pass": c.pass_no,
+                "global_iteration": c.global_iteration,
+                "iteration": c.iteration,
+                **tally.row(),
+                "targets_left": targets_left,
+            }
+        )
+
+
+def _targets_left(world: World, behaviours: list[int]) -> int:
+    alive = np.asarray(world.alive, dtype=bool)
+    return int(sum(1 for i, b in enumerate(behaviours) if b > 0 and alive[i]))
+
+
+def _loop(r: _Run) -> None:
+    """Run the curriculum from `r.cursor` to the end (or to a stop request)."""
+    sc, c = r.scenario, r.cursor
+    cell = 2.0 * sc.robot.radius  # cells_visited grid: one robot diameter
+    for stage_index in range(c.stage_index, len(sc.curriculum)):
+        stage = sc.curriculum[stage_index]
+        c.stage_index = stage_index
+        world = new_world(stage, sc)
+        ids, classes, behaviours = _object_table(world)
+        task = _progress_task(r, stage, stage_index)
+        for pass_no in range(c.pass_no, stage.repeat + 1):
+            c.pass_no = pass_no
+            if not c.pass_open:
+                # A new pass: the stage as written, no contact, empty counters (the brain keeps
+                # everything it learnt).
+                world.reset()
+                c.pass_open, c.iteration, c.innate = True, 0, 0
+                r.window, r.pass_tally = Tally(), Tally()
+                r.record = PassRecord.start(stage.iterations, world.pose)
+            elif r.world_state is not None:
+                world.set_state(r.world_state)
+                r.world_state = None
+            assert r.record is not None
+            for iteration in range(c.iteration, stage.iterations):
+                # --- the paper's loop --------------------------------------------------------
+                obs = world.sense()
+                turn = r.brain.step(obs.distance, obs.hue, obs.contact, c.innate, learn=True)
+                step = world.step(turn)
+                c.innate = int(step.behaviour)
+                # --- bookkeeping -------------------------------------------------------------
+                x, y, heading = (float(v) for v in world.pose)
+                captured = step.captured >= 0
+                for t in (r.window, r.pass_tally):
+                    t.add(c.innate, step.collision, captured, step.moved, cell_of(x, y, cell))
+                r.record.add((x, y, heading))
+                if step.collision:
+                    r.record.collisions.append(iteration)
+                if captured:
+                    r.record.captures.append(iteration)
+                    r.record.capture_ids.append(ids[step.captured])
+                obj = step.contact_obj if step.contact_obj >= 0 else step.captured
+                if obj >= 0:
+                    r.events.write(
+                        {
+                            "global_iteration": c.global_iteration,
+                            "stage": stage.name,
+                            "pass": pass_no,
+                            "iteration": iteration,
+                            "x": x,
+                            "y": y,
+                            "object": ids[obj],
+                            "class": classes[obj],
+                            "behaviour": behaviours[obj],
+                            "sensor": int(step.contact_sensor),
+                            "collision": bool(step.collision),
+                            "captured": captured,
+                        }
+                    )
+                c.iteration, c.global_iteration = iteration + 1, c.global_iteration + 1
+                if c.iteration % r.window_size == 0:
+                    r.metrics_row("window", stage, r.window, _targets_left(world, behaviours))
+                    r.window = Tally()
+                if task is not None and c.iteration % 256 == 0:
+                    r.progress.update(task, advance=256)
+                periodic = r.checkpoint_every > 0 and c.global_iteration % r.checkpoint_every == 0
+                if periodic or r.stop.signum is not None:
+                    r.save_checkpoint(world)
+                    if r.stop.signum is not None:
+                        raise Interrupted(r.run_dir, c.global_iteration)
+            # --- end of the pass: the last partial window, the pass row, the trajectory -------
+            left = _targets_left(world, behaviours)
+            if r.window.iterations:
+                r.metrics_row("window", stage, r.window, left)
+            r.metrics_row("pass", stage, r.pass_tally, left)
+            traj = r.run_dir / runio.TRAJECTORIES / runio.trajectory_name(stage.name, pass_no)
+            runio.save_npz(traj, r.record.arrays())
+            if task is not None:
+                r.progress.update(task, completed=stage.iterations * pass_no)
+            c.pass_open, r.record = False, None
+            r.window, r.pass_tally = Tally(), Tally()
+        c.pass_no = 1
+    c.stage_index, c.finished = len(sc.curriculum), True
+
+
+def _progress_task(r: _Run, stage: StageSpec, index: int) -> Any:
+    if r.progress is None:
+        return None
+    done = (r.cursor.pass_no - 1) * stage.iterations + (
+        r.cursor.iteration if r.cursor.pass_open else 0
+    )
+    return r.progress.add_task(
+        f"{index + 1}/{len(r.scenario.curriculum)} {stage.name}",
+        total=stage.iterations * stage.repeat,
+        completed=done,
+    )
+
+
+@contextmanager
+def _progress(enabled: bool) -> Iterator[Any]:
+    """A rich progress bar on stderr (stdout stays for the run folder's path)."""
+    if not enabled:
+        yield None
+        return
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+
+    with Progress(
+        "[progress.description]{task.description}",
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        console=Console(stderr=True),
+        transient=False,
+    ) as p:
+        yield p
+
+
+def _execute(r: _Run, progress: bool, handle_signals: bool) -> Path:
+    """Run the loop, then finish the folder; on a signal leave it resumable; on error say so."""
+    try:
+        with catch_signals(r.stop, handle_signals), _progress(progress) as p:
+            r.progress = p
+            _loop(r)
+            # Finished: final checkpoint, then meta, then the marker (last, so a folder that
+            # has it is complete, whatever happened before).
+            write_checkpoint(r.run_dir / runio.FINAL_CHECKPOINT, r.brain, r.extra_arrays(None))
+            runio.prune_checkpoints(r.run_dir, r.checkpoint_every, KEEP_CHECKPOINTS, final=True)
+    except Interrupted:
+        r.metrics.close()
+        r.events.close()
+        runio.update_meta(
+            r.run_dir,
+            status="interrupted",
+            ended=runio.timestamp(),
+            iterations_done=r.cursor.global_iteration,
+        )
+        raise
+    except BaseException as exc:
+        r.metrics.close()
+        r.events.close()
+        runio.update_meta(
+            r.run_dir,
+            status="failed",
+            ended=runio.timestamp(),
+            error=f"{type(exc).__name__}: {exc}",
+            iterations_done=r.cursor.global_iteration,
+        )
+        raise
+    r.metrics.close()
+    r.events.close()
+    runio.update_meta(
+        r.run_dir,
+        status="complete",
+        ended=runio.timestamp(),
+        iterations_done=r.cursor.global_iteration,
+    )
+    runio.mark_complete(r.run_dir)
+    return r.run_dir
+
+
+# --------------------------------------------------------------------------- public entry points
+
+
+def train(
+    scenario: Scenario,
+    seed: int | None = None,
+    out_dir: Path | None = None,
+    *,
+    results_dir: Path = Path("results"),
+    overrides: Mapping[str, Any] | None = None,
+    iterations_scale: float = 1.0,
+    checkpoint_every: int = DEFAULT_CHECKPOINT_EVERY,
+    window: int = DEFAULT_WINDOW,
+    progress: bool = False,
+    handle_signals: bool = True,
+    command: str | None = None,
+) -> Path:
+    """Train a fresh brain on the scenario's curriculum; return the (complete) run folder.
+
+    `out_dir` is the run folder itself (created; must be empty if it exists); by default a new
+    `results_dir/<scenario>/<timestamp>_s<seed>/`. `overrides` ({"brain.eta": 0.2}) and
+    `iterations_scale` are applied first and recorded; config.yaml is the scenario actually run.
+    Raises Interrupted (folder resumable) when a signal stopped it.
+    """
+    from colornav.scenario import apply_overrides, dump_scenario_yaml, scenario_hash
+
+    if window < 1:
+        raise ValueError(f"window must be >= 1 (got {window})")
+    if checkpoint_every < 0:
+        raise ValueError(f"checkpoint_every must be >= 0 (got {checkpoint_every})")
+    if overrides:
+        scenario = apply_overrides(scenario, dict(overrides))
+    scenario = scale_iterations(scenario, iterations_scale)
+    seed, seed_source = resolve_seed(seed, scenario)
+    run_dir = (
+        runio.claim_run_dir(out_dir)
+        if out_dir is not None
+        else runio.new_run_dir(results_dir, scenario.name, seed)
+    )
+    text = dump_scenario_yaml(scenario)
+    s_hash = scenario_hash(scenario)
+    for sub in (runio.TRAJECTORIES, runio.CHECKPOINTS):
+        (run_dir / sub).mkdir(exist_ok=True)
+    runio.atomic_write_text(run_dir / runio.CONFIG, text)
+    runio.atomic_write_text(
+        run_dir / runio.COMMAND,
+        (command or f"colornav.experiment.train({scenario.name!r}, seed={seed})") + "\n",
+    )
+    brain_rng, world_rng = seed_streams(seed)
+    brain = new_brain(scenario, brain_rng)
+    runio.write_meta(
+        run_dir,
+        {
+            "status": "running",
+            "scenario": scenario.name,
+            "scenario_hash": s_hash,
+            "brain_config_hash": brain.config_hash(),
+            "seed": seed,
+            "seed_source": seed_source,
+            "overrides": dict(overrides or {}),
+            "iterations_scale": iterations_scale,
+            "total_iterations": scenario.total_iterations,
+            "checkpoint_every": checkpoint_every,
+            "window": window,
+            "environment": runio.environment(),
+            "git": runio.git_revision(),
+            "started": runio.timestamp(),
+            "ended": None,
+            "resumes": [],
+        },
+    )
+    r = _Run(
+        run_dir=run_dir,
+        scenario=scenario,
+        scenario_yaml=text,
+        scenario_hash=s_hash,
+        seed=seed,
+        brain=brain,
+        brain_rng=brain_rng,
+        world_rng=world_rng,
+        checkpoint_every=checkpoint_every,
+        window_size=window,
+        metrics=runio.CsvLog(run_dir / runio.METRICS, runio.METRICS_COLUMNS),
+        events=runio.CsvLog(run_dir / runio.EVENTS, runio.EVENTS_COLUMNS),
+    )
+    return _execute(r, progress, handle_signals)
+
+
+def resume(
+    run_dir: Path,
+    *,
+    progress: bool = False,
+    handle_signals: bool = True,
+    command: str | None = None,
+) -> Path:
+    """Continue an interrupted (or killed) run from its newest checkpoint to the end.
+
+    The CSV logs are cut back to the sizes the checkpoint recorded (rows written after it are
+    written again, identically), so the finished folder equals that of an uninterrupted run. A
+    run killed before its first checkpoint restarts from iteration 0 in the same folder. Refuses
+    (RunDirError) a complete run, or one whose config.yaml no longer matches what was trained.
+    """
+    r = _rebuild(Path(run_dir))
+    runio.update_meta(
+        r.run_dir,
+        status="running",
+        ended=None,
+        resumes=[
+            *runio.read_meta(r.run_dir).get("resumes", []),
+            {
+                "at": runio.timestamp(),
+                "from_iteration": r.cursor.global_iteration,
+                "command": command or "colornav.experiment.resume()",
+            },
+        ],
+    )
+    return _execute(r, progress, handle_signals)
+
+
+def _rebuild(run_dir: Path) -> _Run:
+    """The _Run of an incomplete run folder, exactly as it was at its newest checkpoint."""
+    from colornav.runckpt import newest_checkpoint, read_checkpoint, run_arrays, world_state
+    from colornav.scenario import load_scenario, scenario_hash
+
+    run_dir = runio.require_run_dir(run_dir)
+    if runio.is_complete(run_dir):
+        raise runio.RunDirError(f"{run_dir}: run is already complete; nothing to resume")
+    meta = runio.read_meta(run_dir)
+    scenario = load_scenario(run_dir / runio.CONFIG)
+    s_hash = scenario_hash(scenario)
+    if s_hash != meta.get("scenario_hash"):
+        raise runio.RunDirError(
+            f"{run_dir / runio.CONFIG}: scenario changed since the run started "
+            f"(hash {s_hash[:12]}, trained on {str(meta.get('scenario_hash'))[:12]}); "
+            "refusing to resume"
+        )
+    seed = int(meta["seed"])
+    brain_rng, world_rng = seed_streams(seed)
+    metrics_path, events_path = run_dir / runio.METRICS, run_dir / runio.EVENTS
+    ckpt = newest_checkpoint(run_dir)
+    if ckpt is None:
+        # Killed before the first checkpoint: iteration 0 is fully defined by config + seed.
+        for p in (metrics_path, events_path, *(run_dir / runio.TRAJECTORIES).glob("*.npz")):
+            p.unlink(missing_ok=True)
+        for sub in (runio.TRAJECTORIES, runio.CHECKPOINTS):
+            (run_dir / sub).mkdir(exist_ok=True)
+        return _Run(
+            run_dir=run_dir,
+            scenario=scenario,
+            scenario_yaml=(run_dir / runio.CONFIG).read_text(encoding="utf-8"),
+            scenario_hash=s_hash,
+            seed=seed,
+            brain=new_brain(scenario, brain_rng),
+            brain_rng=brain_rng,
+            world_rng=world_rng,
+            checkpoint_every=int(meta["checkpoint_every"]),
+            window_size=int(meta["window"]),
+            metrics=runio.CsvLog(metrics_path, runio.METRICS_COLUMNS),
+            events=runio.CsvLog(events_path, runio.EVENTS_COLUMNS),
+        )
+    ck = read_checkpoint(ckpt, scenario, rng=brain_rng)
+    state = ck.state
+    if state is None:
+        raise runio.RunDirError(f"{ckpt}: a bare brain checkpoint, not a run checkpoint")
+    if state["scenario_hash"] != s_hash:
+        raise runio.RunDirError(
+            f"{ckpt}: trained on another scenario than {runio.CONFIG} now holds; refusing to resume"
+        )
+    if int(state["seed"]) != seed:
+        raise runio.RunDirError(f"{ckpt}: seed {state['seed']} but {runio.META} says {seed}")
+    for path, key in ((metrics_path, "metrics"), (events_path, "events")):
+        size, rows = state["logs"][key]
+        runio.truncate_log(path, int(size), int(rows))
+    brain_rng.bit_generator.state = state["rng"]["brain"]
+    world_rng.bit_generator.state = state["rng"]["world"]
+    cursor = Cursor(**state["cursor"])
+    r = _Run(
+        run_dir=run_dir,
+        scenario=scenario,
+        scenario_yaml=str(ck.arrays["run/scenario_yaml"]),
+        scenario_hash=s_hash,
+        seed=seed,
+        brain=ck.brain,
+        brain_rng=brain_rng,
+        world_rng=world_rng,
+        checkpoint_every=int(state["checkpoint_every"]),
+        window_size=int(state["window_size"]),
+        metrics=runio.CsvLog(metrics_path, runio.METRICS_COLUMNS),
+        events=runio.CsvLog(events_path, runio.EVENTS_COLUMNS),
+        cursor=cursor,
+        window=Tally.restore(state["window"], ck.arrays["run/window/cells"]),
+        pass_tally=Tally.restore(state["pass"], ck.arrays["run/pass/cells"]),
+    )
+    if cursor.pass_open:
+        stage = scenario.curriculum[cursor.stage_index]
+        r.record = PassRecord.restore(stage.iterations, run_arrays(ck, "traj"))
+        r.world_state = world_state(ck)
+    return r
+
+
+def command_line(argv: list[str] | None = None) -> str:
+    """The command that is running, as the user would retype it (for command.txt)."""
+    args = list(sys.argv if argv is None else argv)
+    return shlex.join(["colornav", *args[1:]])
+
+
+__all__ = [
+    "DEFAULT_CHECKPOINT_EVERY",
+    "DEFAULT_WINDOW",
+    "EXIT_INTERRUPTED",
+    "Interrupted",
+    "StopFlag",
+    "catch_signals",
+    "command_line",
+    "new_brain",
+    "new_world",
+    "resolve_seed",
+    "resume",
+    "scale_iterations",
+    "seed_streams",
+    "train",
+    "untrained_brain",
+]

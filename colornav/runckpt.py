@@ -1,0 +1,121 @@
+"""Run checkpoints: a brain checkpoint (colornav.checkpoint's layout) plus the run's own state.
+
+    brain/..., format_version, config_hash, params_json   written by checkpoint.save_brain
+    run/format                 "colornav-run/1"
+    run/scenario_yaml          the resolved scenario the brain was trained on
+    run/state_json             cursor, seed, RNG states, CSV log sizes, scalar accumulators
+    run/window/cells, run/pass/cells, run/traj/...   see colornav.runstate
+    world/<key>                world.get_state() of the open pass (periodic/interrupt checkpoints)
+
+Every checkpoint, periodic or final, has this layout, so `eval --checkpoint` takes any of them and
+needs nothing else (the scenario travels inside). Loading goes through
+`checkpoint.load_checkpoint`, which refuses damaged files, object arrays, NaN weights and brain
+size or version mismatches with a one-line CheckpointError.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from colornav import runio
+from colornav.brain import Brain
+from colornav.checkpoint import CheckpointError, load_checkpoint, load_npz, save_brain
+from colornav.runstate import FORMAT, unflatten, unpack_json
+from colornav.scenario import Scenario, ScenarioError, parse_scenario, scenario_hash
+
+RUN = "run/"
+
+
+def write_checkpoint(path: Path, brain: Brain, extra: dict[str, np.ndarray]) -> None:
+    """Write a run checkpoint atomically and reproducibly (equal state, equal bytes).
+
+    checkpoint.save_brain defines the brain's part of the layout but writes through np.savez, whose
+    zip members carry the current time; the arrays are therefore laid out by save_brain in a
+    scratch file and written for real by runio.save_npz (fixed member dates).
+    """
+    with tempfile.TemporaryDirectory(prefix="colornav-ckpt-") as tmp:
+        scratch = Path(tmp) / "brain.npz"
+        save_brain(scratch, brain, extra)
+        arrays = load_npz(scratch)
+    runio.save_npz(path, arrays)
+
+
+@dataclass
+class RunCheckpoint:
+    """A loaded checkpoint: the brain, and the run's state if the file is a run checkpoint."""
+
+    path: Path
+    brain: Brain
+    arrays: dict[str, np.ndarray]  # everything but the brain's own keys
+    scenario: Scenario | None  # the scenario inside (None: a bare brain checkpoint)
+    state: dict[str, Any] | None
+
+    @property
+    def finished(self) -> bool:
+        return bool(self.state and self.state["cursor"]["finished"])
+
+
+def read_checkpoint(
+    path: Path,
+    scenario: Scenario | None = None,
+    rng: np.random.Generator | None = None,
+) -> RunCheckpoint:
+    """Load a checkpoint; the brain must fit `scenario`'s robot (default: the scenario inside).
+
+    With `scenario`, the brain keeps its own parameters (it is evaluated as trained) but must have
+    been built for the same sensors and turn limit. Raises CheckpointError (one line) otherwise.
+    """
+    path = Path(path)
+    raw = load_npz(path)
+    inner: Scenario | None = None
+    state: dict[str, Any] | None = None
+    if RUN + "format" in raw:
+        if str(raw[RUN + "format"]) != FORMAT:
+            raise CheckpointError(
+                f"{path}: run checkpoint format {str(raw[RUN + 'format'])!r}, "
+                f"this colornav reads {FORMAT!r}"
+            )
+        try:
+            inner = parse_scenario(str(raw[RUN + "scenario_yaml"]), f"{path}[scenario]")
+            state = unpack_json(raw[RUN + "state_json"])
+        except ScenarioError as exc:
+            raise CheckpointError(f"{path}: bad scenario inside: {exc.problems[0]}") from None
+        except (KeyError, ValueError) as exc:
+            raise CheckpointError(f"{path}: bad run state ({exc})") from None
+        if not isinstance(state, dict) or state.get("scenario_hash") != scenario_hash(inner):
+            raise CheckpointError(f"{path}: the scenario inside does not match its recorded hash")
+    target = scenario if scenario is not None else inner
+    if target is None:
+        raise CheckpointError(f"{path}: a bare brain checkpoint; give the SCENARIO to run it in")
+    robot = target.robot
+    brain, extra = load_checkpoint(
+        path,
+        params=target.brain if scenario is None else None,
+        n_sensors=robot.sensors.count,
+        max_turn=robot.max_turn,
+        rng=rng,
+        fov=robot.sensors.fov,
+    )
+    return RunCheckpoint(path, brain, extra, inner, state)
+
+
+def world_state(ck: RunCheckpoint) -> dict[str, Any]:
+    return unflatten("world", ck.arrays)
+
+
+def run_arrays(ck: RunCheckpoint, prefix: str) -> dict[str, Any]:
+    return unflatten(RUN.rstrip("/") + "/" + prefix, ck.arrays)
+
+
+def newest_checkpoint(run_dir: Path) -> Path | None:
+    """The checkpoint a resume starts from: the final one if written, else the newest periodic."""
+    final = Path(run_dir) / runio.FINAL_CHECKPOINT
+    if final.is_file():
+        return final
+    found = runio.list_checkpoints(run_dir)
+    return found[-1][1] if found else None
