@@ -18,7 +18,7 @@ from shapely.geometry import LinearRing, LineString, Point, Polygon, box
 from shapely.geometry.base import BaseGeometry
 
 if TYPE_CHECKING:
-    from colornav.scenario_schema import ClassSpec, ObjectSpec, StageSpec
+    from colornav.scenario import ClassSpec, ObjectSpec, StageSpec
 
 WALLS_ID = "<walls>"
 """Id of the arena boundary object (not a valid scenario id, so it never clashes with one)."""

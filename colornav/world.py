@@ -21,7 +21,7 @@ from colornav.geometry import ObjectTable, build_objects, extract_edges, referen
 from colornav.sensors import NO_HUE, EdgeGrid, nearest_sensor, sensor_offsets
 
 if TYPE_CHECKING:
-    from colornav.scenario_schema import ClassSpec, RobotSpec, StageSpec
+    from colornav.scenario import ClassSpec, RobotSpec, StageSpec
 
 FloatArray = NDArray[np.float64]
 
