@@ -60,6 +60,7 @@ __all__ = [
     "StageSpec",
     "StartSpec",
     "UnknownStageError",
+    "Where",
     "WorldSpec",
     "apply_overrides",
     "dump_scenario_yaml",
@@ -119,8 +120,10 @@ def check_data(data: Any, lines: Lines, source: str) -> tuple[Scenario | None, l
         scenario = Scenario.model_validate(data, context={"defer_checks": True, "from_file": True})
     except ValidationError as exc:
         for err in exc.errors(include_url=False):
-            path, msg = pydantic_problem(err)
-            records.append((*locate(path, lines, source), msg))
+            line_path, shown, msg = pydantic_problem(err)
+            where, local = locate(line_path, lines, source)
+            cut = len(line_path) - len(shown)
+            records.append((where, local[: len(local) - cut] if cut else local, msg))
         return None, records
     for path, msg in scenario_problems(scenario):
         records.append((*locate(path, lines, source), msg))

@@ -143,8 +143,18 @@ _TYPE_WORDS = {
 }
 
 
-def pydantic_problem(err: Any) -> tuple[Path, str]:
-    """(path, message) for one entry of `ValidationError.errors()`."""
+def pydantic_problem(err: Any) -> tuple[Path, Path, str]:
+    """(path whose line to report, path to show, message) for one `ValidationError.errors()` item.
+
+    The two paths differ for an unknown key: the line is the key's, the field shown is its parent.
+    """
+    path, msg = _problem(err)
+    if err["type"] == "extra_forbidden":
+        return path + (err["loc"][-1],), path, msg
+    return path, path, msg
+
+
+def _problem(err: Any) -> tuple[Path, str]:
     loc: Path = tuple(p for p in err["loc"] if isinstance(p, int | str))
     kind: str = err["type"]
     ctx: dict[str, Any] = err.get("ctx") or {}
@@ -153,6 +163,8 @@ def pydantic_problem(err: Any) -> tuple[Path, str]:
         return loc[:-1], f"name '{loc[-2]}' is not valid: use {_name_rule()}"
     if kind == "extra_forbidden":
         return loc[:-1], unknown_key_message(loc[:-1], str(loc[-1]))
+    if kind == "missing" and loc and isinstance(loc[-1], int):  # a tuple [x, y] too short
+        return loc[:-1], _length_message(loc[:-1], "too_short", ctx, err.get("input"))
     if kind == "missing":
         return loc, "required key missing"
     if kind in _TYPE_WORDS:
@@ -200,10 +212,9 @@ def _name_rule() -> str:
 
 def _length_message(loc: Path, kind: str, ctx: dict[str, Any], value: Any) -> str:
     n = len(value) if isinstance(value, list | tuple | dict | str) else ctx.get("actual_length")
-    if isinstance(value, list | tuple) and loc and loc[-1] in ("size", "center", "min", "max"):
+    point = loc and (loc[-1] in ("size", "center", "min", "max") or isinstance(loc[-1], int))
+    if isinstance(value, list | tuple) and point:
         return f"expected a list of 2 numbers [x, y], got a list of {n}"
-    if isinstance(value, list | tuple) and loc and isinstance(loc[-1], int):
-        return f"expected a point [x, y] (2 numbers), got a list of {n}"
     if kind == "too_short":
         if loc == ("curriculum",):
             return "is empty: needs at least one stage"

@@ -26,7 +26,7 @@ from pydantic import (
     field_validator,
     model_validator,
 )
-from shapely.geometry import Point, Polygon
+from shapely.geometry import MultiPoint, Point, Polygon
 from shapely.validation import explain_validity
 
 from colornav.brain.params import BrainParams
@@ -182,9 +182,9 @@ class ObjectSpec(_Spec):
             raise ValueError(f"needs at least 3 vertices (got {len(pts)})")
         if len(pts) > MAX_VERTICES:
             raise ValueError(f"has {len(pts)} vertices; at most {MAX_VERTICES} allowed")
-        poly = Polygon(pts)
-        if poly.area <= 0.0:
+        if MultiPoint(pts).convex_hull.area <= 0.0:
             raise ValueError("has zero area (its vertices are collinear or repeated)")
+        poly = Polygon(pts)
         if not poly.is_valid:
             raise ValueError(f"is not a simple polygon: {_explain(poly)}")
         return pts

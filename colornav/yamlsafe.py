@@ -74,7 +74,7 @@ def read_yaml(text: str) -> YamlTree:
         root = loader.get_single_node()
     except yaml.composer.ComposerError as exc:
         line = _mark_line(exc.problem_mark)
-        if "expected a single document" in str(exc.problem):
+        if "single document" in str(exc.context) or "another document" in str(exc.problem):
             msg = "more than one YAML document (---); a scenario is one document"
         else:
             msg = f"YAML error: {exc.problem}"
@@ -93,7 +93,7 @@ def read_yaml(text: str) -> YamlTree:
         return tree
     finally:
         loader.dispose()
-    if root is None:
+    if root is None or (isinstance(root, ScalarNode) and root.tag == _CORE + "null"):
         tree.problems.append(((), 1, "empty file: expected a mapping (name, classes, curriculum)"))
         return tree
     sizes: dict[int, int] = {}
