@@ -10,6 +10,7 @@ from pathlib import Path
 
 import typer
 
+from colornav import cli_run
 from colornav.scenario import ScenarioError, load_scenario
 
 app = typer.Typer(
@@ -19,6 +20,7 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
+cli_run.register(app)  # train, resume, eval, plot, animate
 
 
 def fail(message: str, code: int = 2) -> None:
