@@ -130,21 +130,28 @@ def render_table(result: dict[str, Any], title: str) -> Any:
     """A rich Table of an `evaluate` result (the default output of `colornav eval`)."""
     from rich.table import Table
 
-    table = Table(title=title, title_justify="left")
+    table = Table(
+        title=title,
+        title_justify="left",
+        caption="coll./capt.: collisions (contact episodes with repulsive objects) and captures "
+        "per 1000 iterations; attr./rep.: iterations ending in contact; cells: distinct cells "
+        "one robot diameter wide visited",
+        caption_justify="left",
+    )
     for col, justify in (
         ("stage", "left"),
         ("pass", "right"),
-        ("iterations", "right"),
+        ("iters", "right"),
         ("collisions", "right"),
-        ("per 1000", "right"),
+        ("coll./1000", "right"),
         ("captures", "right"),
-        ("per 1000", "right"),
-        ("attr. contacts", "right"),
-        ("rep. contacts", "right"),
+        ("capt./1000", "right"),
+        ("attr.", "right"),
+        ("rep.", "right"),
         ("cells", "right"),
         ("capture order", "left"),
     ):
-        table.add_column(col, justify=justify)  # type: ignore[arg-type]
+        table.add_column(col, justify=justify, no_wrap=col != "capture order")  # type: ignore[arg-type]
     rows = [*result["stages"], result["total"]]
     for i, e in enumerate(rows):
         last = i == len(rows) - 1
