@@ -80,7 +80,7 @@ def parse_override(text: str) -> tuple[str, Any]:
     path, sep, raw = text.partition("=")
     if not sep or not path.strip():
         raise ScenarioError([f"--set {text}: expected PATH=VALUE (e.g. brain.eta=0.2)"])
-    tree = read_yaml(raw) if raw.strip() else None
+    tree = read_yaml(raw, value=True) if raw.strip() else None
     if tree is None:
         raise ScenarioError([f"--set {path.strip()}: missing value after '='"])
     if tree.problems:

@@ -59,11 +59,12 @@ def short_tag(tag: str) -> str:
     return "!!" + tag[len(_CORE) :] if tag.startswith(_CORE) else tag
 
 
-def read_yaml(text: str) -> YamlTree:
+def read_yaml(text: str, *, value: bool = False) -> YamlTree:
     """Parse one YAML document from `text` into plain data plus a path -> line map.
 
     Never raises for bad input: every problem is returned in `tree.problems` (and `tree.data` is
-    None when the document could not be read at all).
+    None when the document could not be read at all). With `value=True` the text is one value (a
+    `--set` override), for which `null` is fine; otherwise an empty document is a problem.
     """
     tree = YamlTree()
     if len(text.encode("utf-8", errors="replace")) > MAX_BYTES:
@@ -93,8 +94,12 @@ def read_yaml(text: str) -> YamlTree:
         return tree
     finally:
         loader.dispose()
-    if root is None or (isinstance(root, ScalarNode) and root.tag == _CORE + "null"):
+    if not value and (
+        root is None or (isinstance(root, ScalarNode) and root.tag == _CORE + "null")
+    ):
         tree.problems.append(((), 1, "empty file: expected a mapping (name, classes, curriculum)"))
+        return tree
+    if root is None:
         return tree
     sizes: dict[int, int] = {}
     try:
