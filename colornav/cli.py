@@ -47,3 +47,34 @@ def validate(
         typer.echo(f"{f}: ok ({s.name}: {len(s.curriculum)} stage(s): {stages})")
     if bad:
         raise typer.Exit(2)
+
+
+@app.command()
+def show(
+    scenario: Path = typer.Argument(..., help="Scenario YAML file."),
+    stage: str | None = typer.Option(
+        None, "--stage", help="Draw only this stage (default: every stage, one panel each)."
+    ),
+    out: Path | None = typer.Option(
+        None,
+        "--out",
+        help="PNG to write (default: results/<name>/show.png; show_<stage>.png with --stage).",
+    ),
+) -> None:
+    """Draw the arena, the objects in their class hues, the robot at its start pose and its sensor
+    rays (coloured by what they hit, grey when nothing is in range) as a PNG; print its path."""
+    try:
+        s = load_scenario(scenario)
+        if stage is not None:
+            s.stage(stage)  # an unknown name: one line listing the valid stages
+    except ScenarioError as exc:
+        for line in exc.problems:
+            typer.echo(line, err=True)
+        raise typer.Exit(2) from None
+    from colornav.plotting.scene import render_scene  # matplotlib only when drawing
+
+    try:
+        path = render_scene(s, stage, out)
+    except OSError as exc:
+        fail(f"{out or 'results'}: cannot write the picture: {exc.strerror or exc}")
+    typer.echo(str(path))

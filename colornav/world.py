@@ -168,11 +168,14 @@ class World:
         self._contact_sensor = cs
 
     # -- sensing -----------------------------------------------------------------------------
-    def scan(self) -> tuple[FloatArray, FloatArray, NDArray[np.int64]]:
-        """Raw sweep: absolute ray angles (rad), centre-to-hit distances (inf: none within
-        range + radius) and the object hit (-1)."""
-        angles = math.radians(self._pose[2]) + self.offsets
-        dist, edge = self.grid.cast(self._pose[:2], angles, self.max_dist, self._edge_active)
+    def scan(
+        self, pose: FloatArray | None = None
+    ) -> tuple[FloatArray, FloatArray, NDArray[np.int64]]:
+        """Raw sweep from `pose` (default: the robot's): absolute ray angles (rad), centre-to-hit
+        distances (inf: none within range + radius) and the object hit (-1)."""
+        p = self._pose if pose is None else np.asarray(pose, dtype=np.float64)
+        angles = math.radians(float(p[2])) + self.offsets
+        dist, edge = self.grid.cast(p[:2], angles, self.max_dist, self._edge_active)
         return angles, dist, self._edge_obj_ext[edge]
 
     def sense(self) -> Observation:
