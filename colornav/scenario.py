@@ -42,6 +42,7 @@ from colornav.scenario_schema import (
     StartSpec,
     UnknownStageError,
     WorldSpec,
+    curriculum_problems,
     scenario_problems,
 )
 from colornav.yamlsafe import MAX_BYTES, read_yaml
@@ -119,15 +120,41 @@ def check_data(data: Any, lines: Lines, source: str) -> tuple[Scenario | None, l
     try:
         scenario = Scenario.model_validate(data, context={"defer_checks": True, "from_file": True})
     except ValidationError as exc:
+        bad: set[Path] = set()
         for err in exc.errors(include_url=False):
             line_path, shown, msg = pydantic_problem(err)
+            bad.add(tuple(err["loc"][:2]))
             where, local = locate(line_path, lines, source)
             cut = len(line_path) - len(shown)
             records.append((where, local[: len(local) - cut] if cut else local, msg))
+        for path, msg in _partial_problems(data, bad):
+            records.append((*locate(path, lines, source), msg))
         return None, records
     for path, msg in scenario_problems(scenario):
         records.append((*locate(path, lines, source), msg))
     return scenario, records
+
+
+def _partial_problems(data: dict[str, Any], bad: set[Path]) -> list[tuple[Path, str]]:
+    """Cross-field problems of the stages that validated, when something else did not, so that
+    one run of `validate` reports as much as it can. Uses the robot radius and the classes only
+    where those validated too."""
+    cur = data.get("curriculum")
+    if not isinstance(cur, list):
+        return []
+    ctx = {"defer_checks": True, "from_file": True}
+    radius: float | None = None
+    classes: dict[str, ClassSpec] | None = None
+    if not any(p[:1] == ("robot",) for p in bad):
+        radius = RobotSpec.model_validate(data.get("robot", {}), context=ctx).radius
+    if not any(p[:1] == ("classes",) for p in bad) and isinstance(data.get("classes"), dict):
+        classes = {k: ClassSpec.model_validate(v, context=ctx) for k, v in data["classes"].items()}
+    good = [
+        (i, StageSpec.model_validate(item, context=ctx))
+        for i, item in enumerate(cur)
+        if ("curriculum", i) not in bad and ("curriculum",) not in bad
+    ]
+    return curriculum_problems(good, radius, classes)
 
 
 def _lax_number_problems(model: type[BaseModel], data: Any, at: Path) -> list[tuple[Path, str]]:

@@ -329,8 +329,17 @@ def stage_problems(
     def unknown_class(name: str) -> str:
         return f"unknown class '{name}'{suggest(name, known)}; defined: {', '.join(known)}"
 
-    if classes is not None and stage.world.walls is not None and stage.world.walls not in classes:
-        out.append((("world", "walls"), unknown_class(stage.world.walls)))
+    walls = stage.world.walls
+    if classes is not None and walls is not None and walls not in classes:
+        out.append((("world", "walls"), unknown_class(walls)))
+    elif classes is not None and walls is not None and classes[walls].behaviour != "repulsive":
+        out.append(
+            (
+                ("world", "walls"),
+                f"class '{walls}' is {classes[walls].behaviour}: the boundary walls must be of a "
+                "repulsive class (an attractive boundary would be captured and vanish)",
+            )
+        )
     first_seen: dict[str, int] = {}
     for j, obj in enumerate(stage.world.objects):
         here: Path = ("world", "objects", j)
@@ -382,8 +391,19 @@ def _start_problems(stage: StageSpec, radius: float | None) -> list[Problem]:
 def scenario_problems(s: Scenario) -> list[Problem]:
     """Every cross-field problem of a scenario, absolute paths."""
     out: list[Problem] = [(("robot",) + p, m) for p, m in robot_problems(s.robot)]
+    return out + curriculum_problems(list(enumerate(s.curriculum)), s.robot.radius, s.classes)
+
+
+def curriculum_problems(
+    stages: list[tuple[int, StageSpec]],
+    radius: float | None,
+    classes: Mapping[str, ClassSpec] | None,
+) -> list[Problem]:
+    """Cross-field problems of the given (index, stage) pairs, absolute paths. Takes a subset so
+    that the loader can check the stages that did validate when others did not."""
+    out: list[Problem] = []
     names: dict[str, int] = {}
-    for i, st in enumerate(s.curriculum):
+    for i, st in stages:
         if st.name in names:
             out.append(
                 (
@@ -393,7 +413,5 @@ def scenario_problems(s: Scenario) -> list[Problem]:
             )
         else:
             names[st.name] = i
-        out.extend(
-            (("curriculum", i) + p, m) for p, m in stage_problems(st, s.robot.radius, s.classes)
-        )
+        out.extend((("curriculum", i) + p, m) for p, m in stage_problems(st, radius, classes))
     return out

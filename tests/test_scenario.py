@@ -454,3 +454,20 @@ def test_direct_construction_runs_the_cross_field_checks() -> None:
                 "classes": {"lava": {"hue": 0.1, "behaviour": "repulsive"}},
             }
         )
+
+
+def test_cross_field_problems_are_reported_alongside_type_errors() -> None:
+    stage = BASE.split("curriculum:\n")[1].replace("name: s1", "name: s2")
+    stage = stage.replace("{x: 2, y: 2,", "{x: 6, y: 7,")
+    text = edit("iterations: 100", "iterations: lots") + stage
+    assert problems(text) == [
+        "x.yaml:7: curriculum[0].iterations: expected an integer, got 'lots'",
+        "x.yaml:18: curriculum[1].start: robot disc (radius 0.5) at (6, 7) is inside object 'b1'",
+    ]
+
+
+def test_boundary_walls_must_be_repulsive() -> None:
+    assert one_problem(edit("walls: wall", "walls: food")) == (
+        "x.yaml:11: curriculum[0].world.walls: class 'food' is attractive: the boundary walls must "
+        "be of a repulsive class (an attractive boundary would be captured and vanish)"
+    )
