@@ -78,3 +78,47 @@ def show(
     except OSError as exc:
         fail(f"{out or 'results'}: cannot write the picture: {exc.strerror or exc}")
     typer.echo(str(path))
+
+
+# --------------------------------------------------------------------------- sweeps (issue 7)
+
+
+@app.command()
+def sweep(
+    scenarios: list[Path] = typer.Argument(..., help="Scenario YAML files (one grid axis)."),
+    seeds: str = typer.Option("0:30", help="N (0..N-1), A:B (A..B-1) or a list: 0:5,9."),
+    sets: list[str] = typer.Option(
+        [], "--set", help="PATH=V1,V2,... a grid axis over a scenario field (repeatable)."
+    ),
+    workers: int | None = typer.Option(None, help="Local worker processes [default: cores]."),
+    scheduler: str | None = typer.Option(
+        None, help="Use a running Dask cluster instead, e.g. tcp://HOST:8786."
+    ),
+    out: Path | None = typer.Option(None, help="Sweep folder [default: results/sweeps/<name>]."),
+    retries: int = typer.Option(2, help="Extra attempts for a job that fails."),
+    eval_scenario: Path | None = typer.Option(
+        None, "--eval", help="Evaluate on this scenario's stages [default: the training one]."
+    ),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, no tally."),
+) -> None:
+    """Train + evaluate every scenario x seed x --set combination on Dask; write summary.csv.
+
+    Finished jobs are kept: rerunning the same command resumes an interrupted sweep.
+    """
+    from colornav.experiment import command_line
+    from colornav.sweep_cli import run_sweep
+
+    args = (scenarios, seeds, sets, workers, scheduler, out, retries, eval_scenario, quiet)
+    raise typer.Exit(run_sweep(*args, command=command_line()))
+
+
+@app.command("plot-sweep")
+def plot_sweep(
+    sweep_dir: Path = typer.Argument(..., help="A folder written by `colornav sweep`."),
+    out: Path | None = typer.Option(None, help="Where to write [default: SWEEP_DIR/plots]."),
+    band: str = typer.Option("bootstrap", help="95% band: bootstrap (median) or percentile."),
+) -> None:
+    """Learning curves (median over seeds, 95% band) per setting and a table of final metrics."""
+    from colornav.sweep_cli import run_plot_sweep
+
+    raise typer.Exit(run_plot_sweep(sweep_dir, out, band))

@@ -221,12 +221,12 @@ def build_jobs(
             try:
                 apply_overrides(s, {path: value})
             except ScenarioError as exc:
-                raise SweepError(f"--set {path}={value}: {where}: {_first_problem(exc)}") from None
+                raise SweepError(f"{_first_problem(exc)} ({where})") from None
         try:
             apply_overrides(s, dict(setting))
         except ScenarioError as exc:
             combo = " ".join(f"{p}={v}" for p, v in setting)
-            raise SweepError(f"--set {combo}: {where}: {_first_problem(exc)}") from None
+            raise SweepError(f"{_first_problem(exc)} ({where}, with {combo})") from None
 
     ev_text = ev_hash = None
     if eval_scenario is not None:
