@@ -27,7 +27,7 @@ def test_yaml_syntax_error_names_the_line() -> None:
 
 
 @pytest.mark.parametrize(
-    ("text", "what"), [("- a\n- b\n", "a list"), ("hello\n", "a str"), ("42\n", "a int")]
+    ("text", "what"), [("- a\n- b\n", "a list"), ("hello\n", "a string"), ("42\n", "a number")]
 )
 def test_document_must_be_a_mapping(text: str, what: str) -> None:
     assert one_problem(text) == (
