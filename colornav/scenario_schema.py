@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 from collections.abc import Mapping
 from typing import Annotated, Any, Literal
 
@@ -55,12 +56,17 @@ Name = Annotated[
 NAME_RULE = "1-64 letters, digits, '.', '_' or '-', starting with a letter or digit"
 
 
+_CONTROL = re.compile(r"[\x00-\x1f\x7f]")
+
+
 class ScenarioError(Exception):
     """Invalid scenario; `problems` holds one line per problem (`FILE:LINE: field.path: msg`)."""
 
     def __init__(self, problems: list[str]) -> None:
-        super().__init__("\n".join(problems))
-        self.problems = list(problems)
+        # One problem, one line: control characters from user text (a quoted "a\nb" key) are
+        # shown escaped.
+        self.problems = [_CONTROL.sub(lambda m: repr(m.group())[1:-1], p) for p in problems]
+        super().__init__("\n".join(self.problems))
 
     def __str__(self) -> str:
         return "\n".join(self.problems)

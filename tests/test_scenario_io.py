@@ -307,3 +307,10 @@ def test_cli_validate_refuses_tags_and_bombs_without_traceback(tmp_path: Path) -
     assert result.stderr.splitlines() == [
         f"{evil}:1: name: unsupported YAML tag '!!python/object/apply:os.system'"
     ]
+
+
+def test_brain_block_round_trips_with_a_preset() -> None:
+    s = parse(edit("name: t", "name: t\nbrain: {preset: literal, eta: 0.2}"))
+    assert s.brain.eta == 0.2
+    again = parse_scenario(dump_scenario_yaml(s))
+    assert again == s and scenario_hash(again) == scenario_hash(s)

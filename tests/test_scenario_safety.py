@@ -145,3 +145,8 @@ def test_load_reports_the_files_name(tmp_path: Path) -> None:
     assert info.value.problems == [f"{f}:3: classes.wall.hue: must be <= 1, got 7"]
     f.write_text(BASE)
     assert load_scenario(f).name == "t"
+
+
+def test_control_characters_in_user_text_stay_on_one_line() -> None:
+    found = one_problem(edit("name: t", 'name: t\n"ro\\nbot": {}'))
+    assert found == "x.yaml:2: unknown key 'ro\\nbot' (did you mean 'robot'?)"
