@@ -31,33 +31,27 @@ def swept_disc_hits(
     leave a contact but never push into one.
     """
     ax, ay, ex, ey, elen = seg
-    n = ax.size
-    t_best = np.full(n, np.inf)
-    if n == 0:
-        return t_best
+    if ax.size == 0:
+        return np.full(0, np.inf)
+    r = radius
     with np.errstate(divide="ignore", invalid="ignore"):
         ux, uy = ex / elen, ey / elen
         wx, wy = px - ax, py - ay
-        h0 = uy * -wx + ux * wy  # signed distance of p from the edge line (normal n = (-uy, ux))
-        vn = -uy * dx + ux * dy  # rate of change of that distance per unit travel
-        side = np.sign(h0)
-        approach = side * vn < 0.0
-        t_line = np.maximum((np.abs(h0) - radius) / (-side * vn), 0.0)
-        foot = (ux * (wx + t_line * dx) + uy * (wy + t_line * dy)) / elen
-        ok = approach & (foot >= 0.0) & (foot <= 1.0)
-    t_best[ok] = t_line[ok]
-    for cx, cy in ((ax, ay), (ax + ex, ay + ey)):
-        qx, qy = cx - px, cy - py
+        h0 = ux * wy - uy * wx  # signed distance of p from the edge line, normal (-uy, ux)
+        rate = (ux * dy - uy * dx) * np.sign(h0)  # < 0: approaching the line (h0 = 0: never)
+        t_line = np.maximum((np.abs(h0) - r) / -rate, 0.0)
+        foot = (ux * wx + uy * wy + t_line * (ux * dx + uy * dy)) / elen  # edge parameter there
+        t_best = np.where((rate < 0.0) & (foot >= 0.0) & (foot <= 1.0), t_line, np.inf)
+        # Both end points at once: q = end point - p, rows (a, a + e).
+        qx = np.stack([ax - px, ax + ex - px])
+        qy = np.stack([ay - py, ay + ey - py])
         b = qx * dx + qy * dy  # > 0: moving towards the end point
-        c = qx * qx + qy * qy - radius * radius  # <= 0: already within reach of it
+        c = qx * qx + qy * qy - r * r  # <= 0: already within reach of it
         disc = b * b - c
-        hit = (b > 0.0) & (disc >= 0.0)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            # c / (b + sqrt(disc)) is the smaller root b - sqrt(disc) without cancellation.
-            t_c = np.where(c <= 0.0, 0.0, c / (b + np.sqrt(np.maximum(disc, 0.0))))
-        t_c = np.where(hit, t_c, np.inf)
-        np.minimum(t_best, t_c, out=t_best)
-    return t_best
+        # c / (b + sqrt(disc)) is the smaller root b - sqrt(disc) without cancellation.
+        t_end = np.where(c <= 0.0, 0.0, c / (b + np.sqrt(disc)))
+        t_end = np.where((b > 0.0) & (disc >= 0.0), t_end, np.inf)
+    return np.minimum(t_best, t_end.min(axis=0))
 
 
 def closest_points(

@@ -258,6 +258,11 @@ class World:
             min(x, x1) - pad, min(y, y1) - pad, max(x, x1) + pad, max(y, y1) + pad
         )
         cand = cand[self._edge_active[cand]]
+        if cand.size:
+            # Only edges within speed + radius (+ tolerance) of the centre can be touched during
+            # or after the move; usually there are none, and the exact kernels are skipped.
+            d0 = closest_points(x, y, self._seg_t[cand].T)[0]
+            cand = cand[d0 <= self.speed + pad]
         t_free = math.inf
         if cand.size:
             t_free = float(swept_disc_hits(x, y, dx, dy, self.radius, self._seg_t[cand].T).min())
