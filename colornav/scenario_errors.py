@@ -15,7 +15,7 @@ from typing import Any
 
 from pydantic import BaseModel
 
-from colornav.scenario_schema import Path, Scenario, fmt_path, suggest
+from colornav.scenario_schema import NAME_RULE, Path, Scenario, fmt_path, suggest
 
 MAX_PROBLEMS = 50
 
@@ -160,7 +160,7 @@ def _problem(err: Any) -> tuple[Path, str]:
     ctx: dict[str, Any] = err.get("ctx") or {}
     got = describe(err.get("input"))
     if loc and loc[-1] == "[key]":  # a dict key failed its constraint
-        return loc[:-1], f"name '{loc[-2]}' is not valid: use {_name_rule()}"
+        return loc[:-1], f"name '{loc[-2]}' is not valid: use {NAME_RULE}"
     if kind == "extra_forbidden":
         return loc[:-1], unknown_key_message(loc[:-1], str(loc[-1]))
     if kind == "missing" and loc and isinstance(loc[-1], int):  # a tuple [x, y] too short
@@ -189,7 +189,11 @@ def _problem(err: Any) -> tuple[Path, str]:
         hint = suggest(value, choices) if isinstance(value, str) else ""
         return loc, f"must be {ctx.get('expected')}, got {got}{hint}"
     if kind == "string_pattern_mismatch":
-        return loc, f"{got} is not valid: use {_name_rule()}"
+        return loc, f"{got} is not valid: use {NAME_RULE}"
+    if kind == "string_too_short":
+        return loc, "must not be empty"
+    if kind == "string_too_long":
+        return loc, f"is too long: at most {ctx.get('max_length')} characters"
     if kind in ("too_short", "too_long"):
         return loc, _length_message(loc, kind, ctx, err.get("input"))
     if kind == "value_error":
@@ -202,12 +206,6 @@ def _number(x: Any) -> str:
     if isinstance(x, float) and x.is_integer() and abs(x) < 1e16:
         return str(int(x))
     return str(x)
-
-
-def _name_rule() -> str:
-    from colornav.scenario_schema import NAME_RULE
-
-    return NAME_RULE
 
 
 def _length_message(loc: Path, kind: str, ctx: dict[str, Any], value: Any) -> str:

@@ -315,6 +315,12 @@ REJECTIONS = [
         "tunnelling only for moves of up to one radius per iteration",
     ),
     ("name: t", "name: t\nseed: -1", "x.yaml:2: seed: must be >= 0, got -1"),
+    (
+        "{id: t1, class: food,",
+        "{id: t1, class: '',",
+        "x.yaml:14: curriculum[0].world.objects[1].class: must not be empty",
+    ),
+    ("name: t", "name: " + "n" * 65, "x.yaml:1: name: is too long: at most 64 characters"),
     # required keys, empty parts
     ("name: t\n", "", "x.yaml:1: name: required key missing"),
     (
