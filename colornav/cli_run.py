@@ -233,7 +233,7 @@ def animate(
     pass_no: int | None = typer.Option(None, "--pass", help="Pass, from 1 (default: the last)."),
     out: Path | None = typer.Option(None, "--out", help="FILE.gif, or FILE.mp4 (needs ffmpeg)."),
     fps: int = typer.Option(20, "--fps", help="Frames per second."),
-    frames: int = typer.Option(150, "--frames", help="At most this many frames (subsampled)."),
+    frames: int = typer.Option(120, "--frames", help="At most this many frames (subsampled)."),
 ) -> None:
     """Animate one pass of a run (GIF; MP4 when ffmpeg is on PATH and FILE ends in .mp4)."""
     from colornav.plotting.animate import animate_pass

@@ -1,0 +1,356 @@
+"""`colornav plot RUN_DIR`: figures of a finished run, drawn from its files only.
+
+- `trajectories_<stage>.png`: chosen passes of a stage side by side, as the paper's Fig. 6/7: the
+  world as it was at the end of the pass (objects in their class hues; captured targets as dashed
+  outlines where they stood), the trajectory as a black line, collisions as open circles,
+  captures as filled black circles, the robot as a semicircle at its final pose.
+- `learning_curves.png`: collisions and captures per 1000 iterations of every metrics window
+  over the whole training, stage boundaries as solid lines, pass boundaries dotted.
+- `brain.png`: the learned state: AR and RR weights from each column's CI neurons, the PI
+  activation potentials u, and the actuator weights.
+
+Sources: config.yaml (worlds, hues), metrics.csv, trajectories/*.npz, checkpoint.npz.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch, Wedge
+from matplotlib.patches import Polygon as PolygonPatch
+from shapely.geometry import Polygon
+
+from colornav import runio
+from colornav.checkpoint import load_npz
+from colornav.plotting.scene import ROBOT_COLOUR, draw_scene, edge_colour, fill_colour
+from colornav.scenario import Scenario, StageSpec, load_scenario
+from colornav.world import World
+
+DPI = 150
+PassChoice = tuple[str | None, int]  # (stage or None = every stage, 1-based pass)
+
+
+class PlotError(Exception):
+    """Nothing to plot as asked (bad --pass, missing file); one line."""
+
+
+# --------------------------------------------------------------------------- reading a run
+
+
+def open_run(run_dir: Path) -> Scenario:
+    """The scenario of a finished run folder (RunDirError if it is not one, or is incomplete)."""
+    run_dir = runio.require_complete(Path(run_dir))
+    return load_scenario(run_dir / runio.CONFIG)
+
+
+def read_trajectory(run_dir: Path, stage: str, pass_no: int) -> dict[str, np.ndarray]:
+    path = Path(run_dir) / runio.TRAJECTORIES / runio.trajectory_name(stage, pass_no)
+    if not path.is_file():
+        raise PlotError(f"{path}: missing trajectory (stage {stage}, pass {pass_no})")
+    return load_npz(path)
+
+
+def hue_of(scenario: Scenario, behaviour: str, fallback: float) -> float:
+    """The hue of the scenario's first class of that behaviour (for curves and markers)."""
+    for c in scenario.classes.values():
+        if c.behaviour == behaviour:
+            return float(c.hue)
+    return fallback
+
+
+def _rgb(colour: Sequence[float] | np.ndarray) -> tuple[float, float, float]:
+    return (float(colour[0]), float(colour[1]), float(colour[2]))
+
+
+def plural(n: int, word: str) -> str:
+    return f"{n} {word}{'' if n == 1 else 's'}"
+
+
+def save_figure(fig: Figure, path: Path) -> Path:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=DPI)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    runio.atomic_write_bytes(path, buf.getvalue())
+    return path
+
+
+# --------------------------------------------------------------------------- trajectories
+
+
+def world_at(scenario: Scenario, stage: StageSpec, traj: dict[str, np.ndarray], i: int) -> World:
+    """The stage's world with the robot at trajectory row `i` and the targets captured by then."""
+    world = World(stage, scenario.classes, scenario.robot)
+    move_to(world, traj, i)
+    return world
+
+
+def move_to(world: World, traj: dict[str, np.ndarray], i: int) -> None:
+    """Put `world` in the state of trajectory row `i`: the pose, and the targets left."""
+    alive = np.ones(len(world.objects), dtype=bool)
+    for it, obj_id in zip(traj["capture_iterations"], traj["capture_ids"], strict=True):
+        if it + 1 <= i:  # row it + 1 is the pose after the capturing step
+            alive[world.objects.index(str(obj_id))] = False
+    state = world.get_state()
+    state["pose"] = np.array([traj["x"][i], traj["y"][i], traj["heading"][i]], dtype=np.float64)
+    state["alive"] = alive
+    state["touching"] = np.zeros_like(state["touching"])
+    state["contact_sensor"] = np.array([-1], dtype=np.int64)
+    world.set_state(state)
+
+
+def draw_captured(ax: Axes, world: World) -> None:
+    """Dashed outlines of the targets no longer in the world."""
+    alive = world.alive
+    for k, geom in enumerate(world.objects.geoms):
+        if not alive[k] and isinstance(geom, Polygon):
+            ax.add_patch(
+                PolygonPatch(
+                    np.asarray(geom.exterior.coords),
+                    closed=True,
+                    fill=False,
+                    ls="--",
+                    lw=0.8,
+                    edgecolor=edge_colour(float(world.objects.hues[k])),
+                    zorder=2,
+                )
+            )
+
+
+def draw_pass(ax: Axes, scenario: Scenario, stage: StageSpec, traj: dict[str, np.ndarray]) -> World:
+    """One whole pass on `ax`: the world at its end, trajectory, collisions, captures, robot."""
+    n = len(traj["x"])
+    world = world_at(scenario, stage, traj, n - 1)
+    draw_scene(ax, world, rays=False, legend=False)
+    draw_captured(ax, world)
+    ax.plot(traj["x"], traj["y"], color="k", lw=0.8, zorder=7)
+    coll = traj["collision_iterations"] + 1  # pose row after the step
+    capt = traj["capture_iterations"] + 1
+    ax.scatter(
+        traj["x"][coll],
+        traj["y"][coll],
+        s=28,
+        facecolors="white",
+        edgecolors="k",
+        linewidths=0.9,
+        zorder=8,
+    )
+    ax.scatter(traj["x"][capt], traj["y"][capt], s=30, c="k", zorder=8)
+    return world
+
+
+def legend_handles(scenario: Scenario, stage: StageSpec) -> list[Any]:
+    used = {o.class_ for o in stage.world.objects} | (
+        {stage.world.walls} if stage.world.walls else set()
+    )
+    handles: list[Any] = [
+        Patch(
+            facecolor=_rgb(fill_colour(c.hue)),
+            edgecolor=_rgb(edge_colour(c.hue)),
+            label=f"{name} ({c.behaviour})",
+        )
+        for name, c in scenario.classes.items()
+        if name in used
+    ]
+    handles += [
+        Line2D([], [], color="k", lw=0.8, label="trajectory"),
+        Line2D([], [], ls="", marker="o", mfc="white", mec="k", label="collision"),
+        Line2D([], [], ls="", marker="o", mfc="k", mec="k", label="capture"),
+        Patch(fill=False, ls="--", edgecolor="0.3", label="captured target"),
+        Wedge((0, 0), 1, 0, 180, fc=ROBOT_COLOUR, ec="k", label="robot (final pose)"),
+    ]
+    return handles
+
+
+def plot_trajectories(
+    run_dir: Path, scenario: Scenario, stage: StageSpec, passes: Sequence[int], out: Path
+) -> Path:
+    w, h = stage.world.size
+    panel = 4.5
+    fig = Figure(figsize=(panel * len(passes), panel * h / w + 1.6), layout="constrained")
+    axes = fig.subplots(1, len(passes), squeeze=False)[0]
+    for ax, k in zip(axes, passes, strict=True):
+        traj = read_trajectory(run_dir, stage.name, k)
+        draw_pass(ax, scenario, stage, traj)
+        steps = len(traj["x"]) - 1
+        ax.set_title(
+            f"pass {k}/{stage.repeat}: {plural(len(traj['collision_iterations']), 'collision')}, "
+            f"{plural(len(traj['capture_iterations']), 'capture')} in {steps} iterations",
+            fontsize=9,
+        )
+    fig.legend(
+        handles=legend_handles(scenario, stage),
+        loc="outside lower center",
+        ncol=4,
+        fontsize=8,
+        frameon=False,
+    )
+    fig.suptitle(f"{scenario.name} / {stage.name}: trajectories", fontsize=11)
+    return save_figure(fig, out)
+
+
+def choose_passes(scenario: Scenario, choices: Sequence[PassChoice]) -> dict[str, list[int]]:
+    """{stage: passes} to draw; default the first and the last pass of every stage."""
+    names = [st.name for st in scenario.curriculum]
+    if not choices:
+        return {st.name: sorted({1, st.repeat}) for st in scenario.curriculum}
+    out: dict[str, list[int]] = {}
+    for stage, k in choices:
+        if stage is not None and stage not in names:
+            raise PlotError(f"--pass {stage}:{k}: no stage '{stage}'; stages: {', '.join(names)}")
+        targets = [scenario.stage(stage)] if stage is not None else list(scenario.curriculum)
+        hit = False
+        for st in targets:
+            if 1 <= k <= st.repeat:
+                out.setdefault(st.name, [])
+                if k not in out[st.name]:
+                    out[st.name].append(k)
+                hit = True
+        if not hit:
+            where = f"stage '{stage}' has" if stage else "no stage has"
+            raise PlotError(f"--pass {k}: {where} no pass {k} (passes count from 1)")
+    return {n: sorted(v) for n, v in out.items()}
+
+
+# --------------------------------------------------------------------------- learning curves
+
+
+def plot_learning_curves(run_dir: Path, scenario: Scenario, out: Path) -> Path:
+    rows = runio.read_csv(Path(run_dir) / runio.METRICS)
+    windows = [r for r in rows if r["kind"] == "window"]
+    if not windows:
+        raise PlotError(f"{Path(run_dir) / runio.METRICS}: no window rows")
+    end = np.array([int(r["global_iteration"]) for r in windows])
+    n = np.array([int(r["iterations"]) for r in windows])
+    mid = end - n / 2.0  # plot each window's rate at its centre
+    fig = Figure(figsize=(10, 6), layout="constrained")
+    axes = fig.subplots(2, 1, sharex=True)
+    series = (
+        ("collisions", "collisions / 1000 iterations", hue_of(scenario, "repulsive", 0.0)),
+        ("captures", "captures / 1000 iterations", hue_of(scenario, "attractive", 0.33)),
+    )
+    for ax, (key, label, hue) in zip(axes, series, strict=True):
+        rate = 1000.0 * np.array([int(r[key]) for r in windows]) / n
+        ax.plot(mid, rate, color=edge_colour(hue), lw=1.2, marker=".", ms=3, label=label)
+        ax.set_ylabel(label)
+        ax.set_ylim(bottom=0)
+        ax.grid(alpha=0.3)
+    # Stage (solid) and pass (dotted) boundaries from the curriculum.
+    start = 0
+    for st in scenario.curriculum:
+        for k in range(1, st.repeat):
+            for ax in axes:
+                ax.axvline(start + k * st.iterations, color="0.6", ls=":", lw=0.8)
+        for ax in axes:
+            ax.axvline(start, color="0.3", lw=1.0)
+        axes[0].text(
+            start + st.iterations * st.repeat / 2,
+            1.02,
+            st.name,
+            ha="center",
+            va="bottom",
+            fontsize=8,
+            transform=axes[0].get_xaxis_transform(),
+        )
+        start += st.iterations * st.repeat
+    for ax in axes:
+        ax.axvline(start, color="0.3", lw=1.0)
+    axes[1].set_xlabel(f"training iteration (windows of up to {int(n.max())} iterations)")
+    axes[0].legend(
+        handles=[
+            Line2D([], [], color="0.3", lw=1.0, label="stage boundary"),
+            Line2D([], [], color="0.6", ls=":", lw=0.8, label="pass boundary"),
+        ],
+        fontsize=8,
+        loc="upper right",
+    )
+    fig.suptitle(
+        f"{scenario.name}: learning curves (seed {runio.read_meta(run_dir)['seed']})", fontsize=11
+    )
+    return save_figure(fig, out)
+
+
+# --------------------------------------------------------------------------- brain state
+
+
+def plot_brain(run_dir: Path, scenario: Scenario, out: Path) -> Path:
+    from colornav.runckpt import read_checkpoint
+
+    ck = read_checkpoint(Path(run_dir) / runio.FINAL_CHECKPOINT)
+    b = ck.brain
+    angles = b.column_angles
+    q = len(angles)
+    fig = Figure(figsize=(12, 8), layout="constrained")
+    axes = fig.subplots(2, 2)
+    panels = (
+        (axes[0, 0], b.ar_weights.T, "AR weights from each column's CI neurons", "weight"),
+        (axes[0, 1], b.rr_weights.T, "RR weights from each column's CI neurons", "weight"),
+        (axes[1, 0], b.pi_u.T, "PI activation potentials u", "u"),
+    )
+    ticks = np.unique(np.linspace(0, q - 1, min(q, 9)).round().astype(int))
+    for ax, data, title, unit in panels:
+        im = ax.imshow(
+            data,
+            origin="lower",
+            aspect="auto",
+            cmap="viridis",
+            vmin=0.0,
+            vmax=1.0,
+            interpolation="nearest",
+        )
+        ax.set_title(title, fontsize=10)
+        ax.set_xticks(ticks, [f"{angles[i]:.0f}" for i in ticks])
+        ax.set_xlabel("column: sensor direction (deg, - = right, + = left)")
+        ax.set_ylabel("neuron in column")
+        fig.colorbar(im, ax=ax, label=unit)
+    ax = axes[1, 1]
+    act = b.actuator_weights
+    im = ax.imshow(
+        act,
+        origin="lower",
+        aspect="auto",
+        cmap="magma",
+        vmin=0.0,
+        vmax=1.0,
+        interpolation="nearest",
+    )
+    ax.axvline(q - 0.5, color="w", lw=1.0)
+    ax.set_xticks([q / 2 - 0.5, 1.5 * q - 0.5], ["AR inputs (columns)", "RR inputs (columns)"])
+    rows = np.unique(np.linspace(0, len(b.directions) - 1, min(len(b.directions), 7)).round())
+    ax.set_yticks(rows, [f"{b.directions[int(i)]:+.0f}" for i in rows])
+    ax.set_ylabel("actuator neuron: turn (deg, + = left)")
+    ax.set_title("actuator weights (eq. 6)", fontsize=10)
+    fig.colorbar(im, ax=ax, label="weight")
+    meta = runio.read_meta(run_dir)
+    fig.suptitle(
+        f"{scenario.name}: learned brain after {meta.get('iterations_done', '?')} iterations "
+        f"(seed {meta['seed']})",
+        fontsize=11,
+    )
+    return save_figure(fig, out)
+
+
+# --------------------------------------------------------------------------- the command
+
+
+def plot_run(
+    run_dir: Path, out_dir: Path | None = None, passes: Sequence[PassChoice] = ()
+) -> list[Path]:
+    """Every figure of a finished run; returns the PNG paths written (default RUN/plots/)."""
+    run_dir = Path(run_dir)
+    scenario = open_run(run_dir)
+    out_dir = Path(out_dir) if out_dir is not None else run_dir / "plots"
+    written = []
+    for name, ks in choose_passes(scenario, passes).items():
+        stage = scenario.stage(name)
+        dest = out_dir / f"trajectories_{runio.safe_name(name)}.png"
+        written.append(plot_trajectories(run_dir, scenario, stage, ks, dest))
+    written.append(plot_learning_curves(run_dir, scenario, out_dir / "learning_curves.png"))
+    written.append(plot_brain(run_dir, scenario, out_dir / "brain.png"))
+    return written
