@@ -89,6 +89,20 @@ class RunDirError(Exception):
 # --------------------------------------------------------------------------- atomic writes
 
 
+def _read_umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+_UMASK = _read_umask()  # read once, at import, while nothing else runs
+
+
+def make_readable(path: Path) -> None:
+    """Give a temp file the permissions a plain open() would have (mkstemp makes it 0600)."""
+    os.chmod(path, 0o666 & ~_UMASK)
+
+
 def atomic_write_bytes(path: Path, data: bytes) -> None:
     """Write `data` to `path` so that readers see the old file or the new one, never a mix."""
     path = Path(path)
@@ -98,6 +112,7 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
             f.write(data)
             f.flush()
             os.fsync(f.fileno())
+        make_readable(Path(tmp))
         os.replace(tmp, path)
     except BaseException:
         # Never leave the temp file behind, whatever interrupted us (disk full, KeyboardInterrupt).
