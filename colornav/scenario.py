@@ -110,7 +110,9 @@ Record = tuple[Where, Path, str]
 def check_data(data: Any, lines: Lines, source: str) -> tuple[Scenario | None, list[Record]]:
     """(the scenario or None, every problem as (where, path as written, message))."""
     if not isinstance(data, dict):
-        what = {list: "a list", str: "a string", bool: "true/false", type(None): "null"}.get(type(data), "a number")
+        what = {list: "a list", str: "a string", bool: "true/false", type(None): "null"}.get(
+            type(data), "a number"
+        )
         where, _ = locate((), lines, source)
         msg = f"the document must be a mapping (name, classes, curriculum), got {what}"
         return None, [(where, (), msg)]
