@@ -80,9 +80,10 @@ def load_npz(path: str | os.PathLike[str]) -> Arrays:
     if not path.is_file():
         raise CheckpointError(f"{path}: no such checkpoint file")
     try:
-        with np.load(path, allow_pickle=False) as data:
-            if not isinstance(data, np.lib.npyio.NpzFile):
-                raise CheckpointError(f"{path}: not an .npz archive")
+        data = np.load(path, allow_pickle=False)
+        if not isinstance(data, np.lib.npyio.NpzFile):
+            raise CheckpointError(f"{path}: not an .npz archive")
+        with data:
             return {key: np.array(data[key]) for key in data.files}
     except CheckpointError:
         raise

@@ -108,9 +108,9 @@ class Brain:
         self._pi_e = np.full((q, n_neur), p.e0)
         self._ci_w = rng.uniform(0.0, 1.0, (q, n_neur, m))
         self._ci_m = np.full((q, n_neur), p.m0)
-        self._ar_w = rng.uniform(0.0, p.weight_init_max, (q, n_neur))
-        self._rr_w = rng.uniform(0.0, p.weight_init_max, (q, n_neur))
-        self._act_w = rng.uniform(0.0, p.weight_init_max, (r, 2 * q))
+        self._ar_w = rng.uniform(0.0, p.assoc_init_max, (q, n_neur))
+        self._rr_w = rng.uniform(0.0, p.assoc_init_max, (q, n_neur))
+        self._act_w = rng.uniform(0.0, p.actuator_init_max, (r, 2 * q))
         self._reflex_dir = 0.0
         self._since = _SINCE_MAX
         self._steps = 0
@@ -274,11 +274,12 @@ class Brain:
             res = reasoning
         outputs = np.concatenate((res.ar, res.rr))
         offset = 0 if behaviour > 0 else q
-        if p.credit == "all_active":
+        credit = p.attract_credit if behaviour > 0 else p.repel_credit
+        if credit == "all_active":
             inputs = np.arange(2 * q, dtype=np.int64)
             cols = inputs % q
         else:
-            cols = contact_cols if p.credit == "contact" else colour_cols
+            cols = contact_cols if credit == "contact" else colour_cols
             inputs = cols + offset
         targets = reflex.teaching_targets(
             behaviour,

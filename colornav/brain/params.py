@@ -25,8 +25,10 @@ PRESETS: dict[str, dict[str, Any]] = {
         "ci_silent": "never",
         "pi_map_rate": 0.0,
         "colour_learning": "contact",
-        "credit": "all_active",
-        "teacher": "onehot",
+        "repel_credit": "all_active",
+        "attract_credit": "all_active",
+        "actuator_init_max": 0.07,
+        "ci_reasoning": "argmin",
         "attract_target": "contact",
         "repel_target": "reflex",
         "actuator_inputs": "reasoning",
@@ -66,8 +68,14 @@ class BrainParams(BaseModel):
 
     # --- learning ---
     eta: float = Field(0.4, gt=0, le=1, description="learning rate of every rule")
-    weight_init_max: float = Field(
-        0.07, ge=0, lt=1, description="AR/RR (CI side) and actuator weights start in [0, this]"
+    assoc_init_max: float = Field(
+        0.07, ge=0, lt=1, description="AR/RR weights from CI start uniform in [0, this]"
+    )
+    actuator_init_max: float = Field(
+        0.0,
+        ge=0,
+        lt=1,
+        description="actuator first-layer weights start uniform in [0, this] (paper: 0.07)",
     )
 
     # --- actuator network (eqs. 6-7) ---
@@ -89,7 +97,7 @@ class BrainParams(BaseModel):
         "of its window sees a hue, or when its centre sensor sees none",
     )
     ci_reasoning: Literal["argmin", "accepted"] = Field(
-        "argmin",
+        "accepted",
         description="CI winner in reasoning (eq. 4): plain argmin as eq. (2), or argmin "
         "among neurons whose acceptance m admits the input (none: column silent)",
     )
@@ -123,13 +131,17 @@ class BrainParams(BaseModel):
     hue_match_tol: float = Field(
         0.02, ge=0, le=1, description="|hue - touched hue| below which a centre sees the hue"
     )
-    credit: Literal["all_active", "contact", "learning"] = Field(
+    repel_credit: Literal["all_active", "contact", "learning"] = Field(
+        "contact",
+        description="AR/RR inputs credited by eq. (14) on a repulsive contact: all 2q inputs, "
+        "the contact column's RR neuron, or the RR neuron of every colour-learning column",
+    )
+    attract_credit: Literal["all_active", "contact", "learning"] = Field(
         "learning",
-        description="AR/RR inputs credited by eq. (14): all 2q inputs, the contact column's "
-        "neuron, or the neuron of every colour-learning column",
+        description="the same for an attractive contact (AR neurons)",
     )
     teacher: Literal["onehot", "bump"] = Field(
-        "bump",
+        "onehot",
         description="actuator activation y_j imposed by the innate repertoire in eq. (14): "
         "the direction neuron nearest the target, or a Gaussian bump around it",
     )
