@@ -48,6 +48,7 @@ def test_explicit_fields_override_the_preset() -> None:
         {"teacher": "hot"},
         {"unknown_field": 1},
         {"reflex_hold": -1},
+        {"e0": 2.5},
     ],
 )
 def test_invalid_values_are_refused(bad: dict[str, object]) -> None:

@@ -101,6 +101,7 @@ class Brain:
         self._h = neighbourhood(n_neur)
         self._mag = p.reflex_turn * self.max_turn
         self._acceptance_in_reasoning = p.ci_reasoning == "accepted"
+        self._map_rate = np.full(q, p.pi_map_rate * p.eta)
 
         # Learned state. PI and CI prototypes start anywhere in the input range [0, 1].
         self._pi_w = rng.uniform(0.0, 1.0, (q, n_neur, m))
@@ -206,15 +207,14 @@ class Brain:
                     x_d, x_h, silent, hue, e_before, sensor, contact_col, angle, innate, turn, res
                 )
         if learn and p.pi_map_rate > 0.0:
-            rest = np.ones(p.columns, dtype=np.bool_)
-            rest[pi_cols] = False
-            rc = np.flatnonzero(rest)
-            self._pi_w[rc] += (
-                p.pi_map_rate
-                * p.eta
-                * self._h[res.pi_win[rc]][:, :, None]
-                * (x_d[rc][:, None, :] - self._pi_w[rc])
-            )  # (9) at a small rate: the map orders itself by distance
+            # (9) at a small rate: the map orders itself by distance. Columns that ran PI
+            # learning this iteration already took their (9) step.
+            rate = self._map_rate
+            if pi_cols.size:
+                rate = rate.copy()
+                rate[pi_cols] = 0.0
+            gain = self._h[res.pi_win] * rate[:, None]
+            self._pi_w += gain[:, :, None] * (x_d[:, None, :] - self._pi_w)
 
         self._steps += 1
         self._last = res

@@ -186,6 +186,12 @@ class BrainParams(BaseModel):
             return data  # the field validator reports the bad preset name
         return {**PRESETS[name], **data}
 
+    @model_validator(mode="after")
+    def _e0_within_bounds(self) -> BrainParams:
+        if self.e0 > self.e_max:
+            raise ValueError(f"e0 = {self.e0} exceeds e_max = {self.e_max}")
+        return self
+
 
 def preset_params(name: str, **overrides: Any) -> BrainParams:
     """The preset `name` (`default` or `literal`) with `overrides` applied, validated."""

@@ -43,8 +43,8 @@ def activity_update(
     cols = np.arange(e.shape[0])
     win_e = e[cols, winners] * (1.0 + gain)
     e *= 1.0 - loss
-    e[cols, winners] = win_e
-    np.clip(e, 0.0, e_max, out=e)
+    e[cols, winners] = np.minimum(win_e, e_max)
+    np.maximum(e, 0.0, out=e)
 
 
 def ci_winners(
@@ -88,7 +88,7 @@ def association_sums(pi_out: FloatArray, w_ci: FloatArray, ci_win: IntArray) -> 
 
 def association_outputs(s: FloatArray, alpha: float, phi: float) -> FloatArray:
     """Eq. (5): 0 below phi, alpha(s - phi) on the ramp, 1 from phi + 1/alpha on."""
-    return np.clip(alpha * (s - phi), 0.0, 1.0)
+    return np.minimum(np.maximum(alpha * (s - phi), 0.0), 1.0)
 
 
 def pi_learn(
