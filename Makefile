@@ -26,10 +26,17 @@ format: $(STAMP)
 	$(BIN)/ruff check --fix colornav tests benchmarks
 	$(BIN)/ruff format colornav tests benchmarks
 
+# Train the corridor curriculum, compare the trained brain with the untrained control (one pass
+# per stage, learning off), then draw it; the last lines printed are the pictures' paths.
+DEMO_RUN := results/demo/corridors
+
 demo: $(STAMP)
-	$(BIN)/colornav validate scenarios/*.yaml
-	$(BIN)/colornav show scenarios/corridors.yaml --out results/demo/corridors.png
-	$(BIN)/colornav show scenarios/targets.yaml --out results/demo/targets.png
+	rm -rf $(DEMO_RUN)
+	$(BIN)/colornav train scenarios/corridors.yaml --out $(DEMO_RUN) --quiet
+	$(BIN)/colornav eval --checkpoint $(DEMO_RUN) --passes 1
+	$(BIN)/colornav eval scenarios/corridors.yaml --untrained --passes 1
+	$(BIN)/colornav plot $(DEMO_RUN)
+	$(BIN)/colornav animate $(DEMO_RUN)
 
 clean:
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache .hypothesis
