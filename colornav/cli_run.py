@@ -159,6 +159,9 @@ def eval_cmd(
         None, "--seed", help="Seed (default: the run's / scenario's, else 0)."
     ),
     learn: bool = typer.Option(False, "--learn/--no-learn", help="Let the brain learn."),
+    passes: int | None = typer.Option(
+        None, "--passes", min=1, help="Passes per stage (default: the stage's repeat)."
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
 ) -> None:
     """Run each stage (learning off unless --learn) and report collisions, captures, coverage."""
@@ -186,7 +189,7 @@ def eval_cmd(
             if inner is None:  # read_checkpoint refuses this case; keeps the types honest
                 _fail(f"{path}: no scenario to evaluate in")
             sc, brain, what = inner, ck.brain, str(path)
-        result = evaluate(sc, brain, stages or None, learn=learn, seed=run_seed)
+        result = evaluate(sc, brain, stages or None, learn=learn, seed=run_seed, passes=passes)
     if as_json:
         typer.echo(json.dumps(result))
         return

@@ -7,7 +7,8 @@
                  "attractive_contacts", "repulsive_contacts", "cells_visited"}, ...],
      "total": {the same keys}}
 
-One entry per pass (`pass` 1-based) of every selected stage, in curriculum order. The counts are
+One entry per pass (`pass` 1-based; `repeat` passes unless `passes` says otherwise) of every
+selected stage, in curriculum order. The counts are
 those of metrics.csv (both go through runstate.Tally): `collisions` are contact episodes with
 repulsive objects, `attractive_contacts` / `repulsive_contacts` are steps ending in contact,
 `cells_visited` counts the distinct cells, one robot diameter wide, that the robot's centre was in
@@ -72,6 +73,7 @@ def evaluate(
     stages: Sequence[str] | None = None,
     learn: bool = False,
     seed: int = 0,
+    passes: int | None = None,
 ) -> dict[str, Any]:
     """Run every pass of the selected stages (default: all) with a copy of `brain`.
 
@@ -79,8 +81,11 @@ def evaluate(
     `train(scenario, seed)` starts from. A given brain is never changed (a deep copy runs; with
     `learn` the copy keeps learning across passes and stages, as in training) and `seed` is then
     unused: the worlds are deterministic. Unknown stage names raise scenario.UnknownStageError (a
-    ScenarioError) listing the valid ones.
+    ScenarioError) listing the valid ones. `passes` replaces every stage's `repeat` (with learning
+    off, passes differ only through the reflex's hysteresis, so one is usually enough).
     """
+    if passes is not None and passes < 1:
+        raise ValueError(f"passes must be >= 1 (got {passes})")
     brain = untrained_brain(scenario, seed) if brain is None else copy.deepcopy(brain)
     chosen = [scenario.stage(n) for n in stages] if stages else list(scenario.curriculum)
     cell = 2.0 * scenario.robot.radius
@@ -89,7 +94,7 @@ def evaluate(
         world = new_world(stage, scenario)
         ids = world.objects.ids
         targets = int(world.objects.attractive.sum())
-        for pass_no in range(1, stage.repeat + 1):
+        for pass_no in range(1, (passes or stage.repeat) + 1):
             world.reset()
             innate, tally, order = 0, Tally(), []
             for _ in range(stage.iterations):

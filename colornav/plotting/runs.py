@@ -161,10 +161,13 @@ def legend_handles(scenario: Scenario, stage: StageSpec) -> list[Any]:
     handles += [
         Line2D([], [], color="k", lw=0.8, label="trajectory"),
         Line2D([], [], ls="", marker="o", mfc="white", mec="k", label="collision"),
-        Line2D([], [], ls="", marker="o", mfc="k", mec="k", label="capture"),
-        Patch(fill=False, ls="--", edgecolor="0.3", label="captured target"),
-        Wedge((0, 0), 1, 0, 180, fc=ROBOT_COLOUR, ec="k", label="robot (final pose)"),
     ]
+    if any(scenario.classes[n].behaviour == "attractive" for n in used):
+        handles += [
+            Line2D([], [], ls="", marker="o", mfc="k", mec="k", label="capture"),
+            Patch(fill=False, ls="--", edgecolor="0.3", label="captured target"),
+        ]
+    handles.append(Wedge((0, 0), 1, 0, 180, fc=ROBOT_COLOUR, ec="k", label="robot (final pose)"))
     return handles
 
 
