@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from pydantic import ValidationError
 
-from colornav.brain import PRESETS, Brain, BrainParams, config_hash, preset_params
+from colornav.brain import PRESETS, Brain, BrainParams, config_hash, preset_params, switch_preset
 
 
 def test_literal_preset_is_the_paper() -> None:
@@ -91,3 +91,24 @@ def test_config_hash_covers_params_and_geometry() -> None:
         config_hash(BrainParams(), 67, 15.0, 120.0),
     }
     assert h not in others and len(others) == 5
+
+
+def test_switch_preset_keeps_only_explicit_changes() -> None:
+    # A dumped block lists every field; re-validating it with another preset name would keep
+    # the old preset's values. switch_preset keeps only what differs from the old preset.
+    p = BrainParams(eta=0.2)
+    dumped = BrainParams.model_validate({**p.model_dump(), "preset": "literal"})
+    assert dumped.u0 == 0.0  # the pitfall
+    lit = switch_preset(p, "literal")
+    assert lit == preset_params("literal", eta=0.2)
+    assert switch_preset(lit, "default") == BrainParams(eta=0.2)
+    with pytest.raises(ValueError, match="unknown brain preset"):
+        switch_preset(p, "nope")
+
+
+def test_every_field_is_documented_in_model_md() -> None:
+    from pathlib import Path
+
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "model.md").read_text(encoding="utf-8")
+    missing = [k for k in BrainParams.model_fields if f"| `{k}` |" not in doc]
+    assert not missing, f"docs/model.md parameter table lacks {missing}"

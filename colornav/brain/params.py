@@ -198,3 +198,20 @@ def preset_params(name: str, **overrides: Any) -> BrainParams:
     if name not in PRESETS:
         raise ValueError(f"unknown brain preset {name!r}; known: {', '.join(PRESETS)}")
     return BrainParams.model_validate({"preset": name, **overrides})
+
+
+def switch_preset(params: BrainParams, name: str) -> BrainParams:
+    """`params` moved onto preset `name`, keeping only the fields it changed from its own preset.
+
+    A fully dumped block lists every field, so setting only its `preset` would change nothing
+    else; scenario overrides of `brain.preset` should go through this function.
+    """
+    if name not in PRESETS:
+        raise ValueError(f"unknown brain preset {name!r}; known: {', '.join(PRESETS)}")
+    base = preset_params(params.preset)
+    changed = {
+        k: getattr(params, k)
+        for k in BrainParams.model_fields
+        if k != "preset" and getattr(params, k) != getattr(base, k)
+    }
+    return preset_params(name, **changed)
