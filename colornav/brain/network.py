@@ -258,14 +258,28 @@ class Brain:
         else:
             pi_cols = contact_cols
 
-        rep.pi_learn(
+        u_before = self._pi_u[pi_cols].copy() if p.ablation != "none" else None
+        pi_win = rep.pi_learn(
             self._pi_w, self._pi_u, self._pi_e, e_before, x_d, pi_cols, p.eta, self._h
         )  # (8)-(10)
-        ci_win = rep.ci_learn(
-            self._ci_w, self._ci_m, x_h, colour_cols, p.eta, p.ci_acceptance_distance, p.ci_empty
-        )  # (11)-(12)
-        assoc = self._ar_w if behaviour > 0 else self._rr_w
-        rep.association_learn(assoc, colour_cols, ci_win, p.eta)  # (13)
+        if u_before is not None and p.ablation == "proximity_frozen":
+            self._pi_u[pi_cols] = u_before  # ablation: (10) off
+        elif u_before is not None and p.ablation == "proximity_flat":
+            rows = np.arange(pi_cols.size)
+            gain = self._pi_u[pi_cols, pi_win] - u_before[rows, pi_win]
+            self._pi_u[pi_cols] = u_before + gain[:, None]  # ablation: (10) without a gradient
+        if p.ablation != "colour":  # the colour ablation skips (11)-(13) altogether
+            ci_win = rep.ci_learn(
+                self._ci_w,
+                self._ci_m,
+                x_h,
+                colour_cols,
+                p.eta,
+                p.ci_acceptance_distance,
+                p.ci_empty,
+            )  # (11)-(12)
+            assoc = self._ar_w if behaviour > 0 else self._rr_w
+            rep.association_learn(assoc, colour_cols, ci_win, p.eta)  # (13)
 
         # (14): the innate repertoire imposes the activation y_j of the actuator neurons.
         if p.actuator_inputs == "after_learning":

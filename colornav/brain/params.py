@@ -176,6 +176,14 @@ class BrainParams(BaseModel):
         "is at most this many iterations old (0: no hysteresis)",
     )
 
+    # --- ablations (issue 5, claim 6): switch one learning mechanism off ---
+    ablation: Literal["none", "proximity_flat", "proximity_frozen", "colour"] = Field(
+        "none",
+        description="proximity_flat: eq. (10) gives every neuron of the column the winner's "
+        "increment (u carries no distance); proximity_frozen: u stays u(0); colour: no CI/AR/RR "
+        "learning (11)-(13)",
+    )
+
     @model_validator(mode="before")
     @classmethod
     def _apply_preset(cls, data: Any) -> Any:
