@@ -188,6 +188,7 @@ def build_jobs(
     Raises SweepError (one line) for an unreadable scenario, a duplicate --set path, or a value
     that `apply_overrides` rejects, before any job runs.
     """
+    from colornav.brain.params import switch_preset
     from colornav.scenario import (
         ScenarioError,
         apply_overrides,
@@ -219,9 +220,17 @@ def build_jobs(
     def check(s: Any, setting: tuple[tuple[str, Value], ...], where: str) -> None:
         for path, value in setting:  # one by one first, so the message names the culprit
             try:
-                apply_overrides(s, {path: value})
+                changed = apply_overrides(s, {path: value})
             except ScenarioError as exc:
                 raise SweepError(f"{_first_problem(exc)} ({where})") from None
+            if path == "brain.preset" and changed.brain != switch_preset(s.brain, value):
+                # A resolved brain block lists every field, so an override of the preset name
+                # alone would relabel the runs without changing a parameter.
+                raise SweepError(
+                    f"--set brain.preset={value}: the override would rename the preset without "
+                    f"changing its parameters ({where}); sweep the parameters themselves, or "
+                    "give one scenario file per preset"
+                )
         try:
             apply_overrides(s, dict(setting))
         except ScenarioError as exc:

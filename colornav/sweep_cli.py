@@ -86,7 +86,8 @@ def run_sweep(
         _err(f"interrupted; finished jobs are kept, rerun the same command to resume ({path})")
         return 130
     except OSError as exc:  # the scheduler cannot be reached (timeout, refused)
-        _err(f"--scheduler {scheduler}: {str(exc).splitlines()[0] if str(exc) else exc!r}")
+        msg = (str(exc).splitlines() or [type(exc).__name__])[0].strip("'\"")
+        _err(f"--scheduler {scheduler}: cannot connect ({msg})")
         return 2
     finally:
         signal.signal(signal.SIGTERM, old)

@@ -225,7 +225,8 @@ def run_jobs(
             n = default_workers() if workers is None else workers
             if n < 1:
                 raise ValueError("workers must be >= 1 (or 0 for in-process)")
-            _run_dask(pending, n, scheduler, retries, fn, done, bar, quiet)
+            # More worker processes than jobs would only cost start-up time.
+            _run_dask(pending, min(n, len(pending)), scheduler, retries, fn, done, bar, quiet)
     for job in jobs[:1]:  # tidy: the temp folder is empty unless another sweep is running
         try:
             (job.run_dir.parent / TMP).rmdir()

@@ -129,6 +129,21 @@ def test_build_jobs_grid_ids_and_validation(tmp_path: Path) -> None:
         build_jobs([tmp_path / "nope.yaml"], [0], [], tmp_path)
 
 
+def test_preset_override_is_refused_unless_it_switches_the_preset(tmp_path: Path) -> None:
+    from colornav.brain.params import switch_preset
+    from colornav.scenario import apply_overrides, load_scenario
+
+    scen = write_scenario(tmp_path)
+    try:
+        jobs = build_jobs([scen], [0], [parse_set("brain.preset=literal")], tmp_path)
+    except SweepError as exc:
+        assert str(exc).startswith("--set brain.preset=literal: the override would rename")
+    else:  # apply_overrides switches presets properly: then the runs really are literal ones
+        s = load_scenario(scen)
+        got = apply_overrides(s, dict(jobs[0].overrides)).brain
+        assert got == switch_preset(s.brain, "literal")
+
+
 def test_cli_rejects_bad_set_before_running(tmp_path: Path) -> None:
     scen = write_scenario(tmp_path)
     out = tmp_path / "out"
