@@ -1,0 +1,176 @@
+"""The run commands end to end, each a real `python -m colornav` process: train's output and
+folder, determinism, SIGINT/SIGTERM and SIGKILL then resume (identical to a run left alone),
+refusals, and eval's JSON."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+from run_helpers import (
+    CORRIDOR,
+    CORRIDOR_CELLS,
+    MULTI,
+    ROOT,
+    assert_same_run,
+    colornav_cmd,
+    env,
+    run_cli,
+    write,
+)
+
+from colornav import runio
+from colornav.evaluate import KEYS
+
+LONG = ("--iterations-scale", "2", "--checkpoint-every", "1000", "--window", "300")
+
+
+@pytest.fixture(scope="module")
+def multi_yaml(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return write(tmp_path_factory.mktemp("scen"), "multi", MULTI)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory: pytest.TempPathFactory, multi_yaml: Path) -> Path:
+    """The MULTI run (scaled x2: 8600 iterations) left alone."""
+    out = tmp_path_factory.mktemp("ref") / "run"
+    run_cli("train", multi_yaml, "--out", out, "--quiet", *LONG)
+    return out
+
+
+def start_train(scenario: Path, out: Path) -> subprocess.Popen[str]:
+    return subprocess.Popen(
+        colornav_cmd("train", scenario, "--out", out, *LONG),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env(),
+        cwd=ROOT,
+    )
+
+
+def wait_for(path: Path, proc: subprocess.Popen[str], timeout: float = 60.0) -> None:
+    end = time.monotonic() + timeout
+    while not path.exists():
+        assert proc.poll() is None, f"run ended before {path.name} appeared: {proc.stderr}"
+        assert time.monotonic() < end, f"{path} did not appear"
+        time.sleep(0.01)
+
+
+def test_train_prints_the_folder_and_is_deterministic(tmp_path: Path) -> None:
+    tiny = ROOT / "scenarios" / "tiny.yaml"
+    a = run_cli("train", tiny, "--out", tmp_path / "a", "--seed", "2")
+    assert a.stdout == f"{tmp_path / 'a'}\n"  # not a terminal: no bar, only the path
+    b = run_cli("train", tiny, "--out", tmp_path / "b", "--seed", "2")
+    assert_same_run(tmp_path / "a", tmp_path / "b")
+    meta = json.loads((tmp_path / "a" / "meta.json").read_text())
+    assert (meta["seed"], meta["seed_source"], meta["status"]) == (2, "--seed", "complete")
+    assert "train" in (tmp_path / "a" / "command.txt").read_text()
+    assert b.stderr == ""
+    # The default folder: RESULTS/<scenario>/<timestamp>_s<seed>/
+    c = run_cli("train", tiny, "--results", tmp_path / "res")
+    made = Path(c.stdout.strip())
+    assert made.parent == tmp_path / "res" / "tiny" and made.name.endswith("_s1")
+    assert runio.is_complete(made)
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_signal_then_resume_equals_uninterrupted(
+    tmp_path: Path, multi_yaml: Path, reference: Path, sig: signal.Signals
+) -> None:
+    out = tmp_path / "run"
+    proc = start_train(multi_yaml, out)
+    wait_for(out / "checkpoints" / "ckpt_1000.npz", proc)
+    proc.send_signal(sig)
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    assert stdout.splitlines()[-1] == str(out)
+    assert "colornav resume" in stderr
+    assert not runio.is_complete(out)
+    assert json.loads((out / "meta.json").read_text())["status"] == "interrupted"
+    stopped_at = max(i for i, _ in runio.list_checkpoints(out))
+    assert 1000 <= stopped_at < 8600
+    # Unfinished: eval and plot say so.
+    for cmd in (("eval", "--checkpoint", out), ("plot", out)):
+        r = run_cli(*cmd, check=False)
+        assert r.returncode == 2 and "incomplete" in r.stderr and "Traceback" not in r.stderr
+    r = run_cli("resume", out)
+    assert r.stdout.splitlines()[-1] == str(out)
+    assert_same_run(out, reference)
+    meta = json.loads((out / "meta.json").read_text())
+    assert meta["status"] == "complete" and meta["resumes"][0]["from_iteration"] == stopped_at
+
+
+def test_sigkill_then_resume_loses_and_duplicates_nothing(
+    tmp_path: Path, multi_yaml: Path, reference: Path
+) -> None:
+    out = tmp_path / "run"
+    proc = start_train(multi_yaml, out)
+    wait_for(out / "checkpoints" / "ckpt_2000.npz", proc)
+    time.sleep(0.2)  # let it write rows past the checkpoint
+    proc.kill()
+    proc.communicate(timeout=60)
+    assert not runio.is_complete(out)
+    run_cli("resume", out)
+    assert_same_run(out, reference)
+
+
+def test_resume_and_train_refusals(tmp_path: Path, reference: Path, multi_yaml: Path) -> None:
+    r = run_cli("resume", reference, check=False)
+    assert r.returncode == 2 and "already complete" in r.stderr
+    r = run_cli("train", multi_yaml, "--out", reference, check=False)
+    assert r.returncode == 2 and "not empty" in r.stderr
+    bad = write(tmp_path, "bad", MULTI.replace("iterations: 1300", "iterations: -3"))
+    r = run_cli("train", bad, check=False)
+    assert r.returncode == 2 and f"{bad}:" in r.stderr and "Traceback" not in r.stderr
+    r = run_cli("train", multi_yaml, "--set", "brain.nope=1", check=False)
+    assert r.returncode == 2 and "brain.nope" in r.stderr
+
+
+def test_eval_json_schema_and_checkpoint_sources(tmp_path: Path, reference: Path) -> None:
+    r = run_cli("eval", "--checkpoint", reference, "--json", "--stage", "open")
+    result = json.loads(r.stdout)
+    assert set(result) == {"stages", "total"}
+    (entry,) = result["stages"]
+    assert list(entry) == list(KEYS) and list(result["total"]) == list(KEYS)
+    assert (entry["name"], entry["pass"], entry["iterations"], entry["targets"]) == (
+        "open",
+        1,
+        3400,
+        1,
+    )
+    assert entry["captures"] == len(entry["capture_order"]) <= 1
+    # A periodic checkpoint file works too, and gives the same keys.
+    ckpt = runio.list_checkpoints(reference)[0][1]
+    r = run_cli("eval", "--checkpoint", ckpt, "--json", "--passes", "1", "--stage", "box")
+    assert [(e["name"], e["pass"]) for e in json.loads(r.stdout)["stages"]] == [("box", 1)]
+    # The table (default output).
+    r = run_cli("eval", "--checkpoint", reference, "--stage", "open")
+    assert "open" in r.stdout and "total" in r.stdout and "capture order" in r.stdout
+    # Broken inputs: one line on stderr, exit 2.
+    junk = tmp_path / "junk.npz"
+    junk.write_bytes(b"not a zip")
+    for args in (
+        ("eval", "--checkpoint", junk),
+        ("eval", "--checkpoint", reference, "--stage", "nope"),
+        ("eval",),
+        ("eval", "--checkpoint", reference, "--untrained"),
+    ):
+        r = run_cli(*args, check=False)
+        assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, (args, r.stderr)
+
+
+def test_eval_untrained_on_the_hand_worked_corridor(tmp_path: Path) -> None:
+    corridor = write(tmp_path, "corridor", CORRIDOR)
+    r = run_cli("eval", corridor, "--untrained", "--json")
+    total = json.loads(r.stdout)["total"]
+    assert (total["iterations"], total["collisions"], total["cells_visited"]) == (
+        79,
+        1,
+        CORRIDOR_CELLS,
+    )
+    assert (total["captures"], total["targets"], total["capture_order"]) == (0, 0, [])
