@@ -129,6 +129,20 @@ def curves(out_dir: Path, setting: Setting, what: str) -> tuple[NDArray[np.float
     return xs[0][:n].astype(np.float64), np.stack([y[:n] for y in ys])
 
 
+def stage_starts(run_dir: Path) -> list[tuple[int, str]]:
+    """(global iteration where the stage's first pass begins, stage name) of a run."""
+    try:
+        rows = [r for r in runio.read_csv(run_dir / runio.METRICS) if r["kind"] == "pass"]
+    except runio.RunDirError as exc:
+        raise SweepPlotError(str(exc)) from None
+    out, seen = [], set()
+    for r in rows:
+        if r["stage_index"] not in seen:
+            seen.add(r["stage_index"])
+            out.append((int(r["global_iteration"]) - int(r["iterations"]), r["stage"]))
+    return out
+
+
 def plot_curves(
     out_dir: Path, dest: Path, params: list[str], settings: list[Setting], band: str
 ) -> Path:
@@ -151,6 +165,22 @@ def plot_curves(
             ax.fill_between(x, lo, hi, color=color, alpha=0.2, lw=0)
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
+    scenarios = {s.scenario for s in settings if s.rows}
+    if len(scenarios) == 1:  # one curriculum: mark where each stage begins
+        first = next(s for s in settings if s.rows).rows[0]
+        for x0, name in stage_starts(out_dir / first["run_dir"]):
+            for ax in axes:
+                ax.axvline(x0, color="0.6", lw=0.8, ls=":")
+            axes[0].annotate(
+                name,
+                (x0, 1),
+                xycoords=("data", "axes fraction"),
+                fontsize="x-small",
+                rotation=90,
+                va="top",
+                ha="right",
+                color="0.4",
+            )
     axes[0].set_title(f"median over seeds, 95% {band} band")
     axes[-1].set_xlabel("training iteration")
     axes[0].legend(fontsize="small", loc="upper right")
