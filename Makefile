@@ -38,5 +38,9 @@ demo: $(STAMP)
 	$(BIN)/colornav plot $(DEMO_RUN)
 	$(BIN)/colornav animate $(DEMO_RUN)
 
+# The paper's claims over 20 seeds (resumable: a rerun skips finished jobs).
+reproduce: $(STAMP)
+	$(BIN)/colornav reproduce --seeds 20 --out results/reproduce
+
 clean:
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache .hypothesis

@@ -122,3 +122,29 @@ def plot_sweep(
     from colornav.sweep_cli import run_plot_sweep
 
     raise typer.Exit(run_plot_sweep(sweep_dir, out, band))
+
+
+# --------------------------------------------------------------------------- reproduce (issue 5)
+
+
+@app.command()
+def reproduce(
+    seeds: int = typer.Option(20, help="Seeds per variant (0..N-1)."),
+    out: Path = typer.Option(Path("results/reproduce"), help="Output folder (resumable)."),
+    quick: bool = typer.Option(False, help="Every stage at a tenth of its length (smoke test)."),
+    preset: str = typer.Option("default", help="Brain preset of the main variant."),
+    workers: int | None = typer.Option(None, help="Local worker processes [default: cores]."),
+    scheduler: str | None = typer.Option(None, help="A running Dask cluster, tcp://HOST:8786."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+) -> None:
+    """Run every claim of the paper over SEEDS seeds against the untrained control, with
+    ablations and the literal preset; write OUT/report.md, OUT/claims.json and figures."""
+    from colornav.reproduce import reproduce as run
+
+    if preset not in ("default", "literal"):
+        fail(f"--preset {preset}: unknown preset (default, literal)")
+    try:
+        path = run(seeds, out, quick, workers, preset, scheduler, progress=not quiet)
+    except ValueError as exc:
+        fail(f"reproduce: {exc}")
+    typer.echo(str(path))
