@@ -1,80 +1,66 @@
 """Sweeps: the grid of scenarios x seeds x `--set` values, one job per point, run on Dask.
 
-A job is one `train` plus the evaluation of its final brain (learning off) against the untrained
-control. Its description (`Job`) carries everything it needs, the scenario's YAML text included,
-so `run_job(job)` is a plain top-level function that a Dask worker on another host can run with
-nothing shared but the output folder. Every job owns `DIR/runs/<job_id>/`; that folder appears
-only when the job is complete (trained in `DIR/runs/.tmp/` and moved into place with os.replace),
-so a rerun of the same sweep skips finished jobs and recomputes the rest.
+This module is the public face (docs/sweeps.md): parsing of `--seeds` / `--set`, the grid
+(`build_jobs`), the engine's entry point (`run_jobs`, implemented in `colornav.sweep_engine`, which
+imports Dask lazily: Dask is an optional extra) and `summary.csv`. One job, its id and the job
+function `run_job` are in `colornav.sweep_job` and re-exported here.
 
 The job id is a stable hash of (scenario hash, seed, overrides): editing the scenario file, a
-seed or a value gives a new folder; rerunning the same command finds the old ones.
-
-The Dask driver lives in `colornav.sweep_engine` (imported lazily: Dask is an optional extra).
+seed or a value gives a new run folder; rerunning the same command finds the old ones.
 """
 
 from __future__ import annotations
 
-import hashlib
 import itertools
 import json
-import os
-import shutil
-import signal
-import uuid
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
 from colornav import runio
+from colornav.sweep_job import (
+    AGENT_PREFIXES,
+    FAULT_ENV,
+    JOB_JSON,
+    METRIC_COLUMNS,
+    RUNS,
+    Job,
+    Value,
+    completed_record,
+    make_job_id,
+    read_attempts,
+    read_record,
+    record_failure,
+    run_job,
+)
 
-Value = Any  # a --set value: plain YAML data (number, text, bool, null, list, mapping)
-RUNS = "runs"
-TMP = ".tmp"
-ATTEMPTS = ".attempts"
-JOB_JSON = "job.json"
+__all__ = [
+    "FAULT_ENV",
+    "JOB_JSON",
+    "METRIC_COLUMNS",
+    "RUNS",
+    "SUMMARY",
+    "Job",
+    "SweepError",
+    "build_jobs",
+    "completed_record",
+    "make_job_id",
+    "parameters",
+    "parse_seeds",
+    "parse_set",
+    "record_failure",
+    "run_job",
+    "run_jobs",
+    "summary_columns",
+    "write_summary",
+]
+
 SUMMARY = "summary.csv"
 SWEEP_JSON = "sweep.json"
-DEFAULT_SEEDS = "0:30"
-# Test-only failure injection, read by run_job (see docs/sweeps.md): "ACTION[:SEED],...".
-FAULT_ENV = "COLORNAV_SWEEP_FAULT"
-# Only these parts of a training override carry over to a named eval scenario: they define the
-# agent that was trained (its body and its brain); the rest describes the training environment.
-AGENT_PREFIXES = ("robot.", "brain.")
 
 
 class SweepError(Exception):
     """Bad sweep input (seeds, --set, scenario); the message is one line naming the culprit."""
-
-
-@dataclass(frozen=True)
-class Job:
-    """Everything one job needs; plain data, picklable, JSON-able through `to_dict`."""
-
-    job_id: str
-    scenario_name: str
-    scenario_source: str  # the path the user gave (for people; the text below is what runs)
-    scenario_text: str
-    scenario_hash: str
-    seed: int
-    overrides: tuple[tuple[str, Value], ...]  # in --set order
-    out_dir: str  # the sweep folder DIR (absolute); the job writes DIR/runs/<job_id>/
-    eval_source: str | None = None
-    eval_text: str | None = None
-    eval_hash: str | None = None
-
-    @property
-    def run_dir(self) -> Path:
-        return Path(self.out_dir) / RUNS / self.job_id
-
-    def describe(self) -> dict[str, Any]:
-        """The description recorded in job.json (scenario text left out: config.yaml has it)."""
-        d = asdict(self)
-        for k in ("scenario_text", "eval_text"):
-            d.pop(k)
-        d["overrides"] = {k: v for k, v in self.overrides}
-        return d
 
 
 # --------------------------------------------------------------------------- parsing
@@ -156,19 +142,6 @@ def parse_set(text: str) -> tuple[str, list[Value]]:
 
 
 # --------------------------------------------------------------------------- grid
-
-
-def make_job_id(
-    name: str, scenario_hash: str, seed: int, overrides: Sequence[tuple[str, Any]]
-) -> str:
-    """`<scenario>-s<seed>-<hash>`: readable prefix, the hash decides identity."""
-    key = json.dumps(
-        {"scenario": scenario_hash, "seed": seed, "overrides": sorted(map(list, overrides))},
-        sort_keys=True,
-        allow_nan=False,
-    )
-    digest = hashlib.sha256(key.encode("utf-8")).hexdigest()[:12]
-    return f"{runio.safe_name(name)}-s{seed}-{digest}"
 
 
 def _first_problem(exc: Exception) -> str:
@@ -274,240 +247,6 @@ def build_jobs(
     return jobs
 
 
-# --------------------------------------------------------------------------- the job
-
-
-def read_record(job: Job) -> dict[str, Any] | None:
-    """The job.json of this job's run folder, if there is one and it is readable."""
-    try:
-        rec = runio.read_json(job.run_dir / JOB_JSON)
-    except runio.RunDirError:
-        return None
-    return rec if rec.get("job", {}).get("job_id") == job.job_id else None
-
-
-def completed_record(job: Job) -> dict[str, Any] | None:
-    """The record of a finished job (trained, evaluated on the same eval scenario), else None."""
-    rec = read_record(job)
-    if rec is None or rec.get("status") != "ok" or not runio.is_complete(job.run_dir):
-        return None
-    return rec if rec["job"].get("eval_hash") == job.eval_hash else None
-
-
-def _attempts_file(job: Job) -> Path:
-    return Path(job.out_dir) / RUNS / ATTEMPTS / job.job_id
-
-
-def read_attempts(job: Job) -> int:
-    try:
-        return int(_attempts_file(job).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return 0
-
-
-def reset_attempts(job: Job) -> None:
-    """Start counting this job's attempts afresh (the driver does it before submitting)."""
-    _attempts_file(job).unlink(missing_ok=True)
-    for stale in (Path(job.out_dir) / RUNS / TMP).glob(f"{job.job_id}-*"):
-        # Temp folders of attempts killed earlier; no live attempt of this sweep has one yet.
-        shutil.rmtree(stale, ignore_errors=True)
-
-
-def _bump_attempts(job: Job) -> int:
-    path = _attempts_file(job)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    n = read_attempts(job) + 1
-    runio.atomic_write_text(path, f"{n}\n")
-    return n
-
-
-def _inject_fault(job: Job, attempt: int) -> None:
-    """Test-only: COLORNAV_SWEEP_FAULT="ACTION[:SEED],..." with ACTION one of raise (every
-    attempt), raise-once (first attempt), kill-worker-once (SIGKILL the worker process running the
-    first attempt). Without :SEED the action applies to every job."""
-    spec = os.environ.get(FAULT_ENV, "")
-    for item in filter(None, (x.strip() for x in spec.split(","))):
-        action, _, seed = item.partition(":")
-        if action not in ("raise", "raise-once", "kill-worker-once"):
-            raise ValueError(f"{FAULT_ENV}={spec}: unknown action {action!r}")
-        if seed and int(seed) != job.seed:
-            continue
-        if action == "raise" or (action == "raise-once" and attempt == 1):
-            raise RuntimeError(f"injected test fault ({FAULT_ENV}={item}, attempt {attempt})")
-        if action == "kill-worker-once" and attempt == 1:
-            os.kill(os.getpid(), signal.SIGKILL)
-
-
-def _move_into_place(trained: Path, final: Path) -> None:
-    """Publish a trained folder as the job's run folder, unless a duplicate attempt already did."""
-    for _ in range(2):
-        if runio.is_complete(final):
-            shutil.rmtree(trained, ignore_errors=True)  # an earlier duplicate won; same result
-            return
-        if final.exists():
-            shutil.rmtree(final)  # a failed record or a half-copied folder: never complete
-        try:
-            os.replace(trained, final)
-            return
-        except OSError:
-            continue  # a concurrent duplicate put its folder there in between; look again
-    raise OSError(f"{final}: cannot move the trained run into place")
-
-
-def _rate(count: float, iterations: float) -> float:
-    return 1000.0 * count / iterations if iterations > 0 else 0.0
-
-
-def training_summary(run_dir: Path) -> dict[str, Any]:
-    """First and last pass of the whole curriculum, from metrics.csv's pass rows."""
-    rows = [r for r in runio.read_csv(run_dir / runio.METRICS) if r["kind"] == "pass"]
-    if not rows:
-        raise runio.RunDirError(f"{run_dir / runio.METRICS}: no pass rows")
-
-    def one(r: dict[str, str]) -> dict[str, Any]:
-        it = int(r["iterations"])
-        return {
-            "stage": r["stage"],
-            "pass": int(r["pass"]),
-            "iterations": it,
-            "collisions_per_1000": _rate(int(r["collisions"]), it),
-            "captures_per_1000": _rate(int(r["captures"]), it),
-        }
-
-    return {"first_pass": one(rows[0]), "last_pass": one(rows[-1]), "passes": len(rows)}
-
-
-EVAL_KEYS = (
-    "collisions_per_1000",
-    "captures_per_1000",
-    "attractive_contacts",
-    "repulsive_contacts",
-)
-
-
-def flat_metrics(train: dict[str, Any], evals: dict[str, Any]) -> dict[str, float]:
-    """The final metrics of one job as flat columns (summary.csv, plot-sweep's table)."""
-    out: dict[str, float] = {}
-    for which in ("first", "last"):
-        p = train[f"{which}_pass"]
-        out[f"train_{which}_collisions_per_1000"] = p["collisions_per_1000"]
-        out[f"train_{which}_captures_per_1000"] = p["captures_per_1000"]
-    for who in ("trained", "control"):
-        total = evals[who]["total"]
-        # Rates over the whole evaluation, not the sum of per-stage rates.
-        out[f"eval_{who}_collisions_per_1000"] = _rate(total["collisions"], total["iterations"])
-        out[f"eval_{who}_captures_per_1000"] = _rate(total["captures"], total["iterations"])
-        out[f"eval_{who}_attractive_contacts"] = total["attractive_contacts"]
-        out[f"eval_{who}_repulsive_contacts"] = total["repulsive_contacts"]
-        out[f"eval_{who}_cells_visited"] = total["cells_visited"]
-    return out
-
-
-def job_command(job: Job) -> str:
-    """What command.txt says created a sweep job's run (the equivalent single training)."""
-    sets = "".join(f" --set {k}={v}" for k, v in job.overrides)
-    return f"colornav sweep {job.scenario_source} --seeds {job.seed}:{job.seed + 1}{sets}"
-
-
-def _evaluate(job: Job, run_dir: Path) -> dict[str, Any]:
-    """The final brain (learning off) and the untrained control on the eval stages."""
-    from colornav.checkpoint import load_brain
-    from colornav.evaluate import evaluate
-    from colornav.experiment import untrained_brain
-    from colornav.scenario import apply_overrides, parse_scenario
-
-    config = run_dir / runio.CONFIG
-    trained_scenario = parse_scenario(config.read_text(encoding="utf-8"), str(config))
-    target = trained_scenario
-    if job.eval_text is not None:
-        agent = {k: v for k, v in job.overrides if k.startswith(AGENT_PREFIXES)}
-        target = apply_overrides(parse_scenario(job.eval_text, str(job.eval_source)), agent)
-    brain = load_brain(run_dir / runio.FINAL_CHECKPOINT)
-    # The control is the very brain this training started from, learning nothing.
-    control = untrained_brain(trained_scenario, job.seed)
-    return {
-        "scenario": target.name,
-        "trained": evaluate(target, brain, learn=False, seed=job.seed),
-        "control": evaluate(target, control, learn=False, seed=job.seed),
-    }
-
-
-def run_job(job: Job) -> dict[str, Any]:
-    """Train and evaluate one job into DIR/runs/<job_id>/; return its job.json record.
-
-    Idempotent: a finished job returns its stored record (`"reused": true`) without computing;
-    a trained job whose evaluation is missing is only evaluated. Raises on failure, so the
-    engine can retry it; `record_failure` then writes the failed record.
-    """
-    done = completed_record(job)
-    if done is not None:
-        return {**done, "reused": True}
-    attempt = _bump_attempts(job)
-    _inject_fault(job, attempt)
-
-    from colornav.experiment import train
-    from colornav.scenario import parse_scenario
-
-    base = parse_scenario(job.scenario_text, job.scenario_source)
-    final = job.run_dir
-    if not runio.is_complete(final):
-        tmp = Path(job.out_dir) / RUNS / TMP / f"{job.job_id}-{uuid.uuid4().hex[:8]}"
-        tmp.mkdir(parents=True)
-        try:
-            trained = train(
-                base,
-                job.seed,
-                tmp / "run",
-                overrides=dict(job.overrides),  # applied and recorded in meta.json by train
-                progress=False,
-                handle_signals=False,  # the sweep's client handles signals, not its jobs
-                command=job_command(job),
-            )
-            _move_into_place(Path(trained), final)
-        finally:
-            shutil.rmtree(tmp, ignore_errors=True)
-    train_summary = training_summary(final)
-    evals = _evaluate(job, final)
-    record = {
-        "job": job.describe(),
-        "status": "ok",
-        "attempts": attempt,
-        "error": None,
-        "run_dir": f"{RUNS}/{job.job_id}",
-        "train": train_summary,
-        "eval": evals,
-        "metrics": flat_metrics(train_summary, evals),
-        "finished": runio.timestamp(),
-    }
-    runio.atomic_write_json(final / JOB_JSON, record)
-    return {**record, "reused": False}
-
-
-def record_failure(job: Job, error: str, attempts: int, traceback: str | None = None) -> dict:
-    """Write (and return) the failed record of a job whose last attempt raised."""
-    record = {
-        "job": job.describe(),
-        "status": "failed",
-        "attempts": attempts,
-        "error": error,
-        "traceback": traceback,
-        "run_dir": f"{RUNS}/{job.job_id}",
-        "train": None,
-        "eval": None,
-        "metrics": {},
-        "finished": runio.timestamp(),
-    }
-    job.run_dir.mkdir(parents=True, exist_ok=True)
-    runio.atomic_write_json(job.run_dir / JOB_JSON, record)
-    return {**record, "reused": False}
-
-
-def one_line(exc: BaseException) -> str:
-    """An exception as one line: type and first line of the message."""
-    msg = str(exc).strip().splitlines()
-    return f"{type(exc).__name__}: {msg[0]}" if msg else type(exc).__name__
-
-
 # --------------------------------------------------------------------------- driver and summary
 
 
@@ -526,13 +265,6 @@ def run_jobs(
     return engine_run_jobs(jobs, workers, scheduler, retries, progress, quiet, fn)
 
 
-METRIC_COLUMNS = (
-    "train_first_collisions_per_1000",
-    "train_first_captures_per_1000",
-    "train_last_collisions_per_1000",
-    "train_last_captures_per_1000",
-    *(f"eval_{who}_{k}" for k in (*EVAL_KEYS, "cells_visited") for who in ("trained", "control")),
-)
 TAIL_COLUMNS = ("status", "attempts", "error", "run_dir")
 
 

@@ -1,4 +1,4 @@
-"""The sweep engine: runs `colornav.sweep.run_job` over many jobs on Dask distributed.
+"""The sweep engine: runs `colornav.sweep_job.run_job` over many jobs on Dask distributed.
 
 `run_jobs` is the one entry point (re-exported as `colornav.sweep.run_jobs`; `colornav reproduce`
 uses it too). Without a scheduler address it starts a `LocalCluster` of single-threaded worker
@@ -23,7 +23,7 @@ from typing import Any
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-from colornav.sweep import (
+from colornav.sweep_job import (
     TMP,
     Job,
     completed_record,
@@ -189,10 +189,10 @@ def run_jobs(
     `workers`: LocalCluster worker processes (default: the usable cores); 0 runs the jobs in this
     process, one after the other, without Dask. `scheduler`: address of a running Dask scheduler
     (`tcp://host:8786`); `workers` is then ignored. `retries`: extra attempts for a job that
-    raises. `fn`: the job function (default `colornav.sweep.run_job`; tests pass others).
+    raises. `fn`: the job function (default `colornav.sweep_job.run_job`; tests pass others).
     A record is the job's job.json content plus `"reused"` (true when found finished on disk).
     """
-    from colornav.sweep import run_job
+    from colornav.sweep_job import run_job
 
     if retries < 0:
         raise ValueError("retries must be >= 0")
