@@ -15,6 +15,9 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from colornav import fastpath
+from colornav.fastpath import resolve_kernel
+
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
@@ -172,9 +175,12 @@ class EdgeGrid:
     within `max_dist` and returns exactly what `cast_rays` returns on all edges.
     """
 
-    def __init__(self, edges: ArrayLike, cell: float) -> None:
+    def __init__(self, edges: ArrayLike, cell: float, kernel: str | None = None) -> None:
         if not (math.isfinite(cell) and cell > 0):
             raise ValueError(f"grid cell must be a positive finite size, got {cell}")
+        self.kernel = resolve_kernel(kernel)
+        """"numba" (`cast` marches each ray through the cells) or "numpy" (the reference: one box
+        query and the (R, C) matrix kernel); both return the same bits."""
         self.edges, self._seg = _pack(edges)
         self.packed = np.ascontiguousarray(self._seg.T)
         """(E, 5) kernel rows per edge (ax, ay, ex, ey, |e|): `packed[cand].T` feeds the kernels."""
@@ -209,6 +215,10 @@ class EdgeGrid:
         self._cell_edges = owner[order]
         self._cell_start = np.zeros(self.nx * self.ny + 1, dtype=np.int64)
         np.cumsum(np.bincount(cell_id, minlength=self.nx * self.ny), out=self._cell_start[1:])
+        # The compiled kernels' view of the grid: (x0, y0, cell) and (nx, ny).
+        self.geom = np.array([self.x0, self.y0, self.cell])
+        self.shape = np.array([self.nx, self.ny], dtype=np.int64)
+        self._all = np.ones(n, dtype=bool)
 
     def _cols(self, x: FloatArray) -> IntArray:
         c = np.floor((x - self.x0) / self.cell).astype(np.int64)
@@ -254,9 +264,44 @@ class EdgeGrid:
         """Same as `cast_rays(origin, angles, self.edges, max_dist)`; edges with `active[k]` False
         (e.g. those of captured objects) are ignored."""
         o = np.asarray(origin, dtype=np.float64)
-        ox, oy = float(o[0]), float(o[1])
         a = np.atleast_1d(np.asarray(angles, dtype=np.float64))
-        cos, sin = np.cos(a), np.sin(a)
+        return self.cast_dirs(float(o[0]), float(o[1]), np.cos(a), np.sin(a), max_dist, active)
+
+    def cast_dirs(
+        self,
+        ox: float,
+        oy: float,
+        cos: FloatArray,
+        sin: FloatArray,
+        max_dist: float,
+        active: NDArray[np.bool_] | None = None,
+    ) -> tuple[FloatArray, IntArray]:
+        """`cast` from (ox, oy) along unit directions (cos[i], sin[i]) given directly."""
+        if self.kernel == "numba":
+            dist = np.empty(cos.size)
+            edge = np.empty(cos.size, dtype=np.int64)
+            fastpath.march(
+                ox,
+                oy,
+                np.ascontiguousarray(cos, dtype=np.float64),
+                np.ascontiguousarray(sin, dtype=np.float64),
+                float(max_dist),
+                self.packed,
+                self._cell_start,
+                self._cell_edges,
+                self.x0,
+                self.y0,
+                self.cell,
+                self.nx,
+                self.ny,
+                self._all if active is None else np.ascontiguousarray(active, dtype=np.bool_),
+                dist,
+                edge,
+                PARALLEL_TOL,
+                ENDPOINT_TOL,
+                ORIGIN_TOL,
+            )
+            return dist, edge
         # Every hit lies on some ray segment o .. o + max_dist * d: their bounding box is tight.
         ex, ey = ox + max_dist * cos, oy + max_dist * sin
         cand = self.query_box(

@@ -16,9 +16,19 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from colornav import fastpath
 from colornav.contact import CONTACT_EPS, CONTACT_TOL, closest_points, swept_disc_hits
 from colornav.geometry import ObjectTable, build_objects, extract_edges, reference_cast
-from colornav.sensors import NO_HUE, EdgeGrid, nearest_sensor, sensor_offsets
+from colornav.sensors import (
+    ENDPOINT_TOL,
+    GRID_PAD,
+    NO_HUE,
+    ORIGIN_TOL,
+    PARALLEL_TOL,
+    EdgeGrid,
+    nearest_sensor,
+    sensor_offsets,
+)
 
 if TYPE_CHECKING:
     from colornav.scenario import ClassSpec, RobotSpec, StageSpec
@@ -66,6 +76,7 @@ class World:
         classes: Mapping[str, ClassSpec],
         robot: RobotSpec,
         cell: float | None = None,
+        kernel: str | None = None,
     ) -> None:
         self.stage = stage
         w, h = stage.world.size
@@ -79,11 +90,16 @@ class World:
         self.fov = float(robot.sensors.fov)
         self.range = float(robot.sensors.range)
         self.offsets = sensor_offsets(self.n_sensors, self.fov)
+        # Ray directions are the offsets' unit vectors rotated by the heading: two trig calls a
+        # sweep, and the same arithmetic in the NumPy and the compiled path on every platform.
+        self._off_cos, self._off_sin = np.cos(self.offsets), np.sin(self.offsets)
         # `range` is measured from the robot's rim: a ray from the centre sees range + radius.
         self.max_dist = self.range + self.radius
         if cell is None:
             cell = max(self.range / 4.0, math.sqrt(self.size[0] * self.size[1] / MAX_GRID_CELLS))
-        self.grid = EdgeGrid(self.edges, cell)
+        self.grid = EdgeGrid(self.edges, cell, kernel)
+        self.kernel = self.grid.kernel
+        """"numba" (compiled hot path, the default) or "numpy" (the reference); same results."""
         self._seg_t = self.grid.packed
         n_obj = len(self.objects)
         # Index -1 (no hit) picks the appended NO_HUE.
@@ -99,13 +115,23 @@ class World:
         self._edge_active = np.ones(len(self.edges), dtype=bool)
         self._touching = np.zeros(n_obj, dtype=bool)
         self._contact_sensor = -1
+        self._tols = np.array([PARALLEL_TOL, ENDPOINT_TOL, ORIGIN_TOL])
+        w, h = self.size
+        self._barrier_box = np.array([w, h, 1.0 if self._barrier else 0.0])
+        # Scratch for the compiled move: one slot per grid entry (an edge may sit in many cells).
+        self._near = np.empty(self.grid._cell_edges.size + 1, dtype=np.int64)
         self.reset()
 
     @classmethod
     def from_stage(
-        cls, stage: StageSpec, classes: Mapping[str, ClassSpec], robot: RobotSpec
+        cls,
+        stage: StageSpec,
+        classes: Mapping[str, ClassSpec],
+        robot: RobotSpec,
+        cell: float | None = None,
+        kernel: str | None = None,
     ) -> World:
-        return cls(stage, classes, robot)
+        return cls(stage, classes, robot, cell=cell, kernel=kernel)
 
     # -- state -------------------------------------------------------------------------------
     @property
@@ -174,9 +200,18 @@ class World:
         """Raw sweep from `pose` (default: the robot's): absolute ray angles (rad), centre-to-hit
         distances (inf: none within range + radius) and the object hit (-1)."""
         p = self._pose if pose is None else np.asarray(pose, dtype=np.float64)
-        angles = math.radians(float(p[2])) + self.offsets
-        dist, edge = self.grid.cast(p[:2], angles, self.max_dist, self._edge_active)
-        return angles, dist, self._edge_obj_ext[edge]
+        h = math.radians(float(p[2]))
+        cos, sin = self._directions(h)
+        dist, edge = self.grid.cast_dirs(
+            float(p[0]), float(p[1]), cos, sin, self.max_dist, self._edge_active
+        )
+        return h + self.offsets, dist, self._edge_obj_ext[edge]
+
+    def _directions(self, heading_rad: float) -> tuple[FloatArray, FloatArray]:
+        """Unit ray directions: the offsets rotated by the heading (as fastpath.sense does)."""
+        ch, sh = math.cos(heading_rad), math.sin(heading_rad)
+        oc, os_ = self._off_cos, self._off_sin
+        return ch * oc - sh * os_, sh * oc + ch * os_
 
     def sense(self) -> Observation:
         """Distance, hue and contact per sensor; captured objects are invisible.
@@ -184,8 +219,35 @@ class World:
         `contact` reports the contact found by the last `step` (or at `reset`), including a capture
         in that step, so the brain learns from the sensor that touched the target.
         """
-        angles = math.radians(self._pose[2]) + self.offsets
-        dist, edge = self.grid.cast(self._pose[:2], angles, self.max_dist, self._edge_active)
+        h = math.radians(self._pose[2])
+        x, y = float(self._pose[0]), float(self._pose[1])
+        if self.kernel == "numba":
+            g = self.grid
+            distance, hue, _, _ = fastpath.sense(
+                x,
+                y,
+                math.cos(h),
+                math.sin(h),
+                self._off_cos,
+                self._off_sin,
+                self.max_dist,
+                self.radius,
+                self.range,
+                g.packed,
+                g._cell_start,
+                g._cell_edges,
+                g.geom,
+                g.shape,
+                self._edge_active,
+                self._edge_hue,
+                self._tols,
+            )
+            contact = np.zeros(self.n_sensors)
+            if self._contact_sensor >= 0:
+                contact[self._contact_sensor] = 1.0
+            return Observation(distance=distance, hue=hue, contact=contact)
+        cos, sin = self._directions(h)
+        dist, edge = self.grid.cast_dirs(x, y, cos, sin, self.max_dist, self._edge_active)
         return self._observation(dist, self._edge_hue[edge])
 
     def reference_sense(self) -> Observation:
@@ -240,17 +302,10 @@ class World:
         sensor = nearest_sensor(rel, self.n_sensors, self.fov)
         return self.edge_obj[cand[near]], int(self.edge_obj[cand[j]]), sensor
 
-    def step(self, turn_deg: float) -> StepResult:
-        """Turn by `turn_deg` (clamped to +-max_turn), then move `speed` forward or, if that would
-        make the disc penetrate an object, up to touching it. Then resolve contacts."""
-        turn = float(turn_deg)
-        if not math.isfinite(turn):
-            raise ValueError(f"turn must be finite, got {turn_deg}")
-        turn = min(max(turn, -self.max_turn), self.max_turn)
-        heading = wrap_deg(self._pose[2] + turn)
-        hr = math.radians(heading)
-        dx, dy = math.cos(hr), math.sin(hr)
-        x, y = float(self._pose[0]), float(self._pose[1])
+    def _move_numpy(
+        self, x: float, y: float, dx: float, dy: float, hr: float
+    ) -> tuple[float, float, float, tuple[NDArray[np.int64], int, int] | None]:
+        """The reference motion: (moved, new x, new y, `_touch` result at the new position)."""
         # One query covers the whole swept path and the contact test at its end.
         pad = self.radius + CONTACT_TOL
         x1, y1 = x + self.speed * dx, y + self.speed * dy
@@ -274,9 +329,53 @@ class World:
         if moved < CONTACT_EPS:
             moved = 0.0
         x, y = x + moved * dx, y + moved * dy
-        self._pose[0], self._pose[1], self._pose[2] = x, y, heading
+        return moved, x, y, self._touch(x, y, hr, cand)
 
-        found = self._touch(x, y, hr, cand)
+    def _move_compiled(
+        self, x: float, y: float, dx: float, dy: float, hr: float
+    ) -> tuple[float, float, float, tuple[NDArray[np.int64], int, int] | None]:
+        """`_move_numpy` in one compiled call (same candidates, formulas and tie rules)."""
+        g = self.grid
+        moved, x, y, win, count, qx, qy = fastpath.move(
+            x,
+            y,
+            dx,
+            dy,
+            self.speed,
+            self.radius,
+            CONTACT_TOL,
+            CONTACT_EPS,
+            GRID_PAD,
+            g.packed,
+            g._cell_start,
+            g._cell_edges,
+            g.geom,
+            g.shape,
+            self._edge_active,
+            self._barrier_box,
+            self._near,
+        )
+        if win < 0:
+            return moved, x, y, None
+        sensor = nearest_sensor(math.atan2(qy - y, qx - x) - hr, self.n_sensors, self.fov)
+        return moved, x, y, (self.edge_obj[self._near[:count]], int(self.edge_obj[win]), sensor)
+
+    def step(self, turn_deg: float) -> StepResult:
+        """Turn by `turn_deg` (clamped to +-max_turn), then move `speed` forward or, if that would
+        make the disc penetrate an object, up to touching it. Then resolve contacts."""
+        turn = float(turn_deg)
+        if not math.isfinite(turn):
+            raise ValueError(f"turn must be finite, got {turn_deg}")
+        turn = min(max(turn, -self.max_turn), self.max_turn)
+        heading = wrap_deg(self._pose[2] + turn)
+        hr = math.radians(heading)
+        dx, dy = math.cos(hr), math.sin(hr)
+        x, y = float(self._pose[0]), float(self._pose[1])
+        if self.kernel == "numba":
+            moved, x, y, found = self._move_compiled(x, y, dx, dy, hr)
+        else:
+            moved, x, y, found = self._move_numpy(x, y, dx, dy, hr)
+        self._pose[0], self._pose[1], self._pose[2] = x, y, heading
         if found is None:
             self._touching[:] = False
             self._contact_sensor = -1

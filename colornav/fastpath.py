@@ -1,0 +1,444 @@
+"""Compiled (numba) kernels of the world's hot path, and the choice between them and NumPy.
+
+The NumPy code in `colornav.sensors` and `colornav.contact` is the reference: these kernels
+evaluate the same per-edge formulas, operation for operation, in the same order, so they return
+bit-identical results (tests/test_fastpath.py checks it). What they do differently is only how
+they find the edges:
+
+- `march`: each ray walks the grid cell by cell from the robot outwards (a DDA) and stops at the
+  first cell boundary beyond its nearest hit, so a ray tests only the edges near its path up to
+  the first thing it sees, however many edges the world has.
+- `move`: the swept-disc motion and the contact test over the cells of the path's box, fused in
+  one call.
+
+Kernel selection: `World(..., kernel=...)` / `EdgeGrid(..., kernel=...)` take "numba" or
+"numpy"; `None` reads the environment variable `COLORNAV_KERNEL` (default "numba"). numba is a
+core dependency; without it the default falls back to "numpy". `@njit(cache=True)`: the compile
+(a few seconds) is paid once per machine and stored next to this file in `__pycache__`.
+`error_model="numpy"` gives IEEE division (inf/nan) as NumPy does, instead of exceptions.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable
+from typing import Any, TypeVar, cast
+
+import numpy as np
+
+KERNELS = ("numba", "numpy")
+ENV_VAR = "COLORNAV_KERNEL"
+
+try:
+    from numba import njit
+
+    HAVE_NUMBA = True
+except ImportError:  # pragma: no cover - numba is a core dependency
+    HAVE_NUMBA = False
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+def _jit(f: F) -> F:
+    """`numba.njit(cache=True, error_model="numpy", nogil=True)`, or `f` itself without numba."""
+    if not HAVE_NUMBA:  # pragma: no cover
+        return f
+    return cast(F, njit(cache=True, error_model="numpy", nogil=True)(f))
+
+
+def resolve_kernel(kernel: str | None) -> str:
+    """The kernel to use: `kernel` if given, else $COLORNAV_KERNEL, else "numba" (or "numpy"
+    when numba is not installed). ValueError for an unknown name or numba asked for but missing."""
+    source = "kernel"
+    if kernel is None:
+        env = os.environ.get(ENV_VAR, "").strip().lower()
+        if not env:
+            return "numba" if HAVE_NUMBA else "numpy"
+        kernel, source = env, ENV_VAR
+    if kernel not in KERNELS:
+        raise ValueError(f"{source}: unknown kernel {kernel!r}; choose one of {', '.join(KERNELS)}")
+    if kernel == "numba" and not HAVE_NUMBA:
+        raise ValueError(f"{source}: kernel 'numba' asked for but numba is not installed")
+    return kernel
+
+
+@_jit
+def _cell_range(lo: float, x0: float, cell: float, n: int) -> int:
+    """Cell index of coordinate `lo`, clamped to 0..n-1 (as EdgeGrid.query_box does)."""
+    c = math.floor((lo - x0) / cell)
+    return min(max(c, 0), n - 1)
+
+
+@_jit
+def march(
+    ox: float,
+    oy: float,
+    cos: np.ndarray,
+    sin: np.ndarray,
+    max_dist: float,
+    packed: np.ndarray,
+    cell_start: np.ndarray,
+    cell_edges: np.ndarray,
+    x0: float,
+    y0: float,
+    cell: float,
+    nx: int,
+    ny: int,
+    active: np.ndarray,
+    out_dist: np.ndarray,
+    out_edge: np.ndarray,
+    parallel_tol: float,
+    endpoint_tol: float,
+    origin_tol: float,
+) -> None:
+    """First hit of each ray (unit direction cos[i], sin[i]) within max_dist: distance and edge
+    index into `out_dist` / `out_edge` (inf / -1 when none). Same formula and tie rule (lowest edge
+    index) as `colornav.sensors._kernel`; edges with `active[k]` False are skipped.
+
+    The ray visits the cells it crosses in order of distance. Every hit point lies in the cell the
+    ray is in at that distance, and each edge is registered in every cell its padded bounding box
+    overlaps, so once the nearest hit so far lies before the exit of the current cell no later
+    cell can hold a nearer (or equally near, lower-index) hit.
+    """
+    gx1 = x0 + nx * cell
+    gy1 = y0 + ny * cell
+    for i in range(cos.size):
+        c = cos[i]
+        sn = sin[i]
+        best = math.inf
+        best_k = -1
+        # Clip the ray segment [0, max_dist] to the grid's box (slab method).
+        t0 = 0.0
+        t1 = max_dist
+        inside = True
+        if c != 0.0:
+            ta = (x0 - ox) / c
+            tb = (gx1 - ox) / c
+            t0 = max(t0, min(ta, tb))
+            t1 = min(t1, max(ta, tb))
+        elif ox < x0 or ox > gx1:
+            inside = False
+        if sn != 0.0:
+            ta = (y0 - oy) / sn
+            tb = (gy1 - oy) / sn
+            t0 = max(t0, min(ta, tb))
+            t1 = min(t1, max(ta, tb))
+        elif oy < y0 or oy > gy1:
+            inside = False
+        if inside and t0 <= t1:
+            cx = _cell_range(ox + t0 * c, x0, cell, nx)
+            cy = _cell_range(oy + t0 * sn, y0, cell, ny)
+            sx = 1 if c > 0.0 else -1
+            sy = 1 if sn > 0.0 else -1
+            while True:
+                idx = cy * nx + cx
+                for j in range(cell_start[idx], cell_start[idx + 1]):
+                    k = cell_edges[j]
+                    if not active[k]:
+                        continue
+                    ex = packed[k, 2]
+                    ey = packed[k, 3]
+                    denom = c * ey - sn * ex  # d x e
+                    if not abs(denom) > parallel_tol * packed[k, 4]:
+                        continue
+                    wx = packed[k, 0] - ox
+                    wy = packed[k, 1] - oy
+                    t = (wx * ey - wy * ex) / denom
+                    s = (wx * sn - wy * c) / denom
+                    if (
+                        t >= -origin_tol
+                        and t <= max_dist
+                        and s >= -endpoint_tol
+                        and s <= 1.0 + endpoint_tol
+                    ):
+                        t = max(t, 0.0)
+                        if t < best or (t == best and k < best_k):
+                            best = t
+                            best_k = k
+                # Distance at which the ray leaves this cell through its x or y side.
+                if c > 0.0:
+                    tx = (x0 + (cx + 1) * cell - ox) / c
+                elif c < 0.0:
+                    tx = (x0 + cx * cell - ox) / c
+                else:
+                    tx = math.inf
+                if sn > 0.0:
+                    ty = (y0 + (cy + 1) * cell - oy) / sn
+                elif sn < 0.0:
+                    ty = (y0 + cy * cell - oy) / sn
+                else:
+                    ty = math.inf
+                t_exit = min(tx, ty)
+                if best <= t_exit or t_exit >= t1:
+                    break
+                if tx <= ty:
+                    cx += sx
+                    if cx < 0 or cx >= nx:
+                        break
+                else:
+                    cy += sy
+                    if cy < 0 or cy >= ny:
+                        break
+        out_dist[i] = best
+        out_edge[i] = best_k
+
+
+@_jit
+def sense(
+    ox: float,
+    oy: float,
+    ch: float,
+    sh: float,
+    off_cos: np.ndarray,
+    off_sin: np.ndarray,
+    max_dist: float,
+    radius: float,
+    sensor_range: float,
+    packed: np.ndarray,
+    cell_start: np.ndarray,
+    cell_edges: np.ndarray,
+    grid_geom: np.ndarray,
+    grid_shape: np.ndarray,
+    active: np.ndarray,
+    edge_hue: np.ndarray,
+    tols: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """`World.sense` in one call: ray directions by rotating the fixed offsets by the heading
+    (cos, sin) = (ch, sh), the march, the normalised distance and the hue of what each ray sees.
+
+    Returns (distance, hue, raw centre distance, edge index). `edge_hue` has NO_HUE appended, so
+    index -1 (no hit) reads it.
+    """
+    n = off_cos.size
+    cos = np.empty(n)
+    sin = np.empty(n)
+    for i in range(n):
+        cos[i] = ch * off_cos[i] - sh * off_sin[i]
+        sin[i] = sh * off_cos[i] + ch * off_sin[i]
+    dist = np.empty(n)
+    edge = np.empty(n, dtype=np.int64)
+    march(
+        ox,
+        oy,
+        cos,
+        sin,
+        max_dist,
+        packed,
+        cell_start,
+        cell_edges,
+        grid_geom[0],
+        grid_geom[1],
+        grid_geom[2],
+        grid_shape[0],
+        grid_shape[1],
+        active,
+        dist,
+        edge,
+        tols[0],
+        tols[1],
+        tols[2],
+    )
+    distance = np.empty(n)
+    hue = np.empty(n)
+    for i in range(n):
+        v = (dist[i] - radius) / sensor_range
+        distance[i] = min(max(v, 0.0), 1.0)  # np.clip: inf -> 1
+        hue[i] = edge_hue[edge[i]]
+    return distance, hue, dist, edge
+
+
+@_jit
+def _closest(px: float, py: float, packed: np.ndarray, k: int) -> tuple[float, float, float]:
+    """`colornav.contact.closest_points` for edge k: (distance, qx, qy)."""
+    ax = packed[k, 0]
+    ay = packed[k, 1]
+    ex = packed[k, 2]
+    ey = packed[k, 3]
+    elen = packed[k, 4]
+    wx = px - ax
+    wy = py - ay
+    s = (wx * ex + wy * ey) / (elen * elen)
+    s = min(max(s, 0.0), 1.0)
+    qx = ax + s * ex
+    qy = ay + s * ey
+    return math.hypot(px - qx, py - qy), qx, qy
+
+
+@_jit
+def _swept(
+    px: float, py: float, dx: float, dy: float, r: float, packed: np.ndarray, k: int
+) -> float:
+    """`colornav.contact.swept_disc_hits` for edge k (same operations, same order)."""
+    ax = packed[k, 0]
+    ay = packed[k, 1]
+    ex = packed[k, 2]
+    ey = packed[k, 3]
+    elen = packed[k, 4]
+    ux = ex / elen
+    uy = ey / elen
+    wx = px - ax
+    wy = py - ay
+    h0 = ux * wy - uy * wx
+    sign = 1.0 if h0 > 0.0 else (-1.0 if h0 < 0.0 else 0.0)
+    rate = (ux * dy - uy * dx) * sign
+    t_line = max((abs(h0) - r) / -rate, 0.0)
+    foot = (ux * wx + uy * wy + t_line * (ux * dx + uy * dy)) / elen
+    t_best = t_line if (rate < 0.0 and foot >= 0.0 and foot <= 1.0) else math.inf
+    t_end = math.inf
+    for end in range(2):
+        if end == 0:
+            qx = ax - px
+            qy = ay - py
+        else:
+            qx = ax + ex - px
+            qy = ay + ey - py
+        b = qx * dx + qy * dy
+        c = qx * qx + qy * qy - r * r
+        disc = b * b - c
+        if b > 0.0 and disc >= 0.0:
+            t = 0.0 if c <= 0.0 else c / (b + math.sqrt(disc))
+            t_end = min(t_end, t)
+    return min(t_best, t_end)
+
+
+@_jit
+def move(
+    x: float,
+    y: float,
+    dx: float,
+    dy: float,
+    speed: float,
+    radius: float,
+    contact_tol: float,
+    contact_eps: float,
+    grid_pad: float,
+    packed: np.ndarray,
+    cell_start: np.ndarray,
+    cell_edges: np.ndarray,
+    grid_geom: np.ndarray,
+    grid_shape: np.ndarray,
+    active: np.ndarray,
+    barrier: np.ndarray,
+    near: np.ndarray,
+) -> tuple[float, float, float, int, int, float, float]:
+    """The geometric part of `World.step` after the turn, as the NumPy path computes it.
+
+    Candidates: the active edges of the cells overlapping the path's box padded by radius +
+    contact_tol, kept when within speed + that pad of the start. The move is speed, or up to
+    contact_eps short of the first touch (swept disc), or of the barrier box `barrier` = (w, h)
+    when barrier[2] > 0. At the end, the edges within radius + contact_tol touch; the closest
+    (lowest index on ties) wins. Returns (moved, x, y, winner edge or -1, touching edges written
+    to `near[:count]` as count, winner's closest point qx, qy).
+    """
+    x0, y0, cell = grid_geom[0], grid_geom[1], grid_geom[2]
+    nx, ny = grid_shape[0], grid_shape[1]
+    pad = radius + contact_tol
+    x1 = x + speed * dx
+    y1 = y + speed * dy
+    bx0 = min(x, x1) - pad - grid_pad
+    by0 = min(y, y1) - pad - grid_pad
+    bx1 = max(x, x1) + pad + grid_pad
+    by1 = max(y, y1) + pad + grid_pad
+    gx1 = x0 + nx * cell
+    gy1 = y0 + ny * cell
+    n_cand = 0
+    t_free = math.inf
+    if not (bx1 < x0 or by1 < y0 or bx0 > gx1 or by0 > gy1 or packed.shape[0] == 0):
+        c0 = _cell_range(bx0, x0, cell, nx)
+        c1 = _cell_range(bx1, x0, cell, nx)
+        r0 = _cell_range(by0, y0, cell, ny)
+        r1 = _cell_range(by1, y0, cell, ny)
+        reach = speed + pad
+        for row in range(r0, r1 + 1):
+            for j in range(cell_start[row * nx + c0], cell_start[row * nx + c1 + 1]):
+                k = cell_edges[j]
+                if not active[k]:
+                    continue
+                if _closest(x, y, packed, k)[0] <= reach:
+                    near[n_cand] = k  # candidates first; overwritten by the touching ones
+                    n_cand += 1
+                    t_free = min(t_free, _swept(x, y, dx, dy, radius, packed, k))
+    if barrier[2] > 0.0:
+        w = barrier[0]
+        h = barrier[1]
+        tb = math.inf
+        if dx > 0.0:
+            tb = min(tb, (w - radius - x) / dx)
+        elif dx < 0.0:
+            tb = min(tb, (x - radius) / -dx)
+        if dy > 0.0:
+            tb = min(tb, (h - radius - y) / dy)
+        elif dy < 0.0:
+            tb = min(tb, (y - radius) / -dy)
+        t_free = min(t_free, max(tb, 0.0))
+    moved = min(speed, t_free - contact_eps)
+    if moved < contact_eps:
+        moved = 0.0
+    x = x + moved * dx
+    y = y + moved * dy
+    best = math.inf
+    best_k = -1
+    qx = 0.0
+    qy = 0.0
+    count = 0
+    for j in range(n_cand):
+        k = near[j]
+        d, px, py = _closest(x, y, packed, k)
+        if d < best or (d == best and k < best_k):
+            best, best_k, qx, qy = d, k, px, py
+        if d <= pad:
+            near[count] = k  # count <= j: never overwrites a candidate still to be read
+            count += 1
+    if count == 0:
+        best_k = -1
+    return moved, x, y, best_k, count, qx, qy
+
+
+def warm_up() -> None:
+    """Compile (or load from the cache) every kernel once, on a tiny world."""
+    packed = np.array([[0.0, 0.0, 1.0, 0.0, 1.0]])
+    start = np.array([0, 1], dtype=np.int64)
+    edges = np.zeros(1, dtype=np.int64)
+    geom = np.array([-1.0, -1.0, 2.0])
+    shape = np.array([1, 1], dtype=np.int64)
+    active = np.ones(1, dtype=np.bool_)
+    one = np.ones(1)
+    sense(
+        0.5,
+        0.5,
+        1.0,
+        0.0,
+        one,
+        one,
+        1.0,
+        0.1,
+        1.0,
+        packed,
+        start,
+        edges,
+        geom,
+        shape,
+        active,
+        np.array([0.5, -1.0]),
+        np.array([1e-12, 1e-9, 1e-9]),
+    )
+    move(
+        0.5,
+        0.5,
+        0.0,
+        -1.0,
+        0.1,
+        0.1,
+        1e-6,
+        1e-9,
+        1e-6,
+        packed,
+        start,
+        edges,
+        geom,
+        shape,
+        active,
+        np.zeros(3),
+        np.zeros(1, dtype=np.int64),
+    )
