@@ -27,6 +27,7 @@ from colornav.sweep_job import (
     Job,
     Value,
     completed_record,
+    make_job,
     make_job_id,
     read_attempts,
     read_record,
@@ -44,6 +45,7 @@ __all__ = [
     "SweepError",
     "build_jobs",
     "completed_record",
+    "make_job",
     "make_job_id",
     "parameters",
     "parse_seeds",
@@ -162,13 +164,7 @@ def build_jobs(
     that `apply_overrides` rejects, before any job runs.
     """
     from colornav.brain.params import switch_preset
-    from colornav.scenario import (
-        ScenarioError,
-        apply_overrides,
-        dump_scenario_yaml,
-        load_scenario,
-        scenario_hash,
-    )
+    from colornav.scenario import ScenarioError, apply_overrides, load_scenario
 
     paths = [p for p, _ in sets]
     dup = sorted({p for p in paths if paths.count(p) > 1})
@@ -179,16 +175,12 @@ def build_jobs(
     settings = [
         tuple(zip(paths, combo, strict=True)) for combo in itertools.product(*(v for _, v in sets))
     ]
-    out = str(Path(out_dir).resolve())
 
-    def read(path: Path | str) -> tuple[str, Any]:
+    def read(path: Path | str) -> Any:
         try:
-            s = load_scenario(path)
+            return load_scenario(path)
         except ScenarioError as exc:
             raise SweepError(_first_problem(exc)) from None
-        # The resolved scenario (includes inlined) travels with the job: a worker on another
-        # host needs no scenario files.
-        return dump_scenario_yaml(s), s
 
     def check(s: Any, setting: tuple[tuple[str, Value], ...], where: str) -> None:
         for path, value in setting:  # one by one first, so the message names the culprit
@@ -210,37 +202,21 @@ def build_jobs(
             combo = " ".join(f"{p}={v}" for p, v in setting)
             raise SweepError(f"{_first_problem(exc)} ({where}, with {combo})") from None
 
-    ev_text = ev_hash = None
+    ev = None
     if eval_scenario is not None:
-        ev_text, ev = read(eval_scenario)
-        ev_hash = scenario_hash(ev)
+        ev = read(eval_scenario)
         for setting in settings:
-            check(
-                ev, tuple(o for o in setting if o[0].startswith(AGENT_PREFIXES)), str(eval_scenario)
-            )
+            agent = tuple(o for o in setting if o[0].startswith(AGENT_PREFIXES))
+            check(ev, agent, str(eval_scenario))
 
     jobs = []
     for src in scenarios:
-        text, s = read(src)
-        base_hash = scenario_hash(s)
+        s = read(src)
         for setting in settings:
             check(s, setting, str(src))
             for seed in seeds:
-                jobs.append(
-                    Job(
-                        job_id=make_job_id(s.name, base_hash, seed, setting),
-                        scenario_name=s.name,
-                        scenario_source=str(src),
-                        scenario_text=text,
-                        scenario_hash=base_hash,
-                        seed=int(seed),
-                        overrides=setting,
-                        out_dir=out,
-                        eval_source=None if eval_scenario is None else str(eval_scenario),
-                        eval_text=ev_text,
-                        eval_hash=ev_hash,
-                    )
-                )
+                ev_src = None if eval_scenario is None else str(eval_scenario)
+                jobs.append(make_job(s, seed, out_dir, setting, str(src), ev, ev_src))
     ids = [j.job_id for j in jobs]
     if len(set(ids)) != len(ids):
         raise SweepError("the same scenario is listed twice (two jobs would share a run folder)")

@@ -196,6 +196,9 @@ def run_jobs(
 
     if retries < 0:
         raise ValueError("retries must be >= 0")
+    ids = [j.job_id for j in jobs]
+    if len(set(ids)) != len(ids):
+        raise ValueError("two jobs with the same job_id would share a run folder")
     fn = fn or run_job
     results: list[Record | None] = [None] * len(jobs)
     pending: list[tuple[int, Job]] = []

@@ -77,6 +77,38 @@ def make_job_id(
     return f"{runio.safe_name(name)}-s{seed}-{digest}"
 
 
+def make_job(
+    scenario: Any,
+    seed: int,
+    out_dir: Path | str,
+    overrides: Sequence[tuple[str, Value]] = (),
+    source: str = "<scenario>",
+    eval_scenario: Any | None = None,
+    eval_source: str | None = None,
+) -> Job:
+    """The job training `scenario` (a Scenario, overrides not yet applied) with `seed`.
+
+    For callers that hold Scenario objects (`colornav reproduce`); `build_jobs` does the same
+    from files after validating the grid. `overrides` are not validated here: train applies them.
+    """
+    from colornav.scenario import dump_scenario_yaml, scenario_hash
+
+    base_hash = scenario_hash(scenario)
+    return Job(
+        job_id=make_job_id(scenario.name, base_hash, int(seed), tuple(overrides)),
+        scenario_name=scenario.name,
+        scenario_source=source,
+        scenario_text=dump_scenario_yaml(scenario),
+        scenario_hash=base_hash,
+        seed=int(seed),
+        overrides=tuple(overrides),
+        out_dir=str(Path(out_dir).resolve()),
+        eval_source=None if eval_scenario is None else (eval_source or eval_scenario.name),
+        eval_text=None if eval_scenario is None else dump_scenario_yaml(eval_scenario),
+        eval_hash=None if eval_scenario is None else scenario_hash(eval_scenario),
+    )
+
+
 def read_record(job: Job) -> dict[str, Any] | None:
     """The job.json of this job's run folder, if there is one and it is readable."""
     try:

@@ -303,6 +303,40 @@ def test_worker_killed_mid_job_does_not_lose_it(tmp_path: Path, monkeypatch) -> 
     assert all(runio.is_complete(j.run_dir) for j in jobs)
 
 
+def test_eval_scenario_and_re_evaluation_without_retraining(tmp_path: Path) -> None:
+    scen = write_scenario(tmp_path, 100)
+    other = tmp_path / "other.yaml"
+    other.write_text(
+        SCENARIO.replace("ITER", "80")
+        .replace("name: swp", "name: elsewhere")
+        .replace("name: bar", "name: far-bar"),
+        encoding="utf-8",
+    )
+    sets = [parse_set("robot.sensors.range=6"), parse_set("curriculum[0].repeat=1")]
+    jobs = build_jobs([scen], [0], sets, tmp_path / "out")
+    first = run_jobs(jobs, workers=0, progress=False)[0]  # in-process, no Dask
+    assert [s["name"] for s in first["eval"]["trained"]["stages"]] == ["box", "bar"]
+    ckpt = jobs[0].run_dir / "checkpoint.npz"
+    stamp = ckpt.stat().st_mtime_ns
+    # Same training, another eval scenario: same job id, training kept, only evaluated again.
+    jobs2 = build_jobs([scen], [0], sets, tmp_path / "out", eval_scenario=other)
+    assert [j.job_id for j in jobs2] == [j.job_id for j in jobs]
+    rec = run_jobs(jobs2, workers=0, progress=False)[0]
+    assert not rec["reused"] and ckpt.stat().st_mtime_ns == stamp
+    assert rec["eval"]["scenario"] == "elsewhere"
+    stages = rec["eval"]["trained"]["stages"]
+    assert [s["name"] for s in stages] == ["box", "box", "far-bar"]  # its own repeat: 2
+    assert all(s["iterations"] == 80 for s in stages)
+    assert rec["job"]["eval_hash"] == jobs2[0].eval_hash is not None
+    # The agent overrides (robot.*) reached the eval world, the curriculum one did not: the
+    # control evaluated here equals a control run by hand on the overridden eval scenario.
+    from colornav.evaluate import evaluate
+    from colornav.scenario import apply_overrides, load_scenario
+
+    target = apply_overrides(load_scenario(other), {"robot.sensors.range": 6})
+    assert rec["eval"]["control"] == evaluate(target, None, seed=0)
+
+
 @pytest.mark.slow
 def test_killed_client_then_rerun_resumes(tmp_path: Path) -> None:
     scen = write_scenario(tmp_path, 400)
