@@ -13,6 +13,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import shlex
 import shutil
 import signal
 import uuid
@@ -237,8 +238,10 @@ def flat_metrics(train: dict[str, Any], evals: dict[str, Any]) -> dict[str, floa
 
 def job_command(job: Job) -> str:
     """What command.txt says created a sweep job's run (the equivalent single training)."""
-    sets = "".join(f" --set {k}={v}" for k, v in job.overrides)
-    return f"colornav sweep {job.scenario_source} --seeds {job.seed}:{job.seed + 1}{sets}"
+    args = ["colornav", "sweep", job.scenario_source, "--seeds", f"{job.seed}:{job.seed + 1}"]
+    for k, v in job.overrides:  # JSON is YAML: the value reads back as the same value
+        args += ["--set", f"{k}={json.dumps(v)}"]
+    return shlex.join(args)
 
 
 def _evaluate(job: Job, run_dir: Path) -> dict[str, Any]:
