@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import yaml
+from yaml.events import AliasEvent, MappingStartEvent, ScalarEvent, SequenceStartEvent
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 MAX_BYTES = 5 * 1024 * 1024  # a scenario is a few KB; 5 MB leaves room for huge polygons
@@ -35,7 +36,13 @@ _MAP_TAG = _CORE + "map"
 _MERGE_TAG = _CORE + "merge"
 
 
-class _Loader(yaml.SafeLoader):
+# libyaml's C scanner/parser when PyYAML has it: the pure-Python one needs ~8 s and ~1 GB for a
+# 5 MB file, the C one a tenth of that. Both build the same nodes (same tags, same marks).
+_SafeBase: type[yaml.SafeLoader] = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+_NODE_EVENTS = (ScalarEvent, SequenceStartEvent, MappingStartEvent, AliasEvent)
+
+
+class _Loader(_SafeBase):  # type: ignore[valid-type,misc]
     """SafeLoader without the implicit timestamp resolver: `2024-01-01` stays a string."""
 
 
@@ -70,6 +77,12 @@ def read_yaml(text: str, *, value: bool = False) -> YamlTree:
     if len(text.encode("utf-8", errors="replace")) > MAX_BYTES:
         tree.problems.append(((), 0, f"file is larger than {MAX_BYTES // (1024 * 1024)} MB"))
         return tree
+    too_many = _node_count_line(text)
+    if too_many is not None:
+        tree.problems.append(
+            ((), too_many, f"document has more than {MAX_NODES} values; refusing to read it")
+        )
+        return tree
     loader = _Loader(text)
     try:
         root = loader.get_single_node()
@@ -84,6 +97,9 @@ def read_yaml(text: str, *, value: bool = False) -> YamlTree:
     except yaml.MarkedYAMLError as exc:
         line = _mark_line(exc.problem_mark or exc.context_mark)
         what = exc.problem or exc.context or "malformed YAML"
+        if "maximum nesting depth" in what:  # libyaml's own limit (1000), far past ours
+            tree.problems.append(((), line, f"YAML nested too deeply (limit {MAX_DEPTH} levels)"))
+            return tree
         tree.problems.append(((), line, f"YAML syntax error: {what}"))
         return tree
     except yaml.YAMLError as exc:  # e.g. a reader error on control characters
@@ -119,6 +135,29 @@ def read_yaml(text: str, *, value: bool = False) -> YamlTree:
         return tree
     tree.data = _Walker(loader, tree).value(root, ())
     return tree
+
+
+def _node_count_line(text: str) -> int | None:
+    """The line of value number MAX_NODES + 1 (aliases counted once), or None if there is none.
+
+    Counted on the parser's event stream, which holds one event at a time: a flat 5 MB list of
+    tiny values (millions of nodes) is refused before a single node is built. Syntax errors are
+    left to the composing pass, which reports them with their line.
+    """
+    loader = _Loader(text)
+    n = 0
+    try:
+        while loader.check_event():
+            event = loader.get_event()
+            if isinstance(event, _NODE_EVENTS):
+                n += 1
+                if n > MAX_NODES:
+                    return _mark_line(event.start_mark)
+    except (yaml.YAMLError, RecursionError):
+        return None
+    finally:
+        loader.dispose()
+    return None
 
 
 class _Refused(Exception):
