@@ -40,6 +40,7 @@ MAX_OBJECTS = 10_000
 MAX_VERTICES = 10_000
 MAX_SIDE = 1e6  # arena side, and the bound on every length
 MAX_SEED = 2**64 - 1
+MAX_BRAIN_WEIGHTS = 1_000_000  # columns x neurons x window: each of PI and CI holds that many
 
 Path = tuple[str | int, ...]
 Problem = tuple[Path, str]
@@ -397,7 +398,33 @@ def _start_problems(stage: StageSpec, radius: float | None) -> list[Problem]:
 def scenario_problems(s: Scenario) -> list[Problem]:
     """Every cross-field problem of a scenario, absolute paths."""
     out: list[Problem] = [(("robot",) + p, m) for p, m in robot_problems(s.robot)]
+    out += brain_problems(s.brain, s.robot.sensors.count)
     return out + curriculum_problems(list(enumerate(s.curriculum)), s.robot.radius, s.classes)
+
+
+def brain_problems(brain: BrainParams, sensor_count: int) -> list[Problem]:
+    """A brain the robot can build: windows within the sensors, a bounded number of weights
+    (without the bound, `columns: 1000, neurons: 1000, window: 1000` validates and then asks
+    for 8 GB per prototype array)."""
+    out: list[Problem] = []
+    if brain.window > sensor_count:
+        out.append(
+            (
+                ("brain", "window"),
+                f"must be <= robot.sensors.count {sensor_count} (got {brain.window}): every "
+                "column sees `window` distinct sensors",
+            )
+        )
+    size = brain.columns * brain.neurons * brain.window
+    if size > MAX_BRAIN_WEIGHTS:
+        out.append(
+            (
+                ("brain",),
+                f"columns x neurons x window = {size:,} weights per prototype array; at most "
+                f"{MAX_BRAIN_WEIGHTS:,} allowed",
+            )
+        )
+    return out
 
 
 def curriculum_problems(
