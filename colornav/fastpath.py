@@ -11,56 +11,19 @@ they find the edges:
 - `move`: the swept-disc motion and the contact test over the cells of the path's box, fused in
   one call.
 
-Kernel selection: `World(..., kernel=...)` / `EdgeGrid(..., kernel=...)` take "numba" or
-"numpy"; `None` reads the environment variable `COLORNAV_KERNEL` (default "numba"). numba is a
-core dependency; without it the default falls back to "numpy". `@njit(cache=True)`: the compile
-(a few seconds) is paid once per machine and stored next to this file in `__pycache__`.
-`error_model="numpy"` gives IEEE division (inf/nan) as NumPy does, instead of exceptions.
+Kernel selection and the jit decorator: `colornav.jit`.
 """
 
 from __future__ import annotations
 
 import math
-import os
-from collections.abc import Callable
-from typing import Any, TypeVar, cast
 
 import numpy as np
 
-KERNELS = ("numba", "numpy")
-ENV_VAR = "COLORNAV_KERNEL"
+from colornav.jit import ENV_VAR, HAVE_NUMBA, KERNELS, resolve_kernel
+from colornav.jit import jit as _jit
 
-try:
-    from numba import njit
-
-    HAVE_NUMBA = True
-except ImportError:  # pragma: no cover - numba is a core dependency
-    HAVE_NUMBA = False
-
-F = TypeVar("F", bound=Callable[..., Any])
-
-
-def _jit(f: F) -> F:
-    """`numba.njit(cache=True, error_model="numpy", nogil=True)`, or `f` itself without numba."""
-    if not HAVE_NUMBA:  # pragma: no cover
-        return f
-    return cast(F, njit(cache=True, error_model="numpy", nogil=True)(f))
-
-
-def resolve_kernel(kernel: str | None) -> str:
-    """The kernel to use: `kernel` if given, else $COLORNAV_KERNEL, else "numba" (or "numpy"
-    when numba is not installed). ValueError for an unknown name or numba asked for but missing."""
-    source = "kernel"
-    if kernel is None:
-        env = os.environ.get(ENV_VAR, "").strip().lower()
-        if not env:
-            return "numba" if HAVE_NUMBA else "numpy"
-        kernel, source = env, ENV_VAR
-    if kernel not in KERNELS:
-        raise ValueError(f"{source}: unknown kernel {kernel!r}; choose one of {', '.join(KERNELS)}")
-    if kernel == "numba" and not HAVE_NUMBA:
-        raise ValueError(f"{source}: kernel 'numba' asked for but numba is not installed")
-    return kernel
+__all__ = ["ENV_VAR", "HAVE_NUMBA", "KERNELS", "march", "move", "resolve_kernel", "sense"]
 
 
 @_jit
@@ -203,12 +166,13 @@ def sense(
     active: np.ndarray,
     edge_hue: np.ndarray,
     tols: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    contact_sensor: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """`World.sense` in one call: ray directions by rotating the fixed offsets by the heading
     (cos, sin) = (ch, sh), the march, the normalised distance and the hue of what each ray sees.
 
-    Returns (distance, hue, raw centre distance, edge index). `edge_hue` has NO_HUE appended, so
-    index -1 (no hit) reads it.
+    Returns (distance, hue, contact): `contact` is 1.0 at `contact_sensor` (none if -1).
+    `edge_hue` has NO_HUE appended, so index -1 (no hit) reads it.
     """
     n = off_cos.size
     cos = np.empty(n)
@@ -241,11 +205,14 @@ def sense(
     )
     distance = np.empty(n)
     hue = np.empty(n)
+    contact = np.zeros(n)
     for i in range(n):
         v = (dist[i] - radius) / sensor_range
         distance[i] = min(max(v, 0.0), 1.0)  # np.clip: inf -> 1
         hue[i] = edge_hue[edge[i]]
-    return distance, hue, dist, edge
+    if contact_sensor >= 0:
+        contact[contact_sensor] = 1.0
+    return distance, hue, contact
 
 
 @_jit
@@ -393,52 +360,3 @@ def move(
     if count == 0:
         best_k = -1
     return moved, x, y, best_k, count, qx, qy
-
-
-def warm_up() -> None:
-    """Compile (or load from the cache) every kernel once, on a tiny world."""
-    packed = np.array([[0.0, 0.0, 1.0, 0.0, 1.0]])
-    start = np.array([0, 1], dtype=np.int64)
-    edges = np.zeros(1, dtype=np.int64)
-    geom = np.array([-1.0, -1.0, 2.0])
-    shape = np.array([1, 1], dtype=np.int64)
-    active = np.ones(1, dtype=np.bool_)
-    one = np.ones(1)
-    sense(
-        0.5,
-        0.5,
-        1.0,
-        0.0,
-        one,
-        one,
-        1.0,
-        0.1,
-        1.0,
-        packed,
-        start,
-        edges,
-        geom,
-        shape,
-        active,
-        np.array([0.5, -1.0]),
-        np.array([1e-12, 1e-9, 1e-9]),
-    )
-    move(
-        0.5,
-        0.5,
-        0.0,
-        -1.0,
-        0.1,
-        0.1,
-        1e-6,
-        1e-9,
-        1e-6,
-        packed,
-        start,
-        edges,
-        geom,
-        shape,
-        active,
-        np.zeros(3),
-        np.zeros(1, dtype=np.int64),
-    )

@@ -219,6 +219,9 @@ class EdgeGrid:
         self.geom = np.array([self.x0, self.y0, self.cell])
         self.shape = np.array([self.nx, self.ny], dtype=np.int64)
         self._all = np.ones(n, dtype=bool)
+        counts = np.diff(self._cell_start)
+        self.fill = float(counts[counts > 0].mean()) if n else 0.0
+        """Mean number of edges registered in a non-empty cell."""
 
     def _cols(self, x: FloatArray) -> IntArray:
         c = np.floor((x - self.x0) / self.cell).astype(np.int64)

@@ -37,6 +37,10 @@ FloatArray = NDArray[np.float64]
 
 MAX_GRID_CELLS = 1 << 16
 """Upper bound on grid cells, so a huge arena with a short sensor range stays small in memory."""
+CELL_FILL = 4.0
+"""The default grid cell starts at range / 4 and is halved (down to range / 16) while the
+non-empty cells hold more than this many edges on average: a ray pays about as much to step into
+a cell as to test an edge, so finely drawn outlines get finer cells (docs/performance.md)."""
 STATE_KEYS = ("pose", "alive", "touching", "contact_sensor")
 
 
@@ -96,8 +100,9 @@ class World:
         # `range` is measured from the robot's rim: a ray from the centre sees range + radius.
         self.max_dist = self.range + self.radius
         if cell is None:
-            cell = max(self.range / 4.0, math.sqrt(self.size[0] * self.size[1] / MAX_GRID_CELLS))
-        self.grid = EdgeGrid(self.edges, cell, kernel)
+            self.grid = self._default_grid(kernel)
+        else:
+            self.grid = EdgeGrid(self.edges, cell, kernel)
         self.kernel = self.grid.kernel
         """"numba" (compiled hot path, the default) or "numpy" (the reference); same results."""
         self._seg_t = self.grid.packed
@@ -121,6 +126,16 @@ class World:
         # Scratch for the compiled move: one slot per grid entry (an edge may sit in many cells).
         self._near = np.empty(self.grid._cell_edges.size + 1, dtype=np.int64)
         self.reset()
+
+    def _default_grid(self, kernel: str | None) -> EdgeGrid:
+        """The grid of the default cell size (see CELL_FILL and MAX_GRID_CELLS)."""
+        floor = math.sqrt(self.size[0] * self.size[1] / MAX_GRID_CELLS)
+        cell = max(self.range / 4.0, floor)
+        grid = EdgeGrid(self.edges, cell, kernel)
+        while grid.fill > CELL_FILL and cell / 2.0 >= max(self.range / 16.0, floor):
+            cell /= 2.0
+            grid = EdgeGrid(self.edges, cell, kernel)
+        return grid
 
     @classmethod
     def from_stage(
@@ -223,7 +238,7 @@ class World:
         x, y = float(self._pose[0]), float(self._pose[1])
         if self.kernel == "numba":
             g = self.grid
-            distance, hue, _, _ = fastpath.sense(
+            distance, hue, contact = fastpath.sense(
                 x,
                 y,
                 math.cos(h),
@@ -241,10 +256,8 @@ class World:
                 self._edge_active,
                 self._edge_hue,
                 self._tols,
+                self._contact_sensor,
             )
-            contact = np.zeros(self.n_sensors)
-            if self._contact_sensor >= 0:
-                contact[self._contact_sensor] = 1.0
             return Observation(distance=distance, hue=hue, contact=contact)
         cos, sin = self._directions(h)
         dist, edge = self.grid.cast_dirs(x, y, cos, sin, self.max_dist, self._edge_active)
