@@ -8,6 +8,7 @@ run folder's path, as the last line; a stop by SIGINT/SIGTERM exits 130 after a 
 from __future__ import annotations
 
 import json
+import math
 import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -17,6 +18,7 @@ from typing import Any, NoReturn
 import typer
 
 EXIT_BAD_INPUT = 2
+MAX_SEED = 2**64 - 1  # the scenario's bound (numpy's SeedSequence refuses negative seeds)
 
 
 @contextmanager
@@ -34,6 +36,10 @@ def _expected_errors() -> Iterator[None]:
         raise typer.Exit(EXIT_BAD_INPUT) from None
     except (CheckpointError, RunDirError) as exc:
         typer.echo(str(exc), err=True)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    except OSError as exc:  # disk full, no permission: the run folder keeps its last checkpoint
+        where = exc.filename if exc.filename is not None else "colornav"
+        typer.echo(f"{where}: cannot write: {exc.strerror or exc}", err=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
 
 
@@ -66,7 +72,11 @@ def _finish_run(run: Callable[[], Path]) -> None:
 def train(
     scenario: Path = typer.Argument(..., help="Scenario YAML file."),
     seed: int | None = typer.Option(
-        None, "--seed", help="Seed of everything random (default: the scenario's, else 0)."
+        None,
+        "--seed",
+        min=0,
+        max=MAX_SEED,
+        help="Seed of everything random (default: the scenario's, else 0).",
     ),
     out: Path | None = typer.Option(
         None, "--out", help="Run folder to create (default: RESULTS/<scenario>/<time>_s<seed>/)."
@@ -93,8 +103,8 @@ def train(
     with _expected_errors():
         s = load_scenario(scenario)
         overrides = dict(parse_override(item) for item in sets)
-        if iterations_scale <= 0:
-            _fail(f"--iterations-scale: must be > 0 (got {iterations_scale})")
+        if not 0 < iterations_scale < math.inf:  # also refuses nan
+            _fail(f"--iterations-scale: must be a finite number > 0 (got {iterations_scale})")
         if checkpoint_every < 0 or window < 1:
             _fail("--checkpoint-every must be >= 0 and --window >= 1")
         _finish_run(
@@ -156,7 +166,7 @@ def eval_cmd(
     ),
     stages: list[str] = typer.Option([], "--stage", help="Only this stage (repeatable)."),
     seed: int | None = typer.Option(
-        None, "--seed", help="Seed (default: the run's / scenario's, else 0)."
+        None, "--seed", min=0, max=MAX_SEED, help="Seed (default: the run's / scenario's, else 0)."
     ),
     learn: bool = typer.Option(False, "--learn/--no-learn", help="Let the brain learn."),
     passes: int | None = typer.Option(
