@@ -174,6 +174,10 @@ class Brain:
                 f"brain.step: distance, hue and contact must have shape ({n},), got "
                 f"{distance.shape}, {hue.shape}, {contact.shape}"
             )
+        finite = np.isfinite(distance).all() and np.isfinite(hue).all()
+        if not (finite and np.isfinite(contact).all()):
+            # One NaN reaching eq. (9) or (12) would silently poison every weight it touches.
+            raise ValueError("brain.step: distance, hue and contact must be finite (got NaN/inf)")
         if innate not in (-1, 0, 1):
             raise ValueError(f"brain.step: innate must be -1, 0 or +1, got {innate!r}")
         p = self.params
