@@ -174,6 +174,7 @@ class _Run:
                 "world": self.world_rng.bit_generator.state,
             },
             "logs": {"metrics": [m_size, m_rows], "events": [e_size, e_rows]},
+            "trajectory_bytes": self.record.sync() if self.record is not None else None,
             "window": self.window.scalars(),
             "pass": self.pass_tally.scalars(),
         }
@@ -185,7 +186,7 @@ class _Run:
             "run/pass/cells": self.pass_tally.cells_array(),
         }
         if self.record is not None:
-            for k, v in self.record.arrays().items():
+            for k, v in self.record.events().items():
                 arrays[f"run/traj/{k}"] = v
         if world is not None:
             flatten("world", world.get_state(), arrays)
@@ -196,7 +197,22 @@ class _Run:
         path = self.run_dir / runio.CHECKPOINTS / runio.checkpoint_name(g)
         write_checkpoint(path, self.brain, self.extra_arrays(world))
         runio.prune_checkpoints(self.run_dir, self.checkpoint_every, KEEP_CHECKPOINTS)
+        self.remove_spools()
         return path
+
+    def remove_spools(self) -> None:
+        """Delete the pose spools no checkpoint needs: all but the open pass's."""
+        keep = self.record.path if self.record is not None else None
+        for p in (self.run_dir / runio.TRAJECTORIES).glob(".*.part"):
+            if p != keep:
+                p.unlink(missing_ok=True)
+
+    def close(self) -> None:
+        """Flush and close the logs and the open pass's spool (kept for a resume)."""
+        self.metrics.close()
+        self.events.close()
+        if self.record is not None:
+            self.record.close()
 
     def metrics_row(self, kind: str, stage: StageSpec, tally: Tally, targets_left: int) -> None:
         c = self.cursor
@@ -212,6 +228,11 @@ class _Run:
                 "targets_left": targets_left,
             }
         )
+
+
+def _spool_path(run_dir: Path, stage: str, pass_no: int) -> Path:
+    """The open pass's pose spool (runstate.PassRecord), removed when the pass's .npz is written."""
+    return run_dir / runio.TRAJECTORIES / f".{runio.trajectory_name(stage, pass_no)}.part"
 
 
 def _targets_left(world: World, behaviours: list[int]) -> int:
@@ -237,7 +258,8 @@ def _loop(r: _Run) -> None:
                 world.reset()
                 c.pass_open, c.iteration, c.innate = True, 0, 0
                 r.window, r.pass_tally = Tally(), Tally()
-                r.record = PassRecord.start(stage.iterations, world.pose)
+                r.record = PassRecord(_spool_path(r.run_dir, stage.name, pass_no))
+                r.record.add(*(float(v) for v in world.pose))
             elif r.world_state is not None:
                 world.set_state(r.world_state)
                 r.world_state = None
@@ -253,7 +275,7 @@ def _loop(r: _Run) -> None:
                 captured = step.captured >= 0
                 for t in (r.window, r.pass_tally):
                     t.add(c.innate, step.collision, captured, step.moved, cell_of(x, y, cell))
-                r.record.add((x, y, heading))
+                r.record.add(x, y, heading)
                 if step.collision:
                     r.record.collisions.append(iteration)
                 if captured:
@@ -295,6 +317,9 @@ def _loop(r: _Run) -> None:
             r.metrics_row("pass", stage, r.pass_tally, left)
             traj = r.run_dir / runio.TRAJECTORIES / runio.trajectory_name(stage.name, pass_no)
             runio.save_npz(traj, r.record.arrays())
+            # The spool stays until a newer checkpoint exists: the newest one may still point
+            # into it (a resume from there re-runs the end of this pass).
+            r.record.close()
             if task is not None:
                 r.progress.update(task, completed=stage.iterations * pass_no)
             c.pass_open, r.record = False, None
@@ -346,9 +371,9 @@ def _execute(r: _Run, progress: bool, handle_signals: bool) -> Path:
             # has it is complete, whatever happened before).
             write_checkpoint(r.run_dir / runio.FINAL_CHECKPOINT, r.brain, r.extra_arrays(None))
             runio.prune_checkpoints(r.run_dir, r.checkpoint_every, KEEP_CHECKPOINTS, final=True)
+            r.remove_spools()
     except Interrupted:
-        r.metrics.close()
-        r.events.close()
+        r.close()
         runio.update_meta(
             r.run_dir,
             status="interrupted",
@@ -357,8 +382,7 @@ def _execute(r: _Run, progress: bool, handle_signals: bool) -> Path:
         )
         raise
     except BaseException as exc:
-        r.metrics.close()
-        r.events.close()
+        r.close()
         runio.update_meta(
             r.run_dir,
             status="failed",
@@ -517,11 +541,13 @@ def _rebuild(run_dir: Path) -> _Run:
         )
     seed = int(meta["seed"])
     brain_rng, world_rng = seed_streams(seed)
+    runio.remove_temp_files(run_dir)  # half-written files of a killed process
     metrics_path, events_path = run_dir / runio.METRICS, run_dir / runio.EVENTS
     ckpt = newest_checkpoint(run_dir)
     if ckpt is None:
         # Killed before the first checkpoint: iteration 0 is fully defined by config + seed.
-        for p in (metrics_path, events_path, *(run_dir / runio.TRAJECTORIES).glob("*.npz")):
+        traj = run_dir / runio.TRAJECTORIES
+        for p in (metrics_path, events_path, *traj.glob("*.npz"), *traj.glob(".*.part")):
             p.unlink(missing_ok=True)
         for sub in (runio.TRAJECTORIES, runio.CHECKPOINTS):
             (run_dir / sub).mkdir(exist_ok=True)
@@ -574,7 +600,10 @@ def _rebuild(run_dir: Path) -> _Run:
     )
     if cursor.pass_open:
         stage = scenario.curriculum[cursor.stage_index]
-        r.record = PassRecord.restore(stage.iterations, run_arrays(ck, "traj"))
+        r.record = PassRecord(
+            _spool_path(run_dir, stage.name, cursor.pass_no), int(state["trajectory_bytes"])
+        )
+        r.record.restore_events(run_arrays(ck, "traj"))
         r.world_state = world_state(ck)
     return r
 

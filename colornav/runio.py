@@ -120,6 +120,15 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
         raise
 
 
+def remove_temp_files(run_dir: Path) -> None:
+    """Delete the temp files atomic writes leave behind when a process is killed mid-write
+    (`.<name>.<random>.tmp` in the run folder and its checkpoints/ and trajectories/)."""
+    run_dir = Path(run_dir)
+    for folder in (run_dir, run_dir / CHECKPOINTS, run_dir / TRAJECTORIES):
+        for p in folder.glob(".*.tmp"):
+            p.unlink(missing_ok=True)
+
+
 def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode("utf-8"))
 

@@ -1,29 +1,22 @@
-"""What a run counts, and how its exact state is packed into (and out of) a checkpoint.
+"""What a run counts and where its loop stands: the state a checkpoint saves (see runckpt).
 
 `Tally` is the single definition of every number colornav reports: training (metrics.csv) and
 evaluation (the eval JSON) both count through `Tally.add`, so the same pass gives the same numbers
-in both. A checkpoint is a flat dict of arrays (runio.save_npz):
-
-    format           "colornav-run/1"
-    scenario_yaml    the resolved scenario (so a checkpoint is usable away from its run folder)
-    state_json       the loop cursor, RNG states, CSV log sizes and scalar accumulators (JSON)
-    brain/<key>      brain.state_dict()
-    world/<key>      world.get_state(), nested dicts flattened with "/"
-    window/cells, pass/cells    (k, 2) int64 visited cells of the open window and pass, sorted
-    traj/poses       (n + 1, 3) float32 x, y, heading (deg) of the open pass so far
-    traj/collisions, traj/captures   int64 iteration indices within the pass
-    traj/capture_ids the captured objects' ids (unicode array)
+in both. `PassRecord` spools the open pass's trajectory to disk; `Cursor` is the loop's position.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import os
 from dataclasses import dataclass, field, fields
+from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike
+
+from colornav.runio import RunDirError
 
 FORMAT = "colornav-run/1"
 
@@ -82,50 +75,82 @@ class Tally:
         return t
 
 
-@dataclass
 class PassRecord:
-    """The trajectory of one pass as it is being run."""
+    """The trajectory of the open pass, spooled to disk as it is run.
 
-    poses: np.ndarray  # (iterations + 1, 3) float32; row 0 the start pose, row i + 1 after step i
-    n: int = 1  # rows filled
-    collisions: list[int] = field(default_factory=list)  # iteration indices within the pass
-    captures: list[int] = field(default_factory=list)
-    capture_ids: list[str] = field(default_factory=list)
+    Poses go to `trajectories/.<stage>_p<pass>.part` (raw float32 rows x, y, heading; row 0 the
+    start pose, row i + 1 the pose after iteration i), so memory and checkpoints stay small however
+    long a pass is: a checkpoint records only the file's byte size, and resuming cuts the file back
+    to it, as for the CSV logs. At the end of the pass `arrays()` gives the trajectory .npz; the
+    loop deletes a spool once a newer checkpoint no longer needs it.
+    """
 
-    @classmethod
-    def start(cls, iterations: int, pose: ArrayLike) -> PassRecord:
-        poses = np.zeros((iterations + 1, 3), dtype=np.float32)
-        poses[0] = pose
-        return cls(poses=poses)
+    ROW_BYTES = 3 * 4  # x, y, heading as float32
+    FLUSH_ROWS = 4096
 
-    def add(self, pose: ArrayLike) -> None:
-        self.poses[self.n] = pose
-        self.n += 1
+    def __init__(self, path: Path, size: int | None = None) -> None:
+        """A new spool at `path` (`size` None), or an existing one cut back to `size` bytes."""
+        self.path = Path(path)
+        if size is None:
+            self._f = open(self.path, "wb")  # kept open: append-only spool
+        else:
+            if not self.path.is_file() or self.path.stat().st_size < size:
+                raise RunDirError(
+                    f"{self.path}: shorter than the {size} bytes the checkpoint recorded"
+                )
+            with open(self.path, "r+b") as f:
+                f.truncate(size)
+            self._f = open(self.path, "ab")
+        self.rows = (size or 0) // self.ROW_BYTES
+        self._buf: list[float] = []
+        self.collisions: list[int] = []  # iteration indices within the pass
+        self.captures: list[int] = []
+        self.capture_ids: list[str] = []
 
-    def arrays(self) -> dict[str, np.ndarray]:
-        """The trajectories/<stage>_p<pass>.npz content (and the checkpoint's traj/ part)."""
-        p = self.poses[: self.n]
+    def add(self, x: float, y: float, heading: float) -> None:
+        self._buf += (x, y, heading)
+        self.rows += 1
+        if len(self._buf) >= 3 * self.FLUSH_ROWS:
+            self._flush()
+
+    def _flush(self) -> None:
+        if self._buf:
+            self._f.write(np.array(self._buf, dtype=np.float32).tobytes())
+            self._buf.clear()
+
+    def sync(self) -> int:
+        """Make every pose so far durable; return the spool's byte size."""
+        self._flush()
+        self._f.flush()
+        os.fsync(self._f.fileno())
+        return self._f.tell()
+
+    def events(self) -> dict[str, np.ndarray]:
         return {
-            "x": p[:, 0].copy(),
-            "y": p[:, 1].copy(),
-            "heading": p[:, 2].copy(),
             "collision_iterations": np.array(self.collisions, dtype=np.int64),
             "capture_iterations": np.array(self.captures, dtype=np.int64),
             "capture_ids": np.array(self.capture_ids, dtype=np.str_),
         }
 
-    @classmethod
-    def restore(cls, iterations: int, arrays: dict[str, np.ndarray]) -> PassRecord:
-        poses = np.zeros((iterations + 1, 3), dtype=np.float32)
-        n = len(arrays["x"])
-        poses[:n, 0], poses[:n, 1], poses[:n, 2] = arrays["x"], arrays["y"], arrays["heading"]
-        return cls(
-            poses=poses,
-            n=n,
-            collisions=[int(i) for i in arrays["collision_iterations"]],
-            captures=[int(i) for i in arrays["capture_iterations"]],
-            capture_ids=[str(s) for s in arrays["capture_ids"]],
-        )
+    def restore_events(self, arrays: dict[str, np.ndarray]) -> None:
+        self.collisions = [int(i) for i in arrays["collision_iterations"]]
+        self.captures = [int(i) for i in arrays["capture_iterations"]]
+        self.capture_ids = [str(s) for s in arrays["capture_ids"]]
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The trajectories/<stage>_p<pass>.npz content: x, y, heading and the event indices."""
+        self.sync()
+        poses = np.fromfile(self.path, dtype=np.float32).reshape(-1, 3)
+        return {
+            "x": poses[:, 0].copy(),
+            "y": poses[:, 1].copy(),
+            "heading": poses[:, 2].copy(),
+            **self.events(),
+        }
+
+    def close(self) -> None:
+        if not self._f.closed:
+            self._f.close()
 
 
 @dataclass

@@ -142,7 +142,7 @@ def test_checkpoint_holds_the_exact_state(run: Path, multi: Scenario) -> None:
     size, rows = ck.state["logs"]["metrics"]
     text = (run / runio.METRICS).read_bytes()[:size].decode()
     assert text.count("\n") == rows + 1 and text.endswith("\n")
-    assert ck.arrays["run/traj/x"].shape == (401,)
+    assert ck.state["trajectory_bytes"] == 401 * 3 * 4  # start pose + 400 poses, float32 x 3
     assert set(ck.arrays) >= {"world/pose", "world/alive", "run/state_json", "run/scenario_yaml"}
     assert read_checkpoint(run / runio.FINAL_CHECKPOINT).finished
 
