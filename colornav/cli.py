@@ -11,6 +11,7 @@ from pathlib import Path
 import typer
 
 from colornav import cli_run
+from colornav.baselines import cli as baselines_cli
 from colornav.scenario import ScenarioError, load_scenario
 
 app = typer.Typer(
@@ -21,6 +22,7 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
 )
 cli_run.register(app)  # train, resume, eval, plot, animate
+baselines_cli.register(app)  # baseline, plot-baselines (issue 8)
 
 
 def fail(message: str, code: int = 2) -> None:

@@ -1,0 +1,33 @@
+"""Baselines for the paper's brain on the same scenarios: `paper` (the brain, learning online as
+in `colornav train`), `random`, `braitenberg` (hand-wired, told the hue meanings) and `ppo`
+(Stable-Baselines3 through `colornav.envs.ColorNavEnv`, the optional `rl` extra).
+
+`run_baselines(...)` (colornav.baselines.runner) writes one comparison folder; `colornav
+baseline` is its command. Submodules are imported on first use, so `colornav --help` stays fast.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+_EXPORTS = {
+    "AGENTS": "colornav.baselines.agents",
+    "make_agent": "colornav.baselines.agents",
+    "BraitenbergAgent": "colornav.baselines.braitenberg",
+    "CurveRecorder": "colornav.baselines.curves",
+    "Targets": "colornav.baselines.curves",
+    "run_online": "colornav.baselines.runner",
+    "run_baselines": "colornav.baselines.runner",
+    "run_ppo": "colornav.baselines.ppo",
+    "format_table": "colornav.baselines.table",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'colornav.baselines' has no attribute '{name}'")
+    return getattr(importlib.import_module(module), name)
