@@ -24,7 +24,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from colornav.brain import Brain
-from colornav.experiment import new_world, untrained_brain
+from colornav.runner import new_world, untrained_brain
 from colornav.runstate import Tally, cell_of
 from colornav.scenario import Scenario
 
