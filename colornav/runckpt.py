@@ -18,9 +18,10 @@ from __future__ import annotations
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from colornav import runio
 from colornav.brain import Brain
@@ -29,6 +30,72 @@ from colornav.runstate import FORMAT, unflatten, unpack_json
 from colornav.scenario import Scenario, ScenarioError, parse_scenario, scenario_hash
 
 RUN = "run/"
+
+
+Count = Annotated[int, Field(ge=0)]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True)
+
+
+class _TallyState(_Strict):
+    iterations: int = Field(ge=0)
+    collisions: int = Field(ge=0)
+    captures: int = Field(ge=0)
+    attractive_contacts: int = Field(ge=0)
+    repulsive_contacts: int = Field(ge=0)
+    distance: float = Field(ge=0, allow_inf_nan=False)
+
+
+class _CursorState(_Strict):
+    stage_index: int = Field(ge=0)
+    pass_no: int = Field(ge=1)
+    iteration: int = Field(ge=0)
+    global_iteration: int = Field(ge=0)
+    innate: int = Field(ge=-1, le=1)
+    pass_open: bool
+    finished: bool
+
+
+class _RunState(_Strict):
+    """run/state_json as written by runner.Run.extra_arrays; checked before anything uses it."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, populate_by_name=True)
+
+    cursor: _CursorState
+    seed: int = Field(ge=0)
+    scenario_hash: str
+    checkpoint_every: int = Field(ge=0)
+    window_size: int = Field(ge=1)
+    rng: dict[str, dict[str, Any]]
+    logs: dict[str, tuple[Count, Count]]  # (bytes, rows) of metrics.csv and events.csv
+    trajectory_bytes: int | None = Field(ge=0)
+    window: _TallyState
+    pass_: _TallyState = Field(alias="pass")
+
+
+def _state_problem(text: str, scenario: Scenario) -> str | None:
+    """Why the JSON `text` cannot be this scenario's run state, or None."""
+    try:
+        st = _RunState.model_validate_json(text)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        where = ".".join(str(p) for p in err["loc"]) or "state"
+        return f"{where}: {err['msg']}"
+    if set(st.rng) != {"brain", "world"} or set(st.logs) != {"metrics", "events"}:
+        return "rng / logs: wrong keys"
+    c, stages = st.cursor, scenario.curriculum
+    if c.finished:
+        return None if c.stage_index == len(stages) else "cursor: finished before the last stage"
+    if c.stage_index >= len(stages):
+        return f"cursor: stage {c.stage_index} of a {len(stages)}-stage curriculum"
+    stage = stages[c.stage_index]
+    if c.pass_no > stage.repeat or c.iteration > stage.iterations:
+        return f"cursor: pass {c.pass_no} iteration {c.iteration} outside stage '{stage.name}'"
+    if c.pass_open and st.trajectory_bytes is None:
+        return "trajectory_bytes: missing for an open pass"
+    return None
 
 
 def write_checkpoint(path: Path, brain: Brain, extra: dict[str, np.ndarray]) -> None:
@@ -87,7 +154,11 @@ def read_checkpoint(
             raise CheckpointError(f"{path}: bad scenario inside: {exc.problems[0]}") from None
         except (KeyError, ValueError) as exc:
             raise CheckpointError(f"{path}: bad run state ({exc})") from None
-        if not isinstance(state, dict) or state.get("scenario_hash") != scenario_hash(inner):
+        problem = _state_problem(str(raw[RUN + "state_json"]), inner)
+        if problem is not None:
+            raise CheckpointError(f"{path}: bad run state: {problem}")
+        assert isinstance(state, dict)
+        if state["scenario_hash"] != scenario_hash(inner):
             raise CheckpointError(f"{path}: the scenario inside does not match its recorded hash")
     target = scenario if scenario is not None else inner
     if target is None:

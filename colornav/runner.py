@@ -284,8 +284,11 @@ def rebuild(run_dir: Path) -> Run:
     for path, key in ((metrics_path, "metrics"), (events_path, "events")):
         size, rows = state["logs"][key]
         runio.truncate_log(path, int(size), int(rows))
-    brain_rng.bit_generator.state = state["rng"]["brain"]
-    world_rng.bit_generator.state = state["rng"]["world"]
+    try:
+        brain_rng.bit_generator.state = state["rng"]["brain"]
+        world_rng.bit_generator.state = state["rng"]["world"]
+    except (TypeError, ValueError, KeyError) as exc:
+        raise runio.RunDirError(f"{ckpt}: bad random generator state ({exc})") from None
     cursor = Cursor(**state["cursor"])
     r = Run(
         run_dir=run_dir,

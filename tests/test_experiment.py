@@ -17,7 +17,7 @@ from run_helpers import (
 )
 
 from colornav import experiment, runio
-from colornav.checkpoint import load_brain, load_npz
+from colornav.checkpoint import CheckpointError, load_brain, load_npz
 from colornav.evaluate import KEYS, evaluate
 from colornav.runckpt import read_checkpoint
 from colornav.scenario import Scenario, parse_scenario
@@ -200,3 +200,25 @@ def test_corridor_first_contact_in_events(tmp_path: Path) -> None:
     assert (event["object"], event["behaviour"], event["collision"]) == ("<walls>", "-1", "1")
     assert float(event["x"]) == pytest.approx(29.5, abs=1e-6)
     assert int(event["sensor"]) == 33  # straight ahead: the middle one of 67
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (lambda st: st["cursor"].update(stage_index=9), "cursor: stage 9"),
+        (lambda st: st["logs"].update(metrics=[-1, 2]), "logs"),
+        (lambda st: st.pop("rng"), "rng"),
+        (lambda st: st.update(scenario_hash="0" * 64), "does not match its recorded hash"),
+    ],
+)
+def test_tampered_run_state_is_refused(
+    tmp_path: Path, run: Path, edit: object, message: str
+) -> None:
+    arrays = load_npz(run / "checkpoints" / "ckpt_3000.npz")
+    state = json.loads(str(arrays["run/state_json"]))
+    edit(state)  # type: ignore[operator]
+    arrays["run/state_json"] = np.array(json.dumps(state))
+    bad = tmp_path / "bad.npz"
+    runio.save_npz(bad, arrays)
+    with pytest.raises(CheckpointError, match=message):
+        read_checkpoint(bad)
