@@ -42,7 +42,9 @@ def locate(path: Path, lines: Lines, source: str) -> tuple[Where, Path]:
 
 def format_problem(where: Where, local: Path, message: str) -> str:
     head = f"{where.source}:{where.line}:" if where.line > 0 else f"{where.source}:"
-    field = fmt_path(local)
+    # Keys are user text: a 1 MB key is shown by its start, so a problem stays a readable line.
+    short = tuple(k[:37] + "..." if isinstance(k, str) and len(k) > 40 else k for k in local)
+    field = fmt_path(short)
     via = f" (included from {where.via})" if where.via else ""
     return f"{head} {field + ': ' if field else ''}{message}{via}"
 
@@ -123,7 +125,8 @@ def model_at(path: Path, root: type[BaseModel] = Scenario) -> type[BaseModel] | 
 def unknown_key_message(parent: Path, key: str, root: type[BaseModel] = Scenario) -> str:
     model = model_at(parent, root)
     hint = suggest(key, field_keys(model)) if model is not None else ""
-    return f"unknown key '{key}'{hint}"
+    shown = key if len(key) <= 40 else key[:37] + "..."  # a 1 MB key is not echoed in full
+    return f"unknown key '{shown}'{hint}"
 
 
 _TYPE_WORDS = {
@@ -160,7 +163,7 @@ def _problem(err: Any) -> tuple[Path, str]:
     ctx: dict[str, Any] = err.get("ctx") or {}
     got = describe(err.get("input"))
     if loc and loc[-1] == "[key]":  # a dict key failed its constraint
-        return loc[:-1], f"name '{loc[-2]}' is not valid: use {NAME_RULE}"
+        return loc[:-1], f"name {describe(str(loc[-2]))} is not valid: use {NAME_RULE}"
     if kind == "extra_forbidden":
         return loc[:-1], unknown_key_message(loc[:-1], str(loc[-1]))
     if kind == "missing" and loc and isinstance(loc[-1], int):  # a tuple [x, y] too short
