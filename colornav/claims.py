@@ -13,7 +13,9 @@ Definitions used throughout (docs/reproduction.md repeats them):
   range of the robot's rim. The capture is reactive when, in that approach, the robot was at
   least `APPROACH_RADII` robot radii from the target's surface (it came from afar, not from a
   bounce next to it) and its heading turned towards the target by at least `TURN_MIN` degrees
-  in total (the sum of each turn signed by the side the target was on).
+  in total, counting only iterations in which the attraction repertoire (AR) was active (the
+  sum of each such turn signed by the side the target was on): a turn made only to avoid a wall
+  does not count as seeking.
 - **contacts before seeking**: attractive contacts during training before the first reactive
   capture (infinite if none occurs).
 - Ratios of counts use one pseudo-event on each side, (a + 1) / (b + 1), so a seed with zero
@@ -53,11 +55,14 @@ def reactive_capture(
     target: BaseGeometry,
     radius: float,
     sensor_range: float,
+    attract: NDArray[np.bool_] | None = None,
 ) -> bool:
     """Whether the capture at step `t_capture` was reactive (see the module docstring).
 
     `poses` (n + 1, 3) x, y, heading (deg) before each step; `turns` (n,) the turn of each step;
-    `contact` (n,) the behaviour code at the end of each step.
+    `contact` (n,) the behaviour code at the end of each step; `attract` (n,) whether the
+    attraction repertoire (AR) was active in each step: only those steps' turns count (None:
+    every step), so a turn made only to avoid a wall is not taken for seeking.
     """
     before = np.flatnonzero(contact[:t_capture] != 0)
     # The step after a contact turns by the reflex, not by the network: start after it.
@@ -75,7 +80,10 @@ def reactive_capture(
     c = target.centroid
     bearing = np.degrees(np.arctan2(c.y - poses[rows, 1], c.x - poses[rows, 0])) - poses[rows, 2]
     bearing = (bearing + 180.0) % 360.0 - 180.0
-    towards = float(np.sum(turns[rows] * np.sign(bearing)))
+    signed = turns[rows] * np.sign(bearing)
+    if attract is not None:
+        signed = np.where(attract[rows], signed, 0.0)
+    towards = float(np.sum(signed))
     return towards >= TURN_MIN
 
 

@@ -217,7 +217,9 @@ def _setup(specs: dict[str, Any], meta: dict[str, Any]) -> list[str]:
         f"reflex turn following the previous contact), the final run of iterations with the "
         f"target within sensor range; the robot was at least {APPROACH_RADII:g} robot radii "
         f"from the target's surface in it, and its heading turned towards the target by at "
-        f"least {TURN_MIN:g} degrees in total (each turn signed by the target's side). "
+        f"least {TURN_MIN:g} degrees in total (each turn signed by the target's side), counting "
+        "only iterations in which the attraction repertoire (AR) was active, so that turns "
+        "made to avoid walls are not taken for seeking. "
         "'Attractive contacts before seeking' counts captures before the first reactive one.",
         "- **Intervals**: median over seeds (share of seeds for claims 5 and 6a) with a 95% "
         "percentile bootstrap interval over seeds (4000 resamples, seeded Generator).",

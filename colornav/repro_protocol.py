@@ -60,6 +60,7 @@ def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[s
     poses[0] = world.pose
     turns = np.empty(iterations, dtype=np.float64)
     contact = np.zeros(iterations, dtype=np.int8)  # behaviour at the end of each step
+    attract = np.zeros(iterations, dtype=np.bool_)  # any AR neuron active in the step
     tally = Tally()
     cell = 2.0 * world.radius
     collisions: list[int] = []
@@ -68,6 +69,8 @@ def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[s
     for t in range(iterations):
         obs = world.sense()
         turn = brain.step(obs.distance, obs.hue, obs.contact, innate, learn=learn)
+        trace = brain.last
+        attract[t] = trace is not None and bool(trace.ar.max() > 0.0)
         step = world.step(turn)
         innate = int(step.behaviour)
         pose = world.pose
@@ -82,7 +85,9 @@ def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[s
             captures.append((t, int(step.captured)))
     objs = world.objects
     reactive = [
-        reactive_capture(poses, turns, contact, t, objs.geoms[k], world.radius, world.range)
+        reactive_capture(
+            poses, turns, contact, t, objs.geoms[k], world.radius, world.range, attract
+        )
         for t, k in captures
     ]
     row = tally.row()

@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from colornav import runio
-from colornav.sweep import JOB_JSON, RUNS, TMP, Job, make_job_id
+from colornav.sweep_job import JOB_JSON, RUNS, TMP, Job, make_job_id
 
 RECORD = "record.json"
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"

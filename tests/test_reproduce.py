@@ -108,3 +108,15 @@ def test_contacts_before_seeking_and_bootstrap() -> None:
     med, lo, hi = bootstrap([1.0, 2.0, 3.0, 4.0, 100.0], rng=np.random.default_rng(1))
     assert med == 3.0 and lo <= med <= hi
     assert bootstrap([2.0, 2.0]) == (2.0, 2.0, 2.0)
+
+
+def test_reactive_capture_counts_only_turns_made_while_attraction_is_active() -> None:
+    n = 20
+    poses, turns = _straight(n)
+    turns[:] = 2.0
+    target = Point(-1.0, n * 0.35 + 1.0).buffer(0.7)
+    contact = np.zeros(n, dtype=np.int8)
+    contact[-1] = 1
+    off = np.zeros(n, dtype=bool)
+    assert not reactive_capture(poses, turns, contact, n - 1, target, 0.5, 10.0, off)
+    assert reactive_capture(poses, turns, contact, n - 1, target, 0.5, 10.0, ~off)
