@@ -24,6 +24,9 @@ if TYPE_CHECKING:
     from colornav.brain.params import BrainParams
 
 FORMAT_VERSION = 1
+MAX_NPZ_BYTES = 1 << 30
+"""Largest total unpacked size of the arrays `load_npz` reads (1 GiB, ~20 times the checkpoint of
+the largest brain a scenario allows): a 2 MB zip bomb inflating to gigabytes is refused unread."""
 BRAIN_PREFIX = "brain/"
 _META_KEYS = ("format_version", "config_hash", "params_json")
 
@@ -79,6 +82,15 @@ def load_npz(path: str | os.PathLike[str]) -> Arrays:
     path = Path(path)
     if not path.is_file():
         raise CheckpointError(f"{path}: no such checkpoint file")
+    try:  # the sizes the zip directory declares, before anything is inflated
+        with zipfile.ZipFile(path) as zf:
+            unpacked = sum(info.file_size for info in zf.infolist())
+    except (OSError, ValueError, zipfile.BadZipFile):
+        unpacked = 0  # not a zip: np.load below says what it is
+    if unpacked > MAX_NPZ_BYTES:
+        raise CheckpointError(
+            f"{path}: arrays would take {unpacked:,} bytes unpacked, more than {MAX_NPZ_BYTES:,}"
+        )
     try:
         data = np.load(path, allow_pickle=False)
         if not isinstance(data, np.lib.npyio.NpzFile):
@@ -95,6 +107,8 @@ def load_npz(path: str | os.PathLike[str]) -> Arrays:
     except (OSError, EOFError, zipfile.BadZipFile, zlib.error, KeyError) as exc:
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise CheckpointError(f"{path}: unreadable checkpoint: {msg}") from None
+    except MemoryError:  # a header claiming a huge shape for a few bytes of data
+        raise CheckpointError(f"{path}: unreadable checkpoint: an array too large") from None
 
 
 def _text_array(text: str) -> NDArray[np.uint8]:
