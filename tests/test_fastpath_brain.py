@@ -1,0 +1,202 @@
+"""The brain's compiled twins (colornav/brain/compiled.py) against its NumPy code: whole brains
+stepped side by side, each kernel on random inputs, and the near-ties that must fall back."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from colornav.brain import Brain, BrainParams, compiled, preset_params
+from colornav.brain import repertoires as rep
+from colornav.jit import ENV_VAR, HAVE_NUMBA
+from colornav.sensors import NO_HUE
+
+pytestmark = pytest.mark.skipif(not HAVE_NUMBA, reason="numba not installed")
+
+SEEDS = st.integers(min_value=0, max_value=2**32 - 1)
+VARIANTS: list[dict[str, Any]] = [
+    {},
+    {"preset": "literal"},
+    {"ci_reasoning": "argmin", "ci_silent": "centre_empty", "pi_map_rate": 0.0},
+    {"ci_silent": "never", "pi_learning": "hue", "ci_empty": "argmin", "window": 1},
+    {"columns": 7, "neurons": 3, "window": 9, "ci_acceptance_distance": "after", "eta": 1.0},
+]
+
+
+def brains(params: BrainParams, n: int, seed: int) -> tuple[Brain, Brain]:
+    """(compiled, NumPy) brains with the same initial weights."""
+    pair = []
+    for kernel in ("numba", "numpy"):
+        with pytest.MonkeyPatch.context() as mp:
+            mp.setenv(ENV_VAR, kernel)
+            pair.append(Brain(params, n, 15.0, np.random.default_rng(seed), fov=180.0))
+    return pair[0], pair[1]
+
+
+def same_brains(a: Brain, b: Brain) -> None:
+    sa, sb = a.state_dict(), b.state_dict()
+    for key in sa:
+        assert np.array_equal(sa[key], sb[key]), key
+    ta, tb = a.last, b.last
+    assert ta is not None and tb is not None
+    for field in ta.__dataclass_fields__:
+        assert np.array_equal(getattr(ta, field), getattr(tb, field)), field
+
+
+def observation(rng: np.random.Generator, n: int, hues: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Distances in [0, 1] (some exactly 1: nothing seen), hues from a few classes or NO_HUE."""
+    distance = np.where(rng.random(n) < 0.3, 1.0, rng.random(n))
+    hue = np.where(distance < 1.0, rng.choice(hues, n), NO_HUE)
+    return distance, hue
+
+
+@pytest.mark.parametrize("variant", range(len(VARIANTS)))
+@settings(max_examples=8, deadline=None)
+@given(seed=SEEDS)
+def test_compiled_and_numpy_brains_step_identically(variant: int, seed: int) -> None:
+    raw = dict(VARIANTS[variant])
+    params = preset_params(raw.pop("preset", "default"), **raw)
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(params.window, 80))
+    fast, ref = brains(params, n, seed)
+    assert fast._compiled and not ref._compiled
+    hues = rng.uniform(0.0, 1.0, 3)
+    # Slowly drifting inputs with frequent contacts: the converged CI neurons and the exact
+    # ties of the real loop appear within a few hundred steps.
+    distance, hue = observation(rng, n, hues)
+    for _ in range(400):
+        if rng.random() < 0.3:
+            distance, hue = observation(rng, n, hues)
+        contact = np.zeros(n)
+        innate = int(rng.choice([0, 0, 0, 1, -1]))
+        if innate:
+            contact[int(rng.integers(n))] = 1.0
+        learn = bool(rng.random() < 0.9)
+        assert fast.step(distance, hue, contact, innate, learn) == ref.step(
+            distance, hue, contact, innate, learn
+        )
+        same_brains(fast, ref)
+
+
+# -- kernels on their own ----------------------------------------------------------------------
+@settings(max_examples=50, deadline=None)
+@given(seed=SEEDS, q=st.integers(1, 30), n=st.integers(1, 15), m=st.integers(1, 9))
+def test_associate_matches_the_numpy_reasoning(seed: int, q: int, n: int, m: int) -> None:
+    rng = np.random.default_rng(seed)
+    pi_w, ci_w = rng.random((q, n, m)), rng.random((q, n, m))
+    x_d, x_h = rng.random((q, m)), rng.random((q, m))
+    # Ties the kernel must settle exactly: duplicated neurons and inputs equal to a prototype.
+    if n > 1:
+        pi_w[:, 1] = pi_w[:, 0]
+        ci_w[:, -1] = ci_w[:, 0]
+    x_h[0] = ci_w[0, 0]
+    u, accept = rng.random((q, n)), rng.uniform(0.0, 1.5, (q, n))
+    accept[0, 0] = 0.0
+    ar_w, rr_w = rng.random((q, n)), rng.random((q, n))
+    silent = rng.random(q) < 0.3
+    for acc in (accept, None):
+        got = compiled.associate(pi_w, x_d, u, ci_w, x_h, silent, acc, ar_w, rr_w, 1.3, 1.1, 0.9)
+        assert got is not None
+        pi_win, ci_win, ar, rr, both = got
+        cols = np.arange(q)
+        want_pi = rep.pi_winners(pi_w, x_d)
+        want_ci = rep.ci_winners(ci_w, x_h, silent, acc)
+        pi_out = u[cols, want_pi]
+        want_ar = rep.association_outputs(rep.association_sums(pi_out, ar_w, want_ci), 1.3, 1.1)
+        want_rr = rep.association_outputs(rep.association_sums(pi_out, rr_w, want_ci), 1.3, 0.9)
+        assert np.array_equal(pi_win, want_pi) and np.array_equal(ci_win, want_ci)
+        assert np.array_equal(ar, want_ar) and np.array_equal(rr, want_rr)
+        assert np.array_equal(both, np.concatenate((want_ar, want_rr)))
+
+
+def test_converged_neurons_are_decided_exactly_and_true_near_ties_fall_back() -> None:
+    q, n, m = 2, 3, 5
+    x = np.full((q, m), 0.333)
+    w = np.tile(x[:, None, :], (1, n, 1))
+    w[:, 1] += np.spacing(0.333)  # one ulp from the input in every component
+    accept = np.full((q, n), 1e-16)  # d = sqrt(5) ulp ~ 1.2e-16: right at the acceptance edge
+    accept[:, 1] = np.sqrt(rep.squared_distances(w, x)[:, 1])
+    zeros = np.zeros((q, n))
+    silent = np.zeros(q, dtype=bool)
+    got = compiled.associate(w, x, zeros, w, x, silent, accept, zeros, zeros, 1.0, 1.0, 1.0)
+    assert got is not None  # every square and sum is exact: no rounding to worry about
+    assert np.array_equal(got[1], rep.ci_winners(w, x, silent, accept))
+    # Two different prototypes whose distances differ by about one rounding: ambiguous.
+    w2 = np.array([[[0.1, 0.2, 0.3], [0.3, 0.2, 0.1]]])
+    x2 = np.array([[0.2, 0.2, 0.2 + 1e-17]])
+    z = np.zeros((1, 2))
+    s = np.zeros(1, dtype=bool)
+    assert compiled.associate(w2, x2, z, w2, x2, s, None, z, z, 1.0, 1.0, 1.0) is None
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=SEEDS, q=st.integers(1, 30), n=st.integers(1, 15), m=st.integers(1, 9))
+def test_activity_map_and_input_kernels_match_numpy(seed: int, q: int, n: int, m: int) -> None:
+    rng = np.random.default_rng(seed)
+    winners = rng.integers(0, n, q)
+    e = rng.uniform(0.0, 2.0, (q, n))
+    e_ref = e.copy()
+    compiled.activity_update(e, winners, 0.028, 0.013, 2.0)
+    rep.activity_update(e_ref, winners, 0.028, 0.013, 2.0)
+    assert np.array_equal(e, e_ref)
+
+    w, x, h, rate = rng.random((q, n, m)), rng.random((q, m)), rng.random((n, n)), rng.random(q)
+    rate[rng.random(q) < 0.3] = 0.0
+    w_ref = w.copy()
+    compiled.map_update(w, x, h, rate, winners)
+    w_ref += (h[winners] * rate[:, None])[:, :, None] * (x[:, None, :] - w_ref)
+    assert np.array_equal(w, w_ref)
+
+    sensors = int(rng.integers(m, 80))
+    distance = rng.random(sensors)
+    hue = np.where(rng.random(sensors) < 0.4, NO_HUE, rng.random(sensors))
+    windows = rng.integers(0, sensors, (q, m))
+    centres = windows[:, m // 2]
+    seen = hue >= 0.0
+    for mode, want in (
+        ("never", np.zeros(q, dtype=bool)),
+        ("window_empty", ~seen[windows].any(axis=1)),
+        ("centre_empty", ~seen[centres]),
+    ):
+        x_d, x_h, silent = compiled.column_inputs(
+            distance, hue, windows, centres, -0.5, compiled.SILENT_MODES[mode]
+        )
+        assert np.array_equal(x_d, distance[windows])
+        assert np.array_equal(x_h, np.where(seen, hue, -0.5)[windows])
+        assert np.array_equal(silent, want)
+
+    bad = distance.copy()
+    assert compiled.all_finite(distance, hue, bad)
+    bad[-1] = np.nan
+    assert not compiled.all_finite(distance, hue, bad)
+
+
+def test_a_brain_on_a_near_tie_takes_the_numpy_reasoning(monkeypatch: pytest.MonkeyPatch) -> None:
+    params = BrainParams()
+    fast, ref = brains(params, 67, 1)
+    state = fast.state_dict()
+    distance, hue = np.full(67, 0.2), np.full(67, 0.5)
+    cols = fast.column_windows
+    # Column 0's PI neurons 0 and 1: mirror images around the input, distances within rounding.
+    x = distance[cols[0]]
+    delta = np.array([1.0, 2.0, 3.0, -3.0, -2.0])[: x.size] * 1e-3
+    state["pi_w"][0, 0] = x + delta
+    state["pi_w"][0, 1] = x - delta[::-1]
+    for b in (fast, ref):
+        b.load_state_dict(state)
+    fallbacks = []
+    real = compiled.associate
+
+    def counting(*args: Any) -> Any:
+        got = real(*args)
+        fallbacks.append(got is None)
+        return got
+
+    monkeypatch.setattr(compiled, "associate", counting)
+    assert fast.step(distance, hue, np.zeros(67), 0) == ref.step(distance, hue, np.zeros(67), 0)
+    same_brains(fast, ref)
+    assert fallbacks == [True]
