@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from colornav.brain import actuator as act
+from colornav.brain import compiled
 from colornav.brain import innate as reflex
 from colornav.brain import repertoires as rep
 from colornav.brain.params import BrainParams
@@ -31,6 +32,7 @@ from colornav.brain.wiring import (
     sensor_angles_deg,
     sensor_to_column,
 )
+from colornav.jit import resolve_kernel
 
 try:  # the sensor module owns the constant; the brain must not depend on it existing
     from colornav.sensors import NO_HUE
@@ -102,6 +104,9 @@ class Brain:
         self._mag = p.reflex_turn * self.max_turn
         self._acceptance_in_reasoning = p.ci_reasoning == "accepted"
         self._map_rate = np.full(q, p.pi_map_rate * p.eta)
+        # Compiled twins of the hot steps (colornav/brain/compiled.py), same results as NumPy.
+        self._compiled = resolve_kernel(None) == "numba"
+        self._silent_mode = compiled.SILENT_MODES[p.ci_silent]
 
         # Learned state. PI and CI prototypes start anywhere in the input range [0, 1].
         self._pi_w = rng.uniform(0.0, 1.0, (q, n_neur, m))
@@ -126,6 +131,15 @@ class Brain:
     def _inputs(
         self, distance: FloatArray, hue: FloatArray
     ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
+        if self._compiled:
+            return compiled.column_inputs(
+                distance,
+                hue,
+                self._windows,
+                self._centres,
+                self.params.no_hue_value,
+                self._silent_mode,
+            )
         seen = hue >= 0.0  # NO_HUE (and any negative value) means nothing in range
         x_d = distance[self._windows]
         x_h = np.where(seen, hue, self.params.no_hue_value)[self._windows]
@@ -140,6 +154,27 @@ class Brain:
 
     def _reason(self, x_d: FloatArray, x_h: FloatArray, silent: NDArray[np.bool_]) -> _Reasoning:
         p = self.params
+        if self._compiled:
+            accept = self._ci_m if self._acceptance_in_reasoning else None
+            fast = compiled.associate(
+                self._pi_w,
+                x_d,
+                self._pi_u,
+                self._ci_w,
+                x_h,
+                silent,
+                accept,
+                self._ar_w,
+                self._rr_w,
+                p.alpha,
+                p.phi_ar,
+                p.phi_rr,
+            )  # (1)-(5); None on a near-tie of distances: then NumPy decides
+            if fast is not None:
+                pi_win, ci_win, ar, rr, ar_rr = fast
+                y = act.actuator_activations(self._act_w, ar_rr, p.tanh_slope)  # (6)
+                turn = act.read_out(y, self.directions, self.max_turn)  # (7)
+                return _Reasoning(pi_win, ci_win, ar, rr, y, turn)
         cols = np.arange(p.columns)
         pi_win = rep.pi_winners(self._pi_w, x_d)  # (2)
         pi_out = self._pi_u[cols, pi_win]  # (1): the winner's u, the rest 0
@@ -174,8 +209,15 @@ class Brain:
                 f"brain.step: distance, hue and contact must have shape ({n},), got "
                 f"{distance.shape}, {hue.shape}, {contact.shape}"
             )
-        finite = np.isfinite(distance).all() and np.isfinite(hue).all()
-        if not (finite and np.isfinite(contact).all()):
+        if self._compiled:
+            finite = compiled.all_finite(distance, hue, contact)
+        else:
+            finite = bool(
+                np.isfinite(distance).all()
+                and np.isfinite(hue).all()
+                and np.isfinite(contact).all()
+            )
+        if not finite:
             # One NaN reaching eq. (9) or (12) would silently poison every weight it touches.
             raise ValueError("brain.step: distance, hue and contact must be finite (got NaN/inf)")
         if innate not in (-1, 0, 1):
@@ -185,7 +227,8 @@ class Brain:
         res = self._reason(x_d, x_h, silent)
         learning_now = learn and innate != 0
         e_before = self._pi_e.copy() if learning_now else self._pi_e
-        rep.activity_update(self._pi_e, res.pi_win, p.gain, p.loss, p.e_max)  # (3)
+        update = compiled.activity_update if self._compiled else rep.activity_update
+        update(self._pi_e, res.pi_win, p.gain, p.loss, p.e_max)  # (3)
         self._since = min(self._since + 1, _SINCE_MAX)
 
         turn = res.turn
@@ -217,8 +260,11 @@ class Brain:
             if pi_cols.size:
                 rate = rate.copy()
                 rate[pi_cols] = 0.0
-            gain = self._h[res.pi_win] * rate[:, None]
-            self._pi_w += gain[:, :, None] * (x_d[:, None, :] - self._pi_w)
+            if self._compiled:
+                compiled.map_update(self._pi_w, x_d, self._h, rate, res.pi_win)
+            else:
+                gain = self._h[res.pi_win] * rate[:, None]
+                self._pi_w += gain[:, :, None] * (x_d[:, None, :] - self._pi_w)
 
         self._steps += 1
         self._last = res
