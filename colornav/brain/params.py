@@ -112,7 +112,7 @@ class BrainParams(BaseModel):
 
     # --- where learning happens on a contact ---
     pi_map_rate: float = Field(
-        0.05,
+        0.01,
         ge=0,
         le=1,
         description="eq. (9) also applied every iteration in every column at rate "
