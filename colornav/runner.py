@@ -281,15 +281,37 @@ def rebuild(run_dir: Path) -> Run:
         )
     if int(state["seed"]) != seed:
         raise runio.RunDirError(f"{ckpt}: seed {state['seed']} but {runio.META} says {seed}")
-    for path, key in ((metrics_path, "metrics"), (events_path, "events")):
-        size, rows = state["logs"][key]
-        runio.truncate_log(path, int(size), int(rows))
+    # Everything that can refuse the checkpoint is checked before the first write (the cuts of
+    # the logs and the pose spool), so a refused resume leaves the folder exactly as it was.
     try:
         brain_rng.bit_generator.state = state["rng"]["brain"]
         world_rng.bit_generator.state = state["rng"]["world"]
     except (TypeError, ValueError, KeyError) as exc:
         raise runio.RunDirError(f"{ckpt}: bad random generator state ({exc})") from None
-    cursor = Cursor(**state["cursor"])
+    cuts = [(metrics_path, *state["logs"]["metrics"]), (events_path, *state["logs"]["events"])]
+    try:
+        cursor = Cursor(**state["cursor"])
+        window = Tally.restore(state["window"], ck.arrays["run/window/cells"])
+        pass_tally = Tally.restore(state["pass"], ck.arrays["run/pass/cells"])
+        if cursor.pass_open:
+            stage = scenario.curriculum[cursor.stage_index]
+            new_world(stage, scenario).set_state(world_state(ck))  # refuses another world's
+            arrays = run_arrays(ck, "traj")
+            pass_events = {
+                k: arrays[k] for k in ("collision_iterations", "capture_iterations", "capture_ids")
+            }
+            spool = spool_path(run_dir, stage.name, cursor.pass_no)
+            cuts.append((spool, int(state["trajectory_bytes"]), 0))
+    except (TypeError, ValueError, KeyError) as exc:
+        raise runio.RunDirError(f"{ckpt}: bad run state ({exc})") from None
+    for path, size, _ in cuts:
+        if not path.is_file() or path.stat().st_size < int(size):
+            raise runio.RunDirError(
+                f"{path}: shorter than the {size} bytes {ckpt.name} recorded; the run cannot be "
+                "resumed exactly"
+            )
+    for path, size, rows in cuts[:2]:
+        runio.truncate_log(path, int(size), int(rows))
     r = Run(
         run_dir=run_dir,
         scenario=scenario,
@@ -304,14 +326,14 @@ def rebuild(run_dir: Path) -> Run:
         metrics=runio.CsvLog(metrics_path, runio.METRICS_COLUMNS),
         events=runio.CsvLog(events_path, runio.EVENTS_COLUMNS),
         cursor=cursor,
-        window=Tally.restore(state["window"], ck.arrays["run/window/cells"]),
-        pass_tally=Tally.restore(state["pass"], ck.arrays["run/pass/cells"]),
+        window=window,
+        pass_tally=pass_tally,
     )
     if cursor.pass_open:
         stage = scenario.curriculum[cursor.stage_index]
         r.record = PassRecord(
             spool_path(run_dir, stage.name, cursor.pass_no), int(state["trajectory_bytes"])
         )
-        r.record.restore_events(run_arrays(ck, "traj"))
+        r.record.restore_events(pass_events)
         r.world_state = world_state(ck)
     return r
