@@ -98,6 +98,17 @@ def apply_overrides(s: Scenario, overrides: Mapping[str, Any]) -> Scenario:
     from colornav.scenario import check_data
 
     data = scenario_to_dict(s)
+    if "brain.preset" in overrides:
+        # A dumped brain block lists every field, so renaming its preset alone would change
+        # nothing: move the parameters onto the new preset, keeping what the user changed.
+        from colornav.brain.params import switch_preset
+
+        try:
+            data["brain"] = switch_preset(s.brain, overrides["brain.preset"]).model_dump(
+                mode="json"
+            )
+        except (ValueError, TypeError) as exc:
+            raise ScenarioError([f"--set brain.preset: {exc}"]) from None
     problems: list[str] = []
     paths: dict[str, Path] = {}
     for text, value in overrides.items():

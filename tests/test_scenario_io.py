@@ -314,3 +314,20 @@ def test_brain_block_round_trips_with_a_preset() -> None:
     assert s.brain.eta == 0.2
     again = parse_scenario(dump_scenario_yaml(s))
     assert again == s and scenario_hash(again) == scenario_hash(s)
+
+
+def test_preset_override_moves_the_parameters_onto_the_preset() -> None:
+    # A dumped brain block lists every field: `--set brain.preset=literal` must change them all,
+    # keeping only what the user changed relative to the old preset.
+    from colornav.brain import preset_params
+
+    s = load_scenario(Path("scenarios/tiny.yaml"))
+    literal = apply_overrides(s, {"brain.preset": "literal"})
+    assert literal.brain == preset_params("literal")
+    tuned = apply_overrides(s, {"brain.preset": "literal", "brain.eta": 0.2})
+    assert tuned.brain == preset_params("literal", eta=0.2)
+    assert apply_overrides(tuned, {"brain.preset": "default"}).brain == preset_params(
+        "default", eta=0.2
+    )
+    with pytest.raises(ScenarioError, match=r"--set brain.preset: unknown brain preset 'nope'"):
+        apply_overrides(s, {"brain.preset": "nope"})
