@@ -133,7 +133,9 @@ def test_sigkill_at_random_moments_then_resume_gives_identical_results(
 ) -> None:
     scenario, ref, t_meta, total = reference
     rng = np.random.default_rng(20240601)
-    tally = {"killed": 0, "finished_first": 0, "before_setup": 0, "resumed": 0, "double_kill": 0}
+    tally = dict.fromkeys(
+        ("killed", "finished_first", "after_done", "before_setup", "resumed", "double_kill"), 0
+    )
     for k in range(KILL_POINTS):
         run = tmp_path / f"run{k}"
         proc = _start_train(scenario, run)
@@ -148,7 +150,10 @@ def test_sigkill_at_random_moments_then_resume_gives_identical_results(
             assert_same_results(run, ref)
             continue
         tally["killed"] += 1
-        assert not runio.is_complete(run), "a killed run looks complete"
+        if runio.is_complete(run):  # killed after its last write (DONE), while exiting
+            tally["after_done"] += 1
+            assert_same_results(run, ref)
+            continue
         if not (run / runio.META).is_file() or not (run / runio.CONFIG).is_file():
             # Killed before the set-up was written: clearly not a run; resume says so.
             tally["before_setup"] += 1
