@@ -55,11 +55,13 @@ def save_npz(path: str | os.PathLike[str], arrays: Arrays) -> None:
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         try:
             os.unlink(tmp)
         except FileNotFoundError:
             pass
+        if isinstance(exc, OSError) and exc.errno and exc.filename is None:  # disk full: name it
+            raise OSError(exc.errno, exc.strerror, str(path)) from exc
         raise
     try:  # make the rename itself durable; not every platform lets a folder be opened
         dfd = os.open(folder, os.O_RDONLY)
