@@ -116,7 +116,7 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
         os.replace(tmp, path)
     except OSError as exc:
         Path(tmp).unlink(missing_ok=True)
-        if exc.filename is None:  # a failed write (disk full) names no file: say which one
+        if exc.errno and exc.filename is None:  # a failed write (disk full) names no file
             raise OSError(exc.errno, exc.strerror, str(path)) from exc
         raise
     except BaseException:
