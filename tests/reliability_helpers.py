@@ -8,6 +8,7 @@ which is where the numbers in docs/reliability.md come from.
 
 from __future__ import annotations
 
+import csv
 import json
 import os
 import resource
@@ -18,6 +19,11 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import numpy as np
+
+from colornav import runio
+from colornav.checkpoint import load_npz
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
@@ -138,3 +144,25 @@ def folder_bytes(folder: Path) -> dict[str, bytes]:
     return {
         str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()
     }
+
+
+def results(run: Path) -> dict[str, bytes]:
+    """What must be identical to the uninterrupted run (meta.json and command.txt hold times)."""
+    out = {name: (run / name).read_bytes() for name in (runio.CONFIG, runio.METRICS, runio.EVENTS)}
+    out[runio.FINAL_CHECKPOINT] = (run / runio.FINAL_CHECKPOINT).read_bytes()
+    for sub in (runio.TRAJECTORIES, runio.CHECKPOINTS):
+        for p in sorted((run / sub).iterdir()):
+            out[f"{sub}/{p.name}"] = p.read_bytes()
+    return out
+
+
+def assert_same_results(run: Path, reference: Path) -> None:
+    got, want = results(run), results(reference)
+    assert sorted(got) == sorted(want)
+    for name in want:
+        assert got[name] == want[name], f"{name} differs from the uninterrupted run"
+    a, b = load_npz(run / runio.FINAL_CHECKPOINT), load_npz(reference / runio.FINAL_CHECKPOINT)
+    assert sorted(a) == sorted(b) and all(np.array_equal(a[k], b[k]) for k in a)
+    with open(run / runio.METRICS, encoding="utf-8", newline="") as f:
+        rows = [(r["kind"], r["stage"], r["pass"], r["iteration"]) for r in csv.DictReader(f)]
+    assert len(rows) == len(set(rows)), "a metrics row is duplicated"

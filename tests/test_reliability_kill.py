@@ -11,7 +11,6 @@ CI runs a dozen kill points; `make reliability` runs a hundred.
 
 from __future__ import annotations
 
-import csv
 import signal
 import subprocess
 import sys
@@ -24,6 +23,7 @@ from reliability_helpers import (
     ROOT,
     SCENARIOS,
     assert_clean_refusal,
+    assert_same_results,
     env,
     record,
     run_colornav,
@@ -31,7 +31,6 @@ from reliability_helpers import (
 )
 
 from colornav import runio
-from colornav.checkpoint import load_npz
 
 KILL_POINTS = size(12, 100)
 
@@ -87,28 +86,6 @@ def _wait_for(path: Path, proc: subprocess.Popen[bytes], limit: float = 30.0) ->
     t0 = time.perf_counter()
     while not path.exists() and proc.poll() is None and time.perf_counter() - t0 < limit:
         time.sleep(0.002)
-
-
-def results(run: Path) -> dict[str, bytes]:
-    """What must be identical to the uninterrupted run (meta.json and command.txt hold times)."""
-    out = {name: (run / name).read_bytes() for name in (runio.CONFIG, runio.METRICS, runio.EVENTS)}
-    out[runio.FINAL_CHECKPOINT] = (run / runio.FINAL_CHECKPOINT).read_bytes()
-    for sub in (runio.TRAJECTORIES, runio.CHECKPOINTS):
-        for p in sorted((run / sub).iterdir()):
-            out[f"{sub}/{p.name}"] = p.read_bytes()
-    return out
-
-
-def assert_same_results(run: Path, reference: Path) -> None:
-    got, want = results(run), results(reference)
-    assert sorted(got) == sorted(want)
-    for name in want:
-        assert got[name] == want[name], f"{name} differs from the uninterrupted run"
-    a, b = load_npz(run / runio.FINAL_CHECKPOINT), load_npz(reference / runio.FINAL_CHECKPOINT)
-    assert sorted(a) == sorted(b) and all(np.array_equal(a[k], b[k]) for k in a)
-    with open(run / runio.METRICS, encoding="utf-8", newline="") as f:
-        rows = [(r["kind"], r["stage"], r["pass"], r["iteration"]) for r in csv.DictReader(f)]
-    assert len(rows) == len(set(rows)), "a metrics row is duplicated"
 
 
 @pytest.fixture(scope="module")
