@@ -144,8 +144,7 @@ def test_sigkill_at_random_moments_then_resume_gives_identical_results(
         if k % 3 == 2:  # kill the resume too, then resume again
             again = _start_resume(run)
             if _kill_after(again, float(rng.uniform(0.0, total))):
-                tally["double_kill"] += 1
-                assert not runio.is_complete(run)
+                tally["double_kill"] += 1  # complete only if killed after writing DONE
         if not runio.is_complete(run):
             done = run_colornav(["resume", str(run), "-q"], timeout=120)
             assert done.returncode == 0, done.stderr
