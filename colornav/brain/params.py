@@ -198,6 +198,10 @@ class BrainParams(BaseModel):
     def _e0_within_bounds(self) -> BrainParams:
         if self.e0 > self.e_max:
             raise ValueError(f"e0 = {self.e0} exceeds e_max = {self.e_max}")
+        if self.e_max < 1.0:
+            # Eq. (10) sets e to 1 after learning: below 1 the state leaves [0, e_max] and its
+            # checkpoints are refused on resume.
+            raise ValueError(f"e_max = {self.e_max} is below 1, the value eq. (10) resets e to")
         return self
 
 
