@@ -66,25 +66,30 @@ def march(
     """
     gx1 = x0 + nx * cell
     gy1 = y0 + ny * cell
+    one_tol = 1.0 + endpoint_tol
     for i in range(cos.size):
         c = cos[i]
         sn = sin[i]
         best = math.inf
         best_k = -1
+        # Traversal arithmetic (which cells, when to stop) never enters a result, so it uses
+        # reciprocals instead of divisions; GRID_PAD covers its rounding many times over.
+        inv_c = 1.0 / c if c != 0.0 else 0.0
+        inv_s = 1.0 / sn if sn != 0.0 else 0.0
         # Clip the ray segment [0, max_dist] to the grid's box (slab method).
         t0 = 0.0
         t1 = max_dist
         inside = True
         if c != 0.0:
-            ta = (x0 - ox) / c
-            tb = (gx1 - ox) / c
+            ta = (x0 - ox) * inv_c
+            tb = (gx1 - ox) * inv_c
             t0 = max(t0, min(ta, tb))
             t1 = min(t1, max(ta, tb))
         elif ox < x0 or ox > gx1:
             inside = False
         if sn != 0.0:
-            ta = (y0 - oy) / sn
-            tb = (gy1 - oy) / sn
+            ta = (y0 - oy) * inv_s
+            tb = (gy1 - oy) * inv_s
             t0 = max(t0, min(ta, tb))
             t1 = min(t1, max(ta, tb))
         elif oy < y0 or oy > gy1:
@@ -96,6 +101,7 @@ def march(
             sy = 1 if sn > 0.0 else -1
             while True:
                 idx = cy * nx + cx
+                lim = min(best, max_dist)
                 for j in range(cell_start[idx], cell_start[idx + 1]):
                     k = cell_edges[j]
                     if not active[k]:
@@ -103,33 +109,41 @@ def march(
                     ex = packed[k, 2]
                     ey = packed[k, 3]
                     denom = c * ey - sn * ex  # d x e
-                    if not abs(denom) > parallel_tol * packed[k, 4]:
+                    ad = abs(denom)
+                    if not ad > parallel_tol * packed[k, 4]:
                         continue
                     wx = packed[k, 0] - ox
                     wy = packed[k, 1] - oy
-                    t = (wx * ey - wy * ex) / denom
-                    s = (wx * sn - wy * c) / denom
-                    if (
-                        t >= -origin_tol
-                        and t <= max_dist
-                        and s >= -endpoint_tol
-                        and s <= 1.0 + endpoint_tol
-                    ):
+                    num_t = wx * ey - wy * ex
+                    num_s = wx * sn - wy * c
+                    # Skip the divisions where t = num_t / denom or s = num_s / denom is out of
+                    # range by far more than rounding (margins 2x and 1e-12): the exact test below
+                    # would reject the edge too, so the result is unchanged.
+                    pt = num_t if denom > 0.0 else -num_t
+                    ps = num_s if denom > 0.0 else -num_s
+                    if pt < -2.0 * origin_tol * ad or pt > lim * ad * (1.0 + 1e-12):
+                        continue
+                    if ps < -2.0 * endpoint_tol * ad or ps > one_tol * ad * (1.0 + 1e-12):
+                        continue
+                    t = num_t / denom
+                    s = num_s / denom
+                    if t >= -origin_tol and t <= max_dist and s >= -endpoint_tol and s <= one_tol:
                         t = max(t, 0.0)
                         if t < best or (t == best and k < best_k):
                             best = t
                             best_k = k
+                            lim = min(best, max_dist)
                 # Distance at which the ray leaves this cell through its x or y side.
                 if c > 0.0:
-                    tx = (x0 + (cx + 1) * cell - ox) / c
+                    tx = (x0 + (cx + 1) * cell - ox) * inv_c
                 elif c < 0.0:
-                    tx = (x0 + cx * cell - ox) / c
+                    tx = (x0 + cx * cell - ox) * inv_c
                 else:
                     tx = math.inf
                 if sn > 0.0:
-                    ty = (y0 + (cy + 1) * cell - oy) / sn
+                    ty = (y0 + (cy + 1) * cell - oy) * inv_s
                 elif sn < 0.0:
-                    ty = (y0 + cy * cell - oy) / sn
+                    ty = (y0 + cy * cell - oy) * inv_s
                 else:
                     ty = math.inf
                 t_exit = min(tx, ty)

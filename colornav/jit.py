@@ -8,25 +8,57 @@ results (tests/test_fastpath.py); "numpy" is the readable reference and the test
 
 from __future__ import annotations
 
+import functools
+import importlib.util
 import os
+import sys
 from collections.abc import Callable
 from typing import Any, TypeVar, cast
 
 KERNELS = ("numba", "numpy")
 ENV_VAR = "COLORNAV_KERNEL"
-
-try:
-    from numba import njit
-
-    HAVE_NUMBA = True
-except ImportError:  # pragma: no cover - numba is a core dependency
-    HAVE_NUMBA = False
+HAVE_NUMBA = importlib.util.find_spec("numba") is not None
 
 F = TypeVar("F", bound=Callable[..., Any])
 
 
+class _Lazy:
+    """A kernel not compiled yet. numba itself (about 0.3 s and 60 MB to import) is imported only
+    when the first kernel of a module is called, so commands that never step a world or a brain
+    (validate, show, plot) do not pay for it."""
+
+    def __init__(self, f: Callable[..., Any]) -> None:
+        functools.update_wrapper(self, f)
+        self.f = f
+        self.dispatcher: Any = None
+
+    def __call__(self, *args: Any) -> Any:
+        if self.dispatcher is None:
+            _compile_module(self.f.__module__)
+        if self.dispatcher is None:  # no longer a module attribute (e.g. monkeypatched away)
+            self.dispatcher = _njit(self.f)
+        return self.dispatcher(*args)
+
+
+def _njit(f: Callable[..., Any]) -> Any:
+    from numba import njit
+
+    return njit(cache=True, error_model="numpy", nogil=True)(f)
+
+
+def _compile_module(name: str) -> None:
+    """Replace every lazy kernel of module `name` by its numba dispatcher (in the module too, so
+    kernels calling kernels, and callers going through the module, reach numba directly)."""
+    module = sys.modules[name]
+    for attr, obj in list(vars(module).items()):
+        if isinstance(obj, _Lazy) and obj.dispatcher is None:
+            obj.dispatcher = _njit(obj.f)
+            setattr(module, attr, obj.dispatcher)
+
+
 def jit(f: F) -> F:
-    """`numba.njit(cache=True, error_model="numpy", nogil=True)`, or `f` itself without numba.
+    """`numba.njit(cache=True, error_model="numpy", nogil=True)`, compiled at first call; `f`
+    itself without numba.
 
     `cache=True`: the compile (seconds) is paid once per machine and stored in `__pycache__`.
     `error_model="numpy"`: IEEE division (inf, nan) as in NumPy instead of exceptions. No
@@ -34,7 +66,7 @@ def jit(f: F) -> F:
     """
     if not HAVE_NUMBA:  # pragma: no cover
         return f
-    return cast(F, njit(cache=True, error_model="numpy", nogil=True)(f))
+    return cast(F, _Lazy(f))
 
 
 def resolve_kernel(kernel: str | None) -> str:

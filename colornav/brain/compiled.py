@@ -34,8 +34,8 @@ SILENT_MODES = {"never": 0, "window_empty": 1, "centre_empty": 2}
 """`BrainParams.ci_silent` as the integer code `column_inputs` takes."""
 EPS = 2.0**-52
 TIE_MARGIN = 4.0 * EPS
-"""Per non-zero summed term: a squared distance of t such terms is within TIE_MARGIN * t * value
-of einsum's (over 2x the worst-case rounding of both sums), plus TINY for subnormal values."""
+"""Per summed term: a squared distance of m terms is within TIE_MARGIN * m * value of einsum's
+(over 2x the worst-case rounding of both sums), plus TINY for subnormal values."""
 TINY = 1e-300
 
 
@@ -99,20 +99,26 @@ def _same_row(w: FloatArray, c: int, i: int, j: int) -> bool:
 @jit
 def _order_exact(w: FloatArray, x: FloatArray, c: int, j: int) -> bool:
     """True when every summation order (fused or not) of neuron j's squared distance gives the
-    same, exact sum: every square d*d is exact (d has at most 26 significant bits) and every
-    partial sum is a multiple of the smallest term's last bit below 2**53 of those bits. This is
-    the converged neuron one rounding step from its input (each d one ulp), a frequent near-tie."""
+    same bits: at most one term is non-zero, or every square d*d is exact (d has at most 26
+    significant bits) and every partial sum is a multiple of the smallest term's last bit below
+    2**53 of those bits. The second is the converged neuron one rounding step from its input
+    (each d one ulp), a frequent near-tie."""
     g = np.inf
     total = 0.0
+    terms = 0
+    inexact = False
     for k in range(x.shape[1]):
         d = w[c, j, k] - x[c, k]
         if d == 0.0:
             continue
+        terms += 1
         if not 2.0**-500 < abs(d) < 2.0**500:
-            return False
+            inexact = True
+            continue
         big = d * 134217729.0  # 2**27 + 1: Veltkamp's split, hi keeps 26 bits
         if d - (big - (big - d)) != 0.0:
-            return False
+            inexact = True
+            continue
         t = d * d
         mant, ex = math.frexp(t)
         sig = int(mant * 2.0**53)
@@ -122,68 +128,75 @@ def _order_exact(w: FloatArray, x: FloatArray, c: int, j: int) -> bool:
             zeros += 1
         g = min(g, math.ldexp(1.0, ex - 53 + zeros))
         total += t
-    return total < 2.0**53 * g
+    if terms <= 1:
+        return True
+    return not inexact and total < 2.0**53 * g
 
 
 @jit
-def _winner(
-    w: FloatArray,
-    x: FloatArray,
-    c: int,
-    thresh: FloatArray,
-    use_thresh: bool,
-    d2: FloatArray,
-    margin: FloatArray,
-) -> int:
+def _sq(w: FloatArray, x: FloatArray, c: int, j: int) -> float:
+    acc = 0.0
+    for k in range(x.shape[1]):
+        d = w[c, j, k] - x[c, k]
+        acc += d * d
+    return acc
+
+
+@jit
+def _near(w: FloatArray, x: FloatArray, c: int, i: int, j: int, a: float, b: float) -> bool:
+    """Could einsum order neuron i's sum `a` and j's sum `b` differently from this order?"""
+    if abs(a - b) > TIE_MARGIN * x.shape[1] * (a + b) + 2.0 * TINY:
+        return False
+    if a == b and _same_row(w, c, i, j):
+        return False  # identical prototypes: equal sums in every order
+    return not (_order_exact(w, x, c, i) and _order_exact(w, x, c, j))
+
+
+@jit
+def _winner(w: FloatArray, x: FloatArray, c: int, thresh: FloatArray, use_thresh: bool) -> int:
     """First argmin of the squared distances of column c's neurons to x[c] (among those below
     thresh[c] when use_thresh), -1 when none qualifies, -2 when a comparison it depends on is a
-    near-tie. `d2` and `margin` are scratch space of one entry per neuron.
-
-    A sum's margin is 0 when at most one term is non-zero (every order gives the same bits), else
-    TIE_MARGIN * terms * sum + TINY.
-    """
+    near-tie (see `_near`; thresholds are compared as the sum of a neuron with itself)."""
     n, m = w.shape[1], x.shape[1]
     best = -1
     bv = np.inf  # best and second-best sums among the qualifying neurons
     sv = np.inf
+    edge = False  # some sum lies within rounding of its threshold
     for j in range(n):
         acc = 0.0
-        terms = 0
         for k in range(m):
             d = w[c, j, k] - x[c, k]
-            sq = d * d
-            acc += sq
-            terms += sq != 0.0
-        if not np.isfinite(acc):
-            return -2
-        mg = TIE_MARGIN * terms * acc + TINY if terms > 1 else 0.0
+            acc += d * d
+        if acc != acc:
+            return -2  # NaN: argmin would pick it; let NumPy decide
         if use_thresh:
             t = thresh[c, j]
-            if mg > 0.0 and abs(acc - t) <= mg:
-                if not _order_exact(w, x, c, j):
-                    return -2
-                mg = 0.0
+            if abs(acc - t) <= TIE_MARGIN * m * acc + TINY:
+                edge = True
             if not acc < t:
-                acc = np.inf  # not accepted: out of the competition, as np.where(.., inf) does
-        d2[j] = acc
-        margin[j] = mg
+                continue
         if acc < bv:
             sv, bv, best = bv, acc, j
         elif acc < sv:
             sv = acc
+    if edge:
+        for j in range(n):
+            v = _sq(w, x, c, j)
+            if abs(v - thresh[c, j]) <= TIE_MARGIN * m * v + TINY and not _order_exact(w, x, c, j):
+                return -2
     if best < 0:
         return -1
-    # Every rival is at least sv away; far enough apart for the largest possible margins?
+    # Every rival is at least sv away; far enough apart for the largest possible rounding?
     if sv == np.inf or sv - bv > TIE_MARGIN * m * (sv + bv) + 2.0 * TINY:
         return best
     for j in range(n):
-        if j == best or d2[j] == np.inf:
+        if j == best:
             continue
-        mg = margin[j] + margin[best]
-        if mg > 0.0 and d2[j] - bv <= mg and not _same_row(w, c, j, best):
-            exact_j = margin[j] == 0.0 or _order_exact(w, x, c, j)
-            if not (exact_j and (margin[best] == 0.0 or _order_exact(w, x, c, best))):
-                return -2
+        v = _sq(w, x, c, j)
+        if use_thresh and not v < thresh[c, j]:
+            continue
+        if _near(w, x, c, j, best, v, bv):
+            return -2
     return best
 
 
@@ -207,17 +220,14 @@ def _associate(
     pi_win = np.empty(q, dtype=np.int64)
     ci_win = np.empty(q, dtype=np.int64)
     out = np.empty(2 * q)
-    n = max(pi_w.shape[1], ci_w.shape[1])
-    d2 = np.empty(n)
-    margin = np.empty(n)
     thresh = np.empty((q, ci_w.shape[1]))
     if use_accept:
         for c in range(q):
             for j in range(ci_w.shape[1]):
                 thresh[c, j] = accept[c, j] * accept[c, j]
     for c in range(q):
-        pw = _winner(pi_w, x_d, c, thresh, False, d2, margin)  # (2)
-        cw = _winner(ci_w, x_h, c, thresh, use_accept, d2, margin)  # (4)
+        pw = _winner(pi_w, x_d, c, thresh, False)  # (2)
+        cw = _winner(ci_w, x_h, c, thresh, use_accept)  # (4)
         if pw == -2 or cw == -2:
             return pi_win, ci_win, out, False
         if silent[c]:
