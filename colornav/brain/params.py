@@ -202,6 +202,9 @@ class BrainParams(BaseModel):
             # Eq. (10) sets e to 1 after learning: below 1 the state leaves [0, e_max] and its
             # checkpoints are refused on resume.
             raise ValueError(f"e_max = {self.e_max} is below 1, the value eq. (10) resets e to")
+        if self.e_max > 3.0:
+            # Eq. (10) moves u by eta h (1 - u) e / 3: with e > 3 (eta = h = 1) u overshoots 1.
+            raise ValueError(f"e_max = {self.e_max} is above 3: eq. (10) would push u past 1")
         return self
 
 
