@@ -13,9 +13,10 @@ Definitions used throughout (docs/reproduction.md repeats them):
   range of the robot's rim. The capture is reactive when, in that approach, the robot was at
   least `APPROACH_RADII` robot radii from the target's surface (it came from afar, not from a
   bounce next to it) and its heading turned towards the target by at least `TURN_MIN` degrees
-  in total, counting only iterations in which the attraction repertoire (AR) was active (the
-  sum of each such turn signed by the side the target was on): a turn made only to avoid a wall
-  does not count as seeking.
+  in total, counting only iterations in which an AR neuron of a column looking towards the
+  target (within `AR_ANGLE_TOL` degrees of its bearing) was active (the sum of each such turn
+  signed by the side the target was on): a turn made only to avoid a wall, or attraction to
+  something else, does not count as seeking.
 - **contacts before seeking**: attractive contacts during training before the first reactive
   capture (infinite if none occurs).
 - Ratios of counts use one pseudo-event on each side, (a + 1) / (b + 1), so a seed with zero
@@ -37,6 +38,7 @@ from numpy.typing import NDArray
 from shapely.geometry.base import BaseGeometry
 
 APPROACH_RADII = 3.0
+AR_ANGLE_TOL = 12.0  # degrees: about 1.5 column spacings (25 columns over 180 degrees)
 TURN_MIN = 5.0  # degrees: a third of the paper's 15-degree maximum turn per iteration
 BOOTSTRAP_RESAMPLES = 4000
 BOOTSTRAP_SEED = 20240605
@@ -55,14 +57,16 @@ def reactive_capture(
     target: BaseGeometry,
     radius: float,
     sensor_range: float,
-    attract: NDArray[np.bool_] | None = None,
+    attract: tuple[NDArray[np.int64], FloatArray] | None = None,
 ) -> bool:
     """Whether the capture at step `t_capture` was reactive (see the module docstring).
 
     `poses` (n + 1, 3) x, y, heading (deg) before each step; `turns` (n,) the turn of each step;
-    `contact` (n,) the behaviour code at the end of each step; `attract` (n,) whether the
-    attraction repertoire (AR) was active in each step: only those steps' turns count (None:
-    every step), so a turn made only to avoid a wall is not taken for seeking.
+    `contact` (n,) the behaviour code at the end of each step; `attract` = (bits, angles):
+    bit k of bits[t] set when AR neuron k was active in step t, angles[k] column k's direction
+    (deg). Only steps in which an AR neuron looking towards the target (within
+    `AR_ANGLE_TOL` of its bearing) was active count (None: every step), so a turn made to
+    avoid a wall, or attraction to something else, is not taken for seeking.
     """
     before = np.flatnonzero(contact[:t_capture] != 0)
     # The step after a contact turns by the reflex, not by the network: start after it.
@@ -82,7 +86,10 @@ def reactive_capture(
     bearing = (bearing + 180.0) % 360.0 - 180.0
     signed = turns[rows] * np.sign(bearing)
     if attract is not None:
-        signed = np.where(attract[rows], signed, 0.0)
+        bits, angles = attract
+        near = np.abs(angles[None, :] - bearing[:, None]) <= AR_ANGLE_TOL  # (rows, q)
+        on = (bits[rows][:, None] >> np.arange(angles.size)[None, :]) & 1
+        signed = np.where((near & (on > 0)).any(axis=1), signed, 0.0)
     towards = float(np.sum(signed))
     return towards >= TURN_MIN
 

@@ -137,16 +137,33 @@ def reproduce(
     preset: str = typer.Option("default", help="Brain preset of the main variant."),
     workers: int | None = typer.Option(None, help="Local worker processes [default: cores]."),
     scheduler: str | None = typer.Option(None, help="A running Dask cluster, tcp://HOST:8786."),
+    sets: list[str] = typer.Option(
+        [], "--set", help="brain.FIELD=VALUE: change the main brain (repeatable)."
+    ),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
 ) -> None:
     """Run every claim of the paper over SEEDS seeds against the untrained control, with
     ablations and the literal preset; write OUT/report.md, OUT/claims.json and figures."""
     from colornav.reproduce import reproduce as run
 
+    import yaml
+
+    from colornav.brain.params import preset_params
+
     if preset not in ("default", "literal"):
         fail(f"--preset {preset}: unknown preset (default, literal)")
+    brain: dict[str, object] = {}
+    for item in sets:
+        key, eq, value = item.partition("=")
+        if not eq or not key.startswith("brain.") or len(key) <= 6:
+            fail(f"--set {item}: expected brain.FIELD=VALUE")
+        brain[key[6:]] = yaml.safe_load(value)
     try:
-        path = run(seeds, out, quick, workers, preset, scheduler, progress=not quiet)
+        preset_params(preset, **brain)
+    except Exception as exc:  # pydantic's message names the field
+        fail(f"--set: {str(exc).splitlines()[0]}: {' '.join(sets)}")
+    try:
+        path = run(seeds, out, quick, workers, preset, scheduler, not quiet, brain)
     except ValueError as exc:
         fail(f"reproduce: {exc}")
     typer.echo(str(path))

@@ -152,7 +152,8 @@ def write_report(
         f"colornav {__version__}, git {git.get('commit', 'unknown')}"
         f"{' (dirty)' if git.get('dirty') else ''}; written {runio.timestamp()}.",
         f"Command: `colornav reproduce --seeds {seeds}{' --quick' if meta['quick'] else ''}"
-        f"{'' if meta['preset'] == 'default' else ' --preset ' + meta['preset']}`. "
+        f"{'' if meta['preset'] == 'default' else ' --preset ' + meta['preset']}"
+        f"{''.join(f' --set brain.{k}={v}' for k, v in meta.get('brain', {}).items())}`. "
         f"Wall time {meta['wall_s']:.0f} s for {meta['computed_jobs']} of {meta['jobs']} jobs "
         f"computed now (the others reused from an earlier run); {meta['cpu_s']:.0f} s of "
         "job time in all.",
@@ -218,8 +219,9 @@ def _setup(specs: dict[str, Any], meta: dict[str, Any]) -> list[str]:
         f"target within sensor range; the robot was at least {APPROACH_RADII:g} robot radii "
         f"from the target's surface in it, and its heading turned towards the target by at "
         f"least {TURN_MIN:g} degrees in total (each turn signed by the target's side), counting "
-        "only iterations in which the attraction repertoire (AR) was active, so that turns "
-        "made to avoid walls are not taken for seeking. "
+        "only iterations in which an AR neuron of a column looking towards the target (within "
+        "12 degrees of its bearing) was active, so that turns made to avoid walls are not "
+        "taken for seeking. "
         "'Attractive contacts before seeking' counts captures before the first reactive one.",
         "- **Intervals**: median over seeds (share of seeds for claims 5 and 6a) with a 95% "
         "percentile bootstrap interval over seeds (4000 resamples, seeded Generator).",

@@ -60,7 +60,8 @@ def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[s
     poses[0] = world.pose
     turns = np.empty(iterations, dtype=np.float64)
     contact = np.zeros(iterations, dtype=np.int8)  # behaviour at the end of each step
-    attract = np.zeros(iterations, dtype=np.bool_)  # any AR neuron active in the step
+    attract = np.zeros(iterations, dtype=np.int64)  # bit k: AR neuron k active in the step
+    bits = np.left_shift(np.int64(1), np.arange(brain.params.columns, dtype=np.int64))
     tally = Tally()
     cell = 2.0 * world.radius
     collisions: list[int] = []
@@ -70,7 +71,8 @@ def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[s
         obs = world.sense()
         turn = brain.step(obs.distance, obs.hue, obs.contact, innate, learn=learn)
         trace = brain.last
-        attract[t] = trace is not None and bool(trace.ar.max() > 0.0)
+        if trace is not None:
+            attract[t] = int(bits[trace.ar > 0.0].sum())
         step = world.step(turn)
         innate = int(step.behaviour)
         pose = world.pose
@@ -86,7 +88,14 @@ def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[s
     objs = world.objects
     reactive = [
         reactive_capture(
-            poses, turns, contact, t, objs.geoms[k], world.radius, world.range, attract
+            poses,
+            turns,
+            contact,
+            t,
+            objs.geoms[k],
+            world.radius,
+            world.range,
+            (attract, brain.column_angles),
         )
         for t, k in captures
     ]

@@ -61,9 +61,13 @@ class Variant:
     test_stage: dict[str, str] = field(default_factory=dict)
 
 
-def variants(preset: str = "default") -> list[Variant]:
-    """The reproduction's variants: the main brain, its ablations, the swapped hues, literal."""
-    main = {"preset": preset}
+def variants(preset: str = "default", brain: dict[str, Any] | None = None) -> list[Variant]:
+    """The reproduction's variants: the main brain, its ablations, the swapped hues, literal.
+
+    `brain` (field: value) changes the main brain (and so its ablations and the swapped run);
+    the literal comparison keeps the paper's values.
+    """
+    main = {"preset": preset, **(brain or {})}
     out = [
         Variant("main", f"{preset} preset", main),
         Variant(
@@ -229,6 +233,7 @@ def reproduce(
     preset: str = "default",
     scheduler: str | None = None,
     progress: bool = True,
+    brain: dict[str, Any] | None = None,
 ) -> Path:
     """Run (or resume) the reproduction and write OUT/report.md; returns its path."""
     from colornav.claims import evaluate_claims
@@ -239,7 +244,7 @@ def reproduce(
     if seeds < 1:
         raise ValueError("--seeds must be at least 1")
     out.mkdir(parents=True, exist_ok=True)
-    vs = variants(preset)
+    vs = variants(preset, brain)
     jobs = make_jobs(vs, list(range(seeds)), out, quick)
     t0 = time.perf_counter()
     results = run_jobs(
@@ -255,6 +260,7 @@ def reproduce(
         "seeds": seeds,
         "quick": quick,
         "preset": preset,
+        "brain": brain or {},
         "wall_s": wall,
         "cpu_s": sum(r.get("wall_s", 0.0) for rs in records.values() for r in rs),
         "computed_jobs": sum(1 for r in results if not r.get("reused")),

@@ -117,6 +117,11 @@ def test_reactive_capture_counts_only_turns_made_while_attraction_is_active() ->
     target = Point(-1.0, n * 0.35 + 1.0).buffer(0.7)
     contact = np.zeros(n, dtype=np.int8)
     contact[-1] = 1
-    off = np.zeros(n, dtype=bool)
-    assert not reactive_capture(poses, turns, contact, n - 1, target, 0.5, 10.0, off)
-    assert reactive_capture(poses, turns, contact, n - 1, target, 0.5, 10.0, ~off)
+    angles = np.linspace(-90.0, 90.0, 25)
+    off = np.zeros(n, dtype=np.int64)
+    assert not reactive_capture(poses, turns, contact, n - 1, target, 0.5, 10.0, (off, angles))
+    # AR active only in the rightmost column (-90 degrees): attraction to something else.
+    right = np.ones(n, dtype=np.int64)
+    assert not reactive_capture(poses, turns, contact, n - 1, target, 0.5, 10.0, (right, angles))
+    every = np.full(n, (1 << 25) - 1, dtype=np.int64)
+    assert reactive_capture(poses, turns, contact, n - 1, target, 0.5, 10.0, (every, angles))

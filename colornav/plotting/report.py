@@ -10,6 +10,7 @@ in grey.
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 from typing import Any
 
@@ -169,6 +170,7 @@ def claim_figure(out: Path, claim: Claim, colour: tuple[float, float, float]) ->
         ax.set_xlim(-0.6, len(group) - 0.4)
         if ax is axes[0]:
             ax.axhline(claim.threshold, ls="--", color="k", lw=0.8)
+            ax.set_ylabel(textwrap.fill(claim.metric, 45), fontsize=6)
             ax.set_title(f"{claim.id}: {'PASS' if claim.passed else 'FAIL'}", fontsize=9)
         else:
             ax.set_title("per seed (median, 95% CI)", fontsize=8)
