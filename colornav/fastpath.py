@@ -181,11 +181,14 @@ def sense(
     edge_hue: np.ndarray,
     tols: np.ndarray,
     contact_sensor: int,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    distance: np.ndarray,
+    hue: np.ndarray,
+    contact: np.ndarray,
+) -> None:
     """`World.sense` in one call: ray directions by rotating the fixed offsets by the heading
     (cos, sin) = (ch, sh), the march, the normalised distance and the hue of what each ray sees.
 
-    Returns (distance, hue, contact): `contact` is 1.0 at `contact_sensor` (none if -1).
+    Fills `distance`, `hue` and `contact` (1.0 at `contact_sensor`, none if -1, else 0).
     `edge_hue` has NO_HUE appended, so index -1 (no hit) reads it.
     """
     n = off_cos.size
@@ -217,16 +220,13 @@ def sense(
         tols[1],
         tols[2],
     )
-    distance = np.empty(n)
-    hue = np.empty(n)
-    contact = np.zeros(n)
     for i in range(n):
         v = (dist[i] - radius) / sensor_range
         distance[i] = min(max(v, 0.0), 1.0)  # np.clip: inf -> 1
         hue[i] = edge_hue[edge[i]]
+        contact[i] = 0.0
     if contact_sensor >= 0:
         contact[contact_sensor] = 1.0
-    return distance, hue, contact
 
 
 @_jit

@@ -119,12 +119,14 @@ class World:
         self._alive = np.ones(n_obj, dtype=bool)
         self._edge_active = np.ones(len(self.edges), dtype=bool)
         self._touching = np.zeros(n_obj, dtype=bool)
+        self._touch_dirty = True
         self._contact_sensor = -1
         self._tols = np.array([PARALLEL_TOL, ENDPOINT_TOL, ORIGIN_TOL])
         w, h = self.size
         self._barrier_box = np.array([w, h, 1.0 if self._barrier else 0.0])
         # Scratch for the compiled move: one slot per grid entry (an edge may sit in many cells).
         self._near = np.empty(self.grid._cell_edges.size + 1, dtype=np.int64)
+        self._free_step = StepResult(-1, -1, 0, False, -1, self.speed)
         self.reset()
 
     def _default_grid(self, kernel: str | None) -> EdgeGrid:
@@ -175,6 +177,7 @@ class World:
         if found is not None:
             self._touching[found[0]] = True
             self._contact_sensor = found[2]
+        self._touch_dirty = found is not None
 
     def get_state(self) -> dict[str, np.ndarray]:
         """Everything `step` depends on, as arrays for a checkpoint (bit-exact resume)."""
@@ -206,6 +209,7 @@ class World:
         self._alive[:] = arrays["alive"].astype(bool)
         self._edge_active[:] = self._alive[self.edge_obj]
         self._touching[:] = arrays["touching"].astype(bool)
+        self._touch_dirty = True
         self._contact_sensor = cs
 
     # -- sensing -----------------------------------------------------------------------------
@@ -237,8 +241,10 @@ class World:
         h = math.radians(self._pose[2])
         x, y = float(self._pose[0]), float(self._pose[1])
         if self.kernel == "numba":
-            g = self.grid
-            distance, hue, contact = fastpath.sense(
+            g, n = self.grid, self.n_sensors
+            # Fresh arrays every sweep (an Observation may be kept); filled by the kernel.
+            distance, hue, contact = np.empty(n), np.empty(n), np.empty(n)
+            fastpath.sense(
                 x,
                 y,
                 math.cos(h),
@@ -257,6 +263,9 @@ class World:
                 self._edge_hue,
                 self._tols,
                 self._contact_sensor,
+                distance,
+                hue,
+                contact,
             )
             return Observation(distance=distance, hue=hue, contact=contact)
         cos, sin = self._directions(h)
@@ -390,14 +399,19 @@ class World:
             moved, x, y, found = self._move_numpy(x, y, dx, dy, hr)
         self._pose[0], self._pose[1], self._pose[2] = x, y, heading
         if found is None:
-            self._touching[:] = False
+            if self._touch_dirty:  # clearing costs a NumPy call; skip it when already clear
+                self._touching[:] = False
+                self._touch_dirty = False
             self._contact_sensor = -1
+            if moved == self.speed:
+                return self._free_step  # immutable: one shared instance for the common case
             return StepResult(-1, -1, 0, False, -1, moved)
         touched, obj, sensor = found
         code = int(self.objects.behaviours[obj])
         collision = code < 0 and not self._touching[obj]
         self._touching[:] = False
         self._touching[touched] = True
+        self._touch_dirty = True
         self._contact_sensor = sensor
         captured = -1
         if code > 0:

@@ -53,7 +53,6 @@ def all_finite(a: FloatArray, b: FloatArray, c: FloatArray) -> bool:
     return _finite(a) and _finite(b) and _finite(c)
 
 
-@jit
 def column_inputs(
     distance: FloatArray,
     hue: FloatArray,
@@ -65,9 +64,25 @@ def column_inputs(
     """`Brain._inputs`: each column's window of distances and hues (no_hue_value where nothing is
     seen), and the silent mask of `ci_silent` mode (see SILENT_MODES)."""
     q, m = windows.shape
-    x_d = np.empty((q, m))
-    x_h = np.empty((q, m))
-    silent = np.empty(q, dtype=np.bool_)
+    # Allocated here: a NumPy array handed back by numba costs more than one passed in.
+    x_d, x_h, silent = np.empty((q, m)), np.empty((q, m)), np.empty(q, dtype=np.bool_)
+    _column_inputs(distance, hue, windows, centres, no_hue_value, mode, x_d, x_h, silent)
+    return x_d, x_h, silent
+
+
+@jit
+def _column_inputs(
+    distance: FloatArray,
+    hue: FloatArray,
+    windows: IntArray,
+    centres: IntArray,
+    no_hue_value: float,
+    mode: int,
+    x_d: FloatArray,
+    x_h: FloatArray,
+    silent: BoolArray,
+) -> None:
+    q, m = windows.shape
     for c in range(q):
         seen_any = False
         for k in range(m):
@@ -85,7 +100,6 @@ def column_inputs(
             silent[c] = not seen_any
         else:
             silent[c] = not hue[centres[c]] >= 0.0
-    return x_d, x_h, silent
 
 
 @jit
@@ -215,11 +229,11 @@ def _associate(
     alpha: float,
     phi_ar: float,
     phi_rr: float,
-) -> tuple[IntArray, IntArray, FloatArray, bool]:
+    pi_win: IntArray,
+    ci_win: IntArray,
+    out: FloatArray,
+) -> bool:
     q = pi_w.shape[0]
-    pi_win = np.empty(q, dtype=np.int64)
-    ci_win = np.empty(q, dtype=np.int64)
-    out = np.empty(2 * q)
     thresh = np.empty((q, ci_w.shape[1]))
     if use_accept:
         for c in range(q):
@@ -229,7 +243,7 @@ def _associate(
         pw = _winner(pi_w, x_d, c, thresh, False)  # (2)
         cw = _winner(ci_w, x_h, c, thresh, use_accept)  # (4)
         if pw == -2 or cw == -2:
-            return pi_win, ci_win, out, False
+            return False
         if silent[c]:
             cw = -1
         pi_win[c] = pw
@@ -239,7 +253,7 @@ def _associate(
         cr = rr_w[c, cw] if cw >= 0 else 0.0
         out[c] = min(max(alpha * ((u + ca) - phi_ar), 0.0), 1.0)  # (5)
         out[q + c] = min(max(alpha * ((u + cr) - phi_rr), 0.0), 1.0)  # (5)
-    return pi_win, ci_win, out, True
+    return True
 
 
 def associate(
@@ -259,7 +273,9 @@ def associate(
     """Reasoning (1)-(5) as `Brain._reason` computes it: (pi_win, ci_win, ar, rr, ar then rr), or
     None on a near-tie (the caller then runs the NumPy reasoning). `accept` is the CI acceptance
     radii when they gate the CI winner (ci_reasoning = "accepted"), else None."""
-    pi_win, ci_win, out, ok = _associate(
+    q = pi_w.shape[0]
+    pi_win, ci_win, out = np.empty(q, dtype=np.int64), np.empty(q, dtype=np.int64), np.empty(2 * q)
+    ok = _associate(
         pi_w,
         x_d,
         pi_u,
@@ -273,10 +289,12 @@ def associate(
         alpha,
         phi_ar,
         phi_rr,
+        pi_win,
+        ci_win,
+        out,
     )
     if not ok:
         return None
-    q = pi_win.size
     return pi_win, ci_win, out[:q], out[q:], out
 
 
