@@ -31,6 +31,7 @@ from shapely.geometry import MultiPoint, Point, Polygon
 from shapely.validation import explain_validity
 
 from colornav.brain.params import BrainParams
+from colornav.contact import CONTACT_TOL
 
 MAX_SENSORS = 1024
 MAX_ITERATIONS = 100_000_000
@@ -375,8 +376,10 @@ def _start_problems(stage: StageSpec, radius: float | None) -> list[Problem]:
     w, h = stage.world.size
     x, y = stage.start.x, stage.start.y
     r = radius if radius is not None else 0.0
+    # The world counts a disc within CONTACT_TOL of an object (or of the walls) as touching it.
+    reach = r + CONTACT_TOL if radius is not None else 0.0
     where = f"({_g(x)}, {_g(y)})"
-    if not (r < x < w - r and r < y < h - r):
+    if not (reach < x < w - reach and reach < y < h - reach):
         what = f"robot disc (radius {_g(r)}) at {where}" if radius is not None else where
         return [
             (
@@ -388,7 +391,7 @@ def _start_problems(stage: StageSpec, radius: float | None) -> list[Problem]:
     out: list[Problem] = []
     for obj in stage.world.objects:
         d = obj.distance_to(x, y)
-        if d <= r:
+        if d <= reach:
             verb = "inside" if d == 0.0 else "touching"
             subject = f"robot disc (radius {_g(r)}) at {where}" if radius else f"start {where}"
             out.append((("start",), f"{subject} is {verb} object '{obj.id}'"))
