@@ -19,7 +19,8 @@ from colornav.baselines import ppo as ppo_mod
 from colornav.baselines.agents import PaperAgent, RandomAgent, make_agent
 from colornav.baselines.braitenberg import BraitenbergAgent, hue_codes
 from colornav.baselines.curves import CurveRecorder, Targets, final_rate, seed_summary
-from colornav.baselines.runner import CURVES, SUMMARY_CSV, SUMMARY_JSON, run_baselines, run_online
+from colornav.baselines.runner import run_baselines, run_online
+from colornav.baselines.summary import CURVES, SUMMARY_CSV, SUMMARY_JSON, summarise
 from colornav.cli import app
 from colornav.envs import ColorNavEnv
 from colornav.experiment import train
@@ -151,10 +152,18 @@ def test_summary_reads_final_rates_and_experience_to_target() -> None:
     for t in range(1000):
         rec.add(_info(collision=t < 600 and t % 10 == 0), 0.0, False)
     rec.flush()
-    s = seed_summary(rec.rows, Targets(collisions=5.0, captures=1.0), has_targets=True)
+    s = seed_summary(rec.rows, Targets(collisions=5.0, captures=1.0, windows=1), True)
     assert s["steps_to_collision_target"] == 700
     assert s["steps_to_capture_target"] is None  # never captured
     assert s["final_collisions_per_1000"] == 0.0 and s["collisions"] == 60
+    # Over 3 consecutive windows: the first three clean ones end at 900; 5 never fit.
+    three = seed_summary(rec.rows, Targets(collisions=5.0, windows=3), True)
+    assert three["steps_to_collision_target"] == 900
+    five = seed_summary(rec.rows, Targets(collisions=5.0, windows=5), True)
+    assert five["steps_to_collision_target"] is None
+    # The last 5 windows hold 10 collisions in 500 iterations: 20 / 1000, reached at the end.
+    lenient = seed_summary(rec.rows, Targets(collisions=20.0, windows=5), True)
+    assert lenient["steps_to_collision_target"] == 1000
     assert final_rate(rec.rows[:6], "collisions") == 100.0
     assert seed_summary(rec.rows, Targets(), has_targets=False)["steps_to_capture_target"] is None
 
@@ -186,6 +195,12 @@ def test_run_baselines_writes_a_complete_folder(ring: Scenario, tmp_path: Path) 
     assert all(r["steps_to_capture_target"] == "" for r in rows)  # no targets: nothing reached
     meta = json.loads((path / runio.META).read_text())
     assert meta["kind"] == "baseline" and meta["environment"]["gymnasium"]
+    assert set(meta["seconds"]) == {"random", "braitenberg"}
+    # Recomputed with a target every window meets: reached at the first window, by every seed.
+    again = summarise(path, Targets(collisions=1000.0, captures=0.0, windows=1))
+    assert again["by_agent"]["random"]["steps_to_collision_target"]["median"] == 100
+    assert again["by_agent"]["random"]["steps_to_collision_target_reached"] == 2
+    assert json.loads((path / SUMMARY_JSON).read_text()) == again
 
 
 def test_a_failed_run_leaves_no_folder(
@@ -218,6 +233,9 @@ def test_cli_baseline_and_plot(tmp_path: Path) -> None:
     png = run / "plots" / "baselines.png"
     assert png.is_file() and png.stat().st_size > 10_000
     assert (run / runio.COMMAND).read_text().startswith("colornav ")
+    r = CliRunner().invoke(app, ["baseline-summary", str(run), "--collision-target", "1000"])
+    assert r.exit_code == 0, r.output
+    assert "| braitenberg | 2 |" in r.stdout and "consecutive" in r.stdout
     r = CliRunner().invoke(app, ["plot-baselines", str(run), "--out", str(tmp_path / "p")])
     assert r.exit_code == 0, r.output
     assert (tmp_path / "p" / "baselines.png").stat().st_size > 10_000

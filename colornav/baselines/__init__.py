@@ -21,6 +21,7 @@ _EXPORTS = {
     "run_baselines": "colornav.baselines.runner",
     "run_ppo": "colornav.baselines.ppo",
     "format_table": "colornav.baselines.table",
+    "summarise": "colornav.baselines.summary",
 }
 
 __all__ = sorted(_EXPORTS)

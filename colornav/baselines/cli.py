@@ -1,4 +1,4 @@
-"""`colornav baseline` and `colornav plot-baselines` (registered by colornav.cli).
+"""`colornav baseline`, `baseline-summary` and `plot-baselines` (registered by colornav.cli).
 
 Thin wrappers: parse options, call colornav.baselines.runner / colornav.plotting.baselines, and
 turn expected failures into one line on stderr and exit 2. Heavy imports (gymnasium, the world,
@@ -64,6 +64,9 @@ def baseline(
     capture_target: float = typer.Option(
         5.0, "--capture-target", help="Captures / 1000 it. counted as 'reached' (>=)."
     ),
+    target_windows: int = typer.Option(
+        5, "--target-windows", help="Consecutive windows the target rates are measured over."
+    ),
     ppo: list[str] = typer.Option(
         [], "--ppo", help="A Stable-Baselines3 PPO argument, e.g. --ppo ent_coef=0.01 (repeatable)."
     ),
@@ -80,8 +83,8 @@ def baseline(
     bad = [a for a in chosen if a not in AGENTS]
     if bad:
         _fail(f"--agent {bad[0]}: unknown agent; choose from {', '.join(AGENTS)}")
-    if seeds < 1 or steps < 1 or window < 1:
-        _fail("--seeds, --steps and --window must be >= 1")
+    if seeds < 1 or steps < 1 or window < 1 or target_windows < 1:
+        _fail("--seeds, --steps, --window and --target-windows must be >= 1")
     if "ppo" in chosen:
         from colornav.baselines.ppo import MissingExtra, require_sb3
 
@@ -93,7 +96,8 @@ def baseline(
     ppo_kwargs = _pairs(ppo, "--ppo")
 
     from colornav.baselines.curves import Targets
-    from colornav.baselines.runner import SUMMARY_JSON, run_baselines
+    from colornav.baselines.runner import run_baselines
+    from colornav.baselines.summary import SUMMARY_JSON
     from colornav.baselines.table import format_table
     from colornav.experiment import command_line
     from colornav.runio import RunDirError, read_json
@@ -110,7 +114,7 @@ def baseline(
             out,
             stage=stage,
             reward=rewards,
-            targets=Targets(collisions=collision_target, captures=capture_target),
+            targets=Targets(collision_target, capture_target, target_windows),
             ppo_kwargs=ppo_kwargs,
             command=command_line(),
             log=None if quiet else (lambda line: typer.echo(line, err=True)),
@@ -132,6 +136,41 @@ def baseline(
     typer.echo(str(path))
 
 
+def baseline_summary(
+    run_dir: Path = typer.Argument(..., help="A folder written by `colornav baseline`."),
+    collision_target: float | None = typer.Option(
+        None, "--collision-target", help="Collisions / 1000 it. [default: the run's]."
+    ),
+    capture_target: float | None = typer.Option(
+        None, "--capture-target", help="Captures / 1000 it. [default: the run's]."
+    ),
+    target_windows: int | None = typer.Option(
+        None, "--target-windows", help="Consecutive windows [default: the run's]."
+    ),
+) -> None:
+    """Recompute summary.csv / summary.json of a baseline folder (e.g. other target rates) and
+    print the table; nothing is run again."""
+    from colornav.baselines.curves import Targets
+    from colornav.baselines.summary import summarise
+    from colornav.baselines.table import format_table
+    from colornav.runio import RunDirError, is_complete, read_json
+
+    try:
+        if not is_complete(run_dir):
+            _fail(f"{run_dir}: not a complete baseline folder")
+        old = read_json(run_dir / "summary.json")["targets"]
+        targets = Targets(
+            old["collisions_per_1000"] if collision_target is None else collision_target,
+            old["captures_per_1000"] if capture_target is None else capture_target,
+            int(old.get("windows", 1)) if target_windows is None else target_windows,
+        )
+        if targets.windows < 1:
+            _fail("--target-windows must be >= 1")
+        typer.echo(format_table(summarise(run_dir, targets)))
+    except (RunDirError, KeyError) as exc:
+        _fail(f"{run_dir}: {exc}")
+
+
 def plot_baselines_cmd(
     run_dir: Path = typer.Argument(..., help="A folder written by `colornav baseline`."),
     out: Path | None = typer.Option(None, "--out", help="Where to write [default: RUN/plots]."),
@@ -146,6 +185,7 @@ def plot_baselines_cmd(
 
 
 def register(app: typer.Typer) -> None:
-    """Add `baseline` and `plot-baselines` to the `colornav` app."""
+    """Add `baseline`, `baseline-summary` and `plot-baselines` to the `colornav` app."""
     app.command("baseline")(baseline)
+    app.command("baseline-summary")(baseline_summary)
     app.command("plot-baselines")(plot_baselines_cmd)

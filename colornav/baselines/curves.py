@@ -9,7 +9,7 @@ are per 1000 iterations of the window: `1000 * count / iterations`.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -80,17 +80,29 @@ class CurveRecorder:
 
 @dataclass(frozen=True)
 class Targets:
-    """What 'reached' means: a window at or below `collisions` and at or above `captures`."""
+    """What 'reached' means: over `windows` consecutive windows, a collision rate at or below
+    `collisions` and (separately) a capture rate at or above `captures`.
+
+    Several windows, not one: a single window's count is noisy (a random walk that collides 12
+    times per 1000 iterations on average has a window with at most 5 about once in 50), so the
+    first lucky window would say little about what an agent has learnt.
+    """
 
     collisions: float = 5.0  # per 1000 iterations
     captures: float = 5.0  # per 1000 iterations
+    windows: int = 5  # consecutive windows the rate is measured over
 
 
-def first_reaching(rows: Sequence[Mapping[str, Any]], column: str, ok: Any) -> int | None:
-    """Experience (`step`) at the end of the first window whose `column` satisfies `ok`."""
-    for r in rows:
-        if ok(float(r[column])):
-            return int(r["step"])
+def first_reaching(
+    rows: Sequence[Mapping[str, Any]], what: str, ok: Callable[[float], bool], windows: int = 1
+) -> int | None:
+    """Experience (`step`) at the end of the first run of `windows` consecutive windows whose
+    pooled rate of `what` per 1000 iterations satisfies `ok`; None if there is none."""
+    for end in range(windows, len(rows) + 1):
+        span = rows[end - windows : end]
+        its = sum(int(r["iterations"]) for r in span)
+        if its and ok(1000.0 * sum(int(r[what]) for r in span) / its):
+            return int(rows[end - 1]["step"])
     return None
 
 
@@ -116,11 +128,11 @@ def seed_summary(
         "final_collisions_per_1000": final_rate(rows, "collisions"),
         "final_captures_per_1000": final_rate(rows, "captures"),
         "steps_to_collision_target": first_reaching(
-            rows, "collisions_per_1000", lambda v: v <= targets.collisions
+            rows, "collisions", lambda v: v <= targets.collisions, targets.windows
         ),
         # Without attractive objects there is nothing to reach; None, never 0.
         "steps_to_capture_target": first_reaching(
-            rows, "captures_per_1000", lambda v: v >= targets.captures
+            rows, "captures", lambda v: v >= targets.captures, targets.windows
         )
         if has_targets
         else None,

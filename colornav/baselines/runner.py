@@ -13,19 +13,15 @@ a folder with the final name is always whole):
     command.txt    the command line
     meta.json      agents, seeds, steps, window, stage, reward, targets, versions, timings
     curves.csv     one row per agent x seed x window (colornav.baselines.curves.CURVE_COLUMNS)
-    summary.csv    one row per agent x seed (SUMMARY_COLUMNS)
+    summary.csv    one row per agent x seed (colornav.baselines.summary, from curves.csv)
     summary.json   per agent: median, min and max over seeds of every summary number
     DONE           written last
 """
 
 from __future__ import annotations
 
-import csv
-import io
-import math
 import os
 import shutil
-import statistics
 import time
 from collections.abc import Callable, Mapping, Sequence
 from datetime import datetime
@@ -36,26 +32,11 @@ import numpy as np
 
 from colornav import runio
 from colornav.baselines.agents import AGENTS, make_agent
-from colornav.baselines.curves import CURVE_COLUMNS, CurveRecorder, Targets, seed_summary
+from colornav.baselines.curves import CURVE_COLUMNS, CurveRecorder, Targets
+from colornav.baselines.summary import CURVES, summarise, targets_dict, write_csv
 from colornav.envs.colornav_env import ColorNavEnv, reward_weights
 from colornav.scenario import Scenario
 
-CURVES = "curves.csv"
-SUMMARY_CSV = "summary.csv"
-SUMMARY_JSON = "summary.json"
-SUMMARY_COLUMNS = (
-    "agent",
-    "seed",
-    "steps",
-    "collisions",
-    "captures",
-    "episodes",
-    "final_collisions_per_1000",
-    "final_captures_per_1000",
-    "steps_to_collision_target",
-    "steps_to_capture_target",
-    "seconds",
-)
 DEFAULT_STEPS = 20_000
 DEFAULT_WINDOW = 1000
 
@@ -83,33 +64,6 @@ def has_targets(scenario: Scenario, stage: str | None) -> bool:
     names = [o.class_ for st in stages for o in st.world.objects]
     names += [st.world.walls for st in stages if st.world.walls is not None]
     return any(scenario.classes[n].behaviour == "attractive" for n in names)
-
-
-def _aggregate(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
-    """Median / min / max over seeds of every number. For steps_to_*, a seed that never reached
-    the target counts as infinite in the median (None when that is the median) and is left out
-    of min / max; `<key>_reached` says how many seeds reached it."""
-    out: dict[str, Any] = {"seeds": len(rows)}
-    for key in SUMMARY_COLUMNS[2:]:
-        vals = [r[key] for r in rows]
-        if key.startswith("steps_to_"):
-            reached = [float(v) for v in vals if v is not None]
-            out[f"{key}_reached"] = len(reached)
-            inf = [math.inf if v is None else float(v) for v in vals]
-            med = statistics.median(inf) if inf else math.inf
-            out[key] = {
-                "median": None if math.isinf(med) else med,
-                "min": min(reached) if reached else None,
-                "max": max(reached) if reached else None,
-            }
-            continue
-        finite = [float(v) for v in vals if v is not None and not math.isnan(float(v))]
-        out[key] = {
-            "median": statistics.median(finite) if finite else None,
-            "min": min(finite) if finite else None,
-            "max": max(finite) if finite else None,
-        }
-    return out
 
 
 def _claim_name(base: Path, stem: str) -> Path:
@@ -173,8 +127,7 @@ def run_baselines(
             tmp / runio.COMMAND, (command or "colornav.baselines.run_baselines()") + "\n"
         )
         curve_rows: list[dict[str, Any]] = []
-        summary_rows: list[dict[str, Any]] = []
-        with_targets = has_targets(scenario, stage)
+        seconds: dict[str, dict[str, float]] = {}
         for agent in agents:
             for seed in seeds:
                 t0 = time.perf_counter()
@@ -193,37 +146,28 @@ def run_baselines(
                 else:
                     env = ColorNavEnv(scenario, stage=stage, reward=weights)
                     rows = run_online(env, agent, seed, steps, window)
-                seconds = time.perf_counter() - t0
+                took = time.perf_counter() - t0
+                seconds.setdefault(agent, {})[str(seed)] = took
                 curve_rows.extend(rows)
-                s = seed_summary(rows, targets, with_targets)
-                summary_rows.append({"agent": agent, "seed": seed, **s, "seconds": seconds})
                 if log is not None:
-                    log(f"{agent} seed {seed}: {steps} steps in {seconds:.1f} s")
-        _write_csv(tmp / CURVES, CURVE_COLUMNS, curve_rows)
-        _write_csv(tmp / SUMMARY_CSV, SUMMARY_COLUMNS, summary_rows)
-        by_agent = {a: _aggregate([r for r in summary_rows if r["agent"] == a]) for a in agents}
-        settings = {
-            "scenario": scenario.name,
-            "agents": agents,
-            "seeds": list(seeds),
-            "steps": steps,
-            "window": window,
-            "stage": stage,
-            "reward": weights,
-            "targets": {
-                "collisions_per_1000": targets.collisions,
-                "captures_per_1000": targets.captures,
-            },
-            "has_targets": with_targets,
-        }
-        runio.atomic_write_json(tmp / SUMMARY_JSON, {**settings, "by_agent": by_agent})
+                    log(f"{agent} seed {seed}: {steps} steps in {took:.1f} s")
+        write_csv(tmp / CURVES, CURVE_COLUMNS, curve_rows)
         runio.write_meta(
             tmp,
             {
                 "kind": "baseline",
+                "scenario": scenario.name,
                 "scenario_hash": scenario_hash(scenario),
-                **settings,
+                "agents": agents,
+                "seeds": list(seeds),
+                "steps": steps,
+                "window": window,
+                "stage": stage,
+                "reward": weights,
+                "targets": targets_dict(targets),
+                "has_targets": has_targets(scenario, stage),
                 "ppo_kwargs": dict(ppo_kwargs or {}),
+                "seconds": seconds,
                 "environment": {**runio.environment(), **_rl_versions()},
                 "git": runio.git_revision(),
                 "started": started,
@@ -231,6 +175,7 @@ def run_baselines(
                 "status": "complete",
             },
         )
+        summarise(tmp)
         runio.mark_complete(tmp)
         final = _claim_name(base, stem)
         os.rename(tmp, final)  # atomic: the folder appears whole under its final name
@@ -250,17 +195,3 @@ def _rl_versions() -> dict[str, str | None]:
         except metadata.PackageNotFoundError:
             out[dist] = None
     return out
-
-
-def _cell(value: Any) -> str:
-    if value is None:
-        return ""  # a target never reached, a rate over no iterations
-    return runio.format_cell(value)
-
-
-def _write_csv(path: Path, columns: Sequence[str], rows: Sequence[Mapping[str, Any]]) -> None:
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(columns)
-    w.writerows([_cell(r[c]) for c in columns] for r in rows)
-    runio.atomic_write_text(path, buf.getvalue())

@@ -33,6 +33,7 @@ def format_table(summary: Mapping[str, Any]) -> str:
     ]
     if has_targets:
         head.append(f"experience to >= {t['captures_per_1000']:g} capt. / 1000")
+    k = int(t.get("windows", 1))
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
     for agent in summary["agents"]:
         a = summary["by_agent"][agent]
@@ -49,4 +50,10 @@ def format_table(summary: Mapping[str, Any]) -> str:
                 _steps(a["steps_to_capture_target"], a["steps_to_capture_target_reached"], n)
             )
         lines.append("| " + " | ".join(cells) + " |")
+    window = summary.get("window")
+    lines.append("")
+    lines.append(
+        f"final: the last 20% of the experience; experience to a rate: the first {k} consecutive "
+        f"windows of {window} it. at that rate (median over seeds; seeds that reached it)"
+    )
     return "\n".join(lines)
