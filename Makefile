@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: venv test lint format demo bench reproduce clean
+.PHONY: venv test lint format demo bench reproduce reliability long-run clean
 
 venv: $(STAMP)
 
@@ -41,6 +41,21 @@ demo: $(STAMP)
 # The paper's claims over 20 seeds (resumable: a rerun skips finished jobs).
 reproduce: $(STAMP)
 	$(BIN)/colornav reproduce --seeds 20 --out results/reproduce
+
+# The reliability tests at full size (3000 fuzzed scenarios, 100 SIGKILL points, ...); their
+# figures go to results/reliability/figures.jsonl (docs/reliability.md quotes them).
+reliability: $(STAMP)
+	rm -f results/reliability/figures.jsonl
+	COLORNAV_RELIABILITY=full COLORNAV_RELIABILITY_REPORT=results/reliability/figures.jsonl \
+		$(BIN)/python -m pytest -q tests/test_reliability_*.py
+
+# One 10-million-iteration run (not in CI): memory must stay flat and metrics.csv must grow as it
+# goes. LONG_RUN_ITERATIONS=1000000 for a shorter check.
+LONG_RUN_ITERATIONS ?= 10000000
+
+long-run: $(STAMP)
+	rm -rf results/long-run
+	$(BIN)/python benchmarks/long_run.py --iterations $(LONG_RUN_ITERATIONS) --out results/long-run
 
 clean:
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache .hypothesis
