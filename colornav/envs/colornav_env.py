@@ -157,8 +157,7 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self.reward_weights = reward_weights(reward)
         self.fixed_stage = stage
         if stage is not None:
-            fixed = sc.stage(stage)  # UnknownStageError lists the valid names
-            self._schedule = [sc.curriculum.index(fixed)]
+            self._schedule = [self._stage_index(stage)]
         else:
             self._schedule = [i for i, st in enumerate(sc.curriculum) for _ in range(st.repeat)]
         self.max_turn = float(sc.robot.max_turn)
@@ -188,7 +187,7 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             self._walk, self.episode = 0, -1
         chosen = (options or {}).get("stage")
         if chosen is not None:
-            index = self.scenario.curriculum.index(self.scenario.stage(str(chosen)))
+            index = self._stage_index(str(chosen))
         else:
             index = self._schedule[self._walk % len(self._schedule)]
             self._walk += 1
@@ -256,6 +255,11 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         return np.array(canvas.buffer_rgba(), dtype=np.uint8)[:, :, :3]
 
     # -- helpers -------------------------------------------------------------------------------
+    def _stage_index(self, name: str) -> int:
+        """Curriculum index of stage `name`; UnknownStageError (lists the valid names) if none."""
+        target = self.scenario.stage(name)
+        return next(i for i, st in enumerate(self.scenario.curriculum) if st is target)
+
     @property
     def current_stage(self) -> StageSpec:
         if self.stage_index < 0:
