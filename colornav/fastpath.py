@@ -67,6 +67,7 @@ def march(
     gx1 = x0 + nx * cell
     gy1 = y0 + ny * cell
     one_tol = 1.0 + endpoint_tol
+    inv_cell = 1.0 / cell
     for i in range(cos.size):
         c = cos[i]
         sn = sin[i]
@@ -95,10 +96,26 @@ def march(
         elif oy < y0 or oy > gy1:
             inside = False
         if inside and t0 <= t1:
-            cx = _cell_range(ox + t0 * c, x0, cell, nx)
-            cy = _cell_range(oy + t0 * sn, y0, cell, ny)
+            cx = min(max(math.floor((ox + t0 * c - x0) * inv_cell), 0), nx - 1)
+            cy = min(max(math.floor((oy + t0 * sn - y0) * inv_cell), 0), ny - 1)
             sx = 1 if c > 0.0 else -1
             sy = 1 if sn > 0.0 else -1
+            # Distances at which the ray leaves the current cell through its x / y side, and
+            # their increments per cell (incremental DDA).
+            if c > 0.0:
+                tx = (x0 + (cx + 1) * cell - ox) * inv_c
+            elif c < 0.0:
+                tx = (x0 + cx * cell - ox) * inv_c
+            else:
+                tx = math.inf
+            if sn > 0.0:
+                ty = (y0 + (cy + 1) * cell - oy) * inv_s
+            elif sn < 0.0:
+                ty = (y0 + cy * cell - oy) * inv_s
+            else:
+                ty = math.inf
+            dtx = cell * abs(inv_c) if c != 0.0 else math.inf
+            dty = cell * abs(inv_s) if sn != 0.0 else math.inf
             while True:
                 idx = cy * nx + cx
                 lim = min(best, max_dist)
@@ -133,28 +150,17 @@ def march(
                             best = t
                             best_k = k
                             lim = min(best, max_dist)
-                # Distance at which the ray leaves this cell through its x or y side.
-                if c > 0.0:
-                    tx = (x0 + (cx + 1) * cell - ox) * inv_c
-                elif c < 0.0:
-                    tx = (x0 + cx * cell - ox) * inv_c
-                else:
-                    tx = math.inf
-                if sn > 0.0:
-                    ty = (y0 + (cy + 1) * cell - oy) * inv_s
-                elif sn < 0.0:
-                    ty = (y0 + cy * cell - oy) * inv_s
-                else:
-                    ty = math.inf
                 t_exit = min(tx, ty)
                 if best <= t_exit or t_exit >= t1:
                     break
                 if tx <= ty:
                     cx += sx
+                    tx += dtx
                     if cx < 0 or cx >= nx:
                         break
                 else:
                     cy += sy
+                    ty += dty
                     if cy < 0 or cy >= ny:
                         break
         out_dist[i] = best
