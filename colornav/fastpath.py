@@ -173,6 +173,10 @@ def sense(
     oy: float,
     ch: float,
     sh: float,
+    contact_sensor: int,
+    distance: np.ndarray,
+    hue: np.ndarray,
+    contact: np.ndarray,
     off_cos: np.ndarray,
     off_sin: np.ndarray,
     max_dist: float,
@@ -186,13 +190,11 @@ def sense(
     active: np.ndarray,
     edge_hue: np.ndarray,
     tols: np.ndarray,
-    contact_sensor: int,
-    distance: np.ndarray,
-    hue: np.ndarray,
-    contact: np.ndarray,
 ) -> None:
     """`World.sense` in one call: ray directions by rotating the fixed offsets by the heading
     (cos, sin) = (ch, sh), the march, the normalised distance and the hue of what each ray sees.
+    The per-call arguments come first, the world's fixed arrays after (a World passes those as
+    one prepared tuple).
 
     Fills `distance`, `hue` and `contact` (1.0 at `contact_sensor`, none if -1, else 0).
     `edge_hue` has NO_HUE appended, so index -1 (no hit) reads it.
@@ -295,6 +297,7 @@ def move(
     y: float,
     dx: float,
     dy: float,
+    near: np.ndarray,
     speed: float,
     radius: float,
     contact_tol: float,
@@ -307,7 +310,6 @@ def move(
     grid_shape: np.ndarray,
     active: np.ndarray,
     barrier: np.ndarray,
-    near: np.ndarray,
 ) -> tuple[float, float, float, int, int, float, float]:
     """The geometric part of `World.step` after the turn, as the NumPy path computes it.
 

@@ -127,6 +127,28 @@ class World:
         # Scratch for the compiled move: one slot per grid entry (an edge may sit in many cells).
         self._near = np.empty(self.grid._cell_edges.size + 1, dtype=np.int64)
         self._free_step = StepResult(-1, -1, 0, False, -1, self.speed)
+        # The compiled kernels' fixed arguments (arrays are updated in place, never replaced).
+        g = self.grid
+        grid_args = (g.packed, g._cell_start, g._cell_edges, g.geom, g.shape, self._edge_active)
+        self._sense_args = (
+            self._off_cos,
+            self._off_sin,
+            self.max_dist,
+            self.radius,
+            self.range,
+            *grid_args,
+            self._edge_hue,
+            self._tols,
+        )
+        self._move_args = (
+            self.speed,
+            self.radius,
+            CONTACT_TOL,
+            CONTACT_EPS,
+            GRID_PAD,
+            *grid_args,
+            self._barrier_box,
+        )
         self.reset()
 
     def _default_grid(self, kernel: str | None) -> EdgeGrid:
@@ -241,7 +263,7 @@ class World:
         h = math.radians(self._pose[2])
         x, y = float(self._pose[0]), float(self._pose[1])
         if self.kernel == "numba":
-            g, n = self.grid, self.n_sensors
+            n = self.n_sensors
             # Fresh arrays every sweep (an Observation may be kept); filled by the kernel.
             distance, hue, contact = np.empty(n), np.empty(n), np.empty(n)
             fastpath.sense(
@@ -249,23 +271,11 @@ class World:
                 y,
                 math.cos(h),
                 math.sin(h),
-                self._off_cos,
-                self._off_sin,
-                self.max_dist,
-                self.radius,
-                self.range,
-                g.packed,
-                g._cell_start,
-                g._cell_edges,
-                g.geom,
-                g.shape,
-                self._edge_active,
-                self._edge_hue,
-                self._tols,
                 self._contact_sensor,
                 distance,
                 hue,
                 contact,
+                *self._sense_args,
             )
             return Observation(distance=distance, hue=hue, contact=contact)
         cos, sin = self._directions(h)
@@ -357,26 +367,7 @@ class World:
         self, x: float, y: float, dx: float, dy: float, hr: float
     ) -> tuple[float, float, float, tuple[NDArray[np.int64], int, int] | None]:
         """`_move_numpy` in one compiled call (same candidates, formulas and tie rules)."""
-        g = self.grid
-        moved, x, y, win, count, qx, qy = fastpath.move(
-            x,
-            y,
-            dx,
-            dy,
-            self.speed,
-            self.radius,
-            CONTACT_TOL,
-            CONTACT_EPS,
-            GRID_PAD,
-            g.packed,
-            g._cell_start,
-            g._cell_edges,
-            g.geom,
-            g.shape,
-            self._edge_active,
-            self._barrier_box,
-            self._near,
-        )
+        moved, x, y, win, count, qx, qy = fastpath.move(x, y, dx, dy, self._near, *self._move_args)
         if win < 0:
             return moved, x, y, None
         sensor = nearest_sensor(math.atan2(qy - y, qx - x) - hr, self.n_sensors, self.fov)
