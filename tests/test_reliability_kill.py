@@ -11,6 +11,7 @@ CI runs a dozen kill points; `make reliability` runs a hundred.
 
 from __future__ import annotations
 
+import json
 import signal
 import subprocess
 import sys
@@ -31,6 +32,8 @@ from reliability_helpers import (
 )
 
 from colornav import runio
+from colornav.checkpoint import load_npz
+from colornav.scenario import load_scenario
 
 KILL_POINTS = size(12, 100)
 
@@ -88,6 +91,15 @@ def _wait_for(path: Path, proc: subprocess.Popen[bytes], limit: float = 30.0) ->
         time.sleep(0.002)
 
 
+def assert_no_half_files(run: Path) -> None:
+    """Atomic writes: whatever moment the kill came, every file that exists under its own name is
+    whole (temp files `.NAME.*.tmp` may be left; resume deletes them)."""
+    json.loads((run / runio.META).read_text(encoding="utf-8"))
+    load_scenario(run / runio.CONFIG)
+    for p in [*(run / runio.CHECKPOINTS).glob("*.npz"), *(run / runio.TRAJECTORIES).glob("*.npz")]:
+        load_npz(p)
+
+
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, float, float]:
     """(scenario file, uninterrupted run, seconds until meta.json appears, total seconds)."""
@@ -139,6 +151,7 @@ def test_sigkill_at_random_moments_then_resume_gives_identical_results(
                 assert done.returncode == 2
                 assert len(assert_clean_refusal(done.stderr, [str(run)])) == 1
             continue
+        assert_no_half_files(run)
         refused = run_colornav(["eval", "--checkpoint", str(run), "--json"], timeout=60)
         assert refused.returncode == 2 and "incomplete" in refused.stderr, refused.stderr
         if k % 3 == 2:  # kill the resume too, then resume again
@@ -154,3 +167,18 @@ def test_sigkill_at_random_moments_then_resume_gives_identical_results(
         assert_same_results(run, ref)
     record("sigkill", points=KILL_POINTS, **tally)
     assert tally["killed"] >= KILL_POINTS // 2, tally  # the loop did test killed runs
+
+
+def test_same_seed_same_bytes_in_separate_processes(
+    reference: tuple[Path, Path, float, float], tmp_path: Path
+) -> None:
+    # Determinism across processes (the kill test relies on it): a second uninterrupted run with
+    # the same seed gives the same bytes; another seed does not.
+    scenario, ref, _, _ = reference
+    again = tmp_path / "again"
+    assert _start_train(scenario, again).wait(timeout=120) == 0
+    assert_same_results(again, ref)
+    other = tmp_path / "other"
+    args = ["train", str(scenario), "--out", str(other), *TRAIN_ARGS[2:], "--seed", "6"]
+    assert run_colornav(args, timeout=120).returncode == 0
+    assert (other / runio.METRICS).read_bytes() != (ref / runio.METRICS).read_bytes()
