@@ -121,7 +121,15 @@ def _section(c: Claim, figs: dict[str, Any], seeds: int) -> list[str]:
             for kk, vv in v.items():
                 lines.append(f"- {k} {kk}: share {_fmt(float(np.mean(vv)))}")
     lines.append(f"- per seed: {', '.join(_fmt(x) for x in c.per_seed)}")
-    lines += ["", f"*Interpretation:* {good if c.passed else bad}.", ""]
+    if math.isnan(c.value):
+        verdict = (
+            "not measurable: no seed produced the events this metric needs (for 6a: the "
+            "ablated brain captured nothing in the two-target arrangements), so the claim "
+            "counts as failed"
+        )
+    else:
+        verdict = good if c.passed else bad
+    lines += ["", f"*Interpretation:* {verdict}.", ""]
     fig = figs.get(c.id) or figs.get(_base(c.id))
     if fig:
         lines += [f"![claim {c.id}]({fig})", ""]
@@ -156,7 +164,14 @@ def write_report(
         f"{''.join(f' --set brain.{k}={v}' for k, v in meta.get('brain', {}).items())}`. "
         f"Wall time {meta['wall_s']:.0f} s for {meta['computed_jobs']} of {meta['jobs']} jobs "
         f"computed now (the others reused from an earlier run); {meta['cpu_s']:.0f} s of "
-        "job time in all.",
+        "job time in all."
+        + (
+            f" The last run that computed jobs ({meta['last_compute']['at']}) took "
+            f"{meta['last_compute']['wall_s']:.0f} s wall for "
+            f"{meta['last_compute']['computed_jobs']} jobs."
+            if meta.get("last_compute") and not meta["computed_jobs"]
+            else ""
+        ),
         "",
         f"**{passed} of {len(main)} claims pass** for the {meta['preset']} brain.",
         "",
@@ -213,7 +228,10 @@ def _setup(specs: dict[str, Any], meta: dict[str, Any]) -> list[str]:
         "and RR never fire, so it drives straight between contacts).",
         "- **Contacts** are contact episodes: collisions (repulsive) and captures (attractive; a "
         "touched target is collected at once). Ratios of counts use one pseudo-event on each "
-        "side, (a + 1) / (b + 1), which shrinks them towards 1 (conservative).",
+        "side, (a + 1) / (b + 1), which shrinks them towards 1 (conservative). With u(0) = 0 "
+        "(default preset) the control "
+        "is the same for every seed: its random initial weights never act (AR and RR stay "
+        "below threshold), so only the trained brain varies over seeds.",
         f"- **Reactive capture**: in the contact-free stretch before the capture (after the "
         f"reflex turn following the previous contact), the final run of iterations with the "
         f"target within sensor range; the robot was at least {APPROACH_RADII:g} robot radii "

@@ -256,14 +256,22 @@ def reproduce(
     specs = {v.name: variant_spec(v, quick) for v in vs}
     claims = evaluate_claims(records)
     figures = write_figures(out, records, specs, claims)
+    computed = sum(1 for r in results if not r.get("reused"))
+    timing_path = out / "timing.json"
+    if computed:
+        runio.atomic_write_json(
+            timing_path, {"wall_s": wall, "computed_jobs": computed, "at": runio.timestamp()}
+        )
+    last_compute = runio.read_json(timing_path) if timing_path.is_file() else None
     meta = {
+        "last_compute": last_compute,
         "seeds": seeds,
         "quick": quick,
         "preset": preset,
         "brain": brain or {},
         "wall_s": wall,
         "cpu_s": sum(r.get("wall_s", 0.0) for rs in records.values() for r in rs),
-        "computed_jobs": sum(1 for r in results if not r.get("reused")),
+        "computed_jobs": computed,
         "jobs": len(jobs),
         "failed": [f"{r['job']['job_id']}: {r.get('error')}" for r in failed],
         "variants": {v.name: v.label for v in vs},

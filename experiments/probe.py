@@ -9,7 +9,6 @@ of colornav.claims.seed_metrics over seeds. Used for the numbers cited in docs/m
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import tempfile
 import time
@@ -55,11 +54,9 @@ def _once(s):
 
 
 def _stage_only(s, name):
-    from colornav.scenario import apply_overrides as ao
-
-    keep = [i for i, st in enumerate(s.curriculum) if st.name == name]
-    d = s.model_dump(by_alias=True)
-    return ao(_once(s), {}) if not keep else _once(type(s).model_validate({**d, "curriculum": [d["curriculum"][keep[0]]]}))
+    d = s.model_dump(by_alias=True, exclude_none=True)
+    d["curriculum"] = [c for c in d["curriculum"] if c["name"] == name]
+    return _once(type(s).model_validate(d))
 
 
 def job(args):
@@ -76,13 +73,14 @@ def main() -> None:
     ap.add_argument("--repeat", action="append", default=[], help="STAGE=N")
     ap.add_argument("sets", nargs="*")
     a = ap.parse_args()
-    brain = {k.removeprefix("brain."): yaml.safe_load(v) for k, v in (s.split("=", 1) for s in a.sets)}
+    pairs = (s.split("=", 1) for s in a.sets)
+    brain = {k.removeprefix("brain."): yaml.safe_load(v) for k, v in pairs}
     scale = {k: int(v) for k, v in (s.split("=") for s in a.repeat)}
     sp = spec(brain, a.swapped, scale)
     t0 = time.time()
     with Pool(2) as pool:
         ms = pool.map(job, [(sp, s) for s in range(a.seeds)])
-    print(f"# brain {brain} swapped={a.swapped} seeds={a.seeds} wall {time.time()-t0:.0f}s")
+    print(f"# brain {brain} swapped={a.swapped} seeds={a.seeds} wall {time.time() - t0:.0f}s")
     keys = [k for k, v in ms[0].items() if isinstance(v, float)]
     for k in keys:
         v = np.array([m[k] for m in ms])
