@@ -133,6 +133,10 @@ def _section(c: Claim, figs: dict[str, Any], seeds: int) -> list[str]:
     fig = figs.get(c.id) or figs.get(_base(c.id))
     if fig:
         lines += [f"![claim {c.id}]({fig})", ""]
+    scene = {"1": "corridors", "3": "targets", "4": "targets", "5": "spatial"}.get(c.id[0])
+    traj = figs.get("trajectories", {}).get(scene or "")
+    if traj:
+        lines += [f"Trajectories of seed 0: ![{scene}]({traj})", ""]
     return lines
 
 
