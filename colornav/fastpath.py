@@ -20,13 +20,13 @@ import math
 
 import numpy as np
 
-from colornav.jit import ENV_VAR, HAVE_NUMBA, KERNELS, resolve_kernel
+from colornav.jit import ENV_VAR, HAVE_NUMBA, KERNELS, jit_inline, resolve_kernel
 from colornav.jit import jit as _jit
 
 __all__ = ["ENV_VAR", "HAVE_NUMBA", "KERNELS", "march", "move", "resolve_kernel", "sense"]
 
 
-@_jit
+@jit_inline
 def _cell_range(lo: float, x0: float, cell: float, n: int) -> int:
     """Cell index of coordinate `lo`, clamped to 0..n-1 (as EdgeGrid.query_box does)."""
     c = math.floor((lo - x0) / cell)
@@ -237,7 +237,7 @@ def sense(
         contact[contact_sensor] = 1.0
 
 
-@_jit
+@jit_inline
 def _closest(px: float, py: float, packed: np.ndarray, k: int) -> tuple[float, float, float]:
     """`colornav.contact.closest_points` for edge k: (distance, qx, qy)."""
     ax = packed[k, 0]
@@ -254,7 +254,7 @@ def _closest(px: float, py: float, packed: np.ndarray, k: int) -> tuple[float, f
     return math.hypot(px - qx, py - qy), qx, qy
 
 
-@_jit
+@jit_inline
 def _swept(
     px: float, py: float, dx: float, dy: float, r: float, packed: np.ndarray, k: int
 ) -> float:

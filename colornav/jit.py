@@ -27,23 +27,26 @@ class _Lazy:
     when the first kernel of a module is called, so commands that never step a world or a brain
     (validate, show, plot) do not pay for it."""
 
-    def __init__(self, f: Callable[..., Any]) -> None:
+    def __init__(self, f: Callable[..., Any], inline: bool = False) -> None:
         functools.update_wrapper(self, f)
         self.f = f
+        self.inline = inline
         self.dispatcher: Any = None
 
     def __call__(self, *args: Any) -> Any:
         if self.dispatcher is None:
             _compile_module(self.f.__module__)
         if self.dispatcher is None:  # no longer a module attribute (e.g. monkeypatched away)
-            self.dispatcher = _njit(self.f)
+            self.dispatcher = _njit(self.f, self.inline)
         return self.dispatcher(*args)
 
 
-def _njit(f: Callable[..., Any]) -> Any:
+def _njit(f: Callable[..., Any], inline: bool) -> Any:
     from numba import njit
 
-    return njit(cache=True, error_model="numpy", nogil=True)(f)
+    return njit(
+        cache=True, error_model="numpy", nogil=True, inline="always" if inline else "never"
+    )(f)
 
 
 def _compile_module(name: str) -> None:
@@ -52,7 +55,7 @@ def _compile_module(name: str) -> None:
     module = sys.modules[name]
     for attr, obj in list(vars(module).items()):
         if isinstance(obj, _Lazy) and obj.dispatcher is None:
-            obj.dispatcher = _njit(obj.f)
+            obj.dispatcher = _njit(obj.f, obj.inline)
             setattr(module, attr, obj.dispatcher)
 
 
@@ -67,6 +70,15 @@ def jit(f: F) -> F:
     if not HAVE_NUMBA:  # pragma: no cover
         return f
     return cast(F, _Lazy(f))
+
+
+def jit_inline(f: F) -> F:
+    """`jit` for a small helper that numba inlines into its callers (`inline="always"`): a call
+    that passes arrays to a separate compiled function costs reference counting, which is more
+    than a short helper's own work."""
+    if not HAVE_NUMBA:  # pragma: no cover
+        return f
+    return cast(F, _Lazy(f, inline=True))
 
 
 def resolve_kernel(kernel: str | None) -> str:

@@ -24,7 +24,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from colornav.jit import jit
+from colornav.jit import jit, jit_inline
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -102,7 +102,7 @@ def _column_inputs(
             silent[c] = not hue[centres[c]] >= 0.0
 
 
-@jit
+@jit_inline
 def _same_row(w: FloatArray, c: int, i: int, j: int) -> bool:
     for k in range(w.shape[2]):
         if w[c, i, k] != w[c, j, k]:
@@ -110,13 +110,30 @@ def _same_row(w: FloatArray, c: int, i: int, j: int) -> bool:
     return True
 
 
-@jit
+@jit_inline
 def _order_exact(w: FloatArray, x: FloatArray, c: int, j: int) -> bool:
     """True when every summation order (fused or not) of neuron j's squared distance gives the
     same bits: at most one term is non-zero, or every square d*d is exact (d has at most 26
     significant bits) and every partial sum is a multiple of the smallest term's last bit below
     2**53 of those bits. The second is the converged neuron one rounding step from its input
     (each d one ulp), a frequent near-tie."""
+    # The common case first: every non-zero |d| is one and the same power of two (a neuron one
+    # ulp from its input in every component). Its squares are equal powers of two and every
+    # partial sum a small multiple of one: exact in any order.
+    step = 0.0
+    for k in range(x.shape[1]):
+        d = abs(w[c, j, k] - x[c, k])
+        if d == 0.0:
+            continue
+        if step == 0.0:
+            step = d
+        elif d != step:
+            step = -1.0
+            break
+    if step == 0.0:
+        return True
+    if step > 0.0 and 2.0**-500 < step < 2.0**500 and math.frexp(step)[0] == 0.5:
+        return True
     g = np.inf
     total = 0.0
     terms = 0
@@ -135,12 +152,9 @@ def _order_exact(w: FloatArray, x: FloatArray, c: int, j: int) -> bool:
             continue
         t = d * d
         mant, ex = math.frexp(t)
-        sig = int(mant * 2.0**53)
-        zeros = 0
-        while sig % 2 == 0:
-            sig //= 2
-            zeros += 1
-        g = min(g, math.ldexp(1.0, ex - 53 + zeros))
+        sig = int(mant * 2.0**53)  # the 53-bit significand as an integer, t = sig * 2**(ex-53)
+        low = math.frexp(float(sig & -sig))[1] - 1  # its trailing zero bits
+        g = min(g, math.ldexp(1.0, ex - 53 + low))  # the value of t's last set bit
         total += t
     if terms <= 1:
         return True
@@ -148,35 +162,27 @@ def _order_exact(w: FloatArray, x: FloatArray, c: int, j: int) -> bool:
 
 
 @jit
-def _sq(w: FloatArray, x: FloatArray, c: int, j: int) -> float:
-    acc = 0.0
-    for k in range(x.shape[1]):
-        d = w[c, j, k] - x[c, k]
-        acc += d * d
-    return acc
-
-
-@jit
-def _near(w: FloatArray, x: FloatArray, c: int, i: int, j: int, a: float, b: float) -> bool:
-    """Could einsum order neuron i's sum `a` and j's sum `b` differently from this order?"""
-    if abs(a - b) > TIE_MARGIN * x.shape[1] * (a + b) + 2.0 * TINY:
-        return False
-    if a == b and _same_row(w, c, i, j):
-        return False  # identical prototypes: equal sums in every order
-    return not (_order_exact(w, x, c, i) and _order_exact(w, x, c, j))
-
-
-@jit
-def _winner(w: FloatArray, x: FloatArray, c: int, thresh: FloatArray, use_thresh: bool) -> int:
+def _winner(
+    w: FloatArray,
+    x: FloatArray,
+    c: int,
+    thresh: FloatArray,
+    use_thresh: bool,
+    d2: FloatArray,
+    memo: IntArray,
+) -> int:
     """First argmin of the squared distances of column c's neurons to x[c] (among those below
     thresh[c] when use_thresh), -1 when none qualifies, -2 when a comparison it depends on is a
-    near-tie (see `_near`; thresholds are compared as the sum of a neuron with itself)."""
+    near-tie: values closer than the worst-case rounding of two sums, unless both sums are the
+    same in every order (`_order_exact`) or the prototypes are identical. `d2` and `memo` are
+    scratch space of one entry per neuron."""
     n, m = w.shape[1], x.shape[1]
+    k_tie = TIE_MARGIN * m
     best = -1
     bv = np.inf  # best and second-best sums among the qualifying neurons
     sv = np.inf
-    edge = False  # some sum lies within rounding of its threshold
     for j in range(n):
+        memo[j] = -1
         acc = 0.0
         for k in range(m):
             d = w[c, j, k] - x[c, k]
@@ -185,32 +191,34 @@ def _winner(w: FloatArray, x: FloatArray, c: int, thresh: FloatArray, use_thresh
             return -2  # NaN: argmin would pick it; let NumPy decide
         if use_thresh:
             t = thresh[c, j]
-            if abs(acc - t) <= TIE_MARGIN * m * acc + TINY:
-                edge = True
+            # A threshold compares like the sum of a neuron with an exact value.
+            if abs(acc - t) <= k_tie * acc + TINY:
+                memo[j] = 1 if _order_exact(w, x, c, j) else 0
+                if memo[j] == 0:
+                    return -2
             if not acc < t:
-                continue
+                acc = np.inf  # not accepted: out of the competition, as np.where(.., inf) does
+        d2[j] = acc
         if acc < bv:
             sv, bv, best = bv, acc, j
         elif acc < sv:
             sv = acc
-    if edge:
-        for j in range(n):
-            v = _sq(w, x, c, j)
-            if abs(v - thresh[c, j]) <= TIE_MARGIN * m * v + TINY and not _order_exact(w, x, c, j):
-                return -2
     if best < 0:
         return -1
     # Every rival is at least sv away; far enough apart for the largest possible rounding?
-    if sv == np.inf or sv - bv > TIE_MARGIN * m * (sv + bv) + 2.0 * TINY:
+    if sv == np.inf or sv - bv > k_tie * (sv + bv) + 2.0 * TINY:
         return best
     for j in range(n):
-        if j == best:
+        v = d2[j]
+        if j == best or v == np.inf or v - bv > k_tie * (v + bv) + 2.0 * TINY:
             continue
-        v = _sq(w, x, c, j)
-        if use_thresh and not v < thresh[c, j]:
-            continue
-        if _near(w, x, c, j, best, v, bv):
-            return -2
+        if v == bv and _same_row(w, c, j, best):
+            continue  # identical prototypes: equal sums in every order
+        for i in (j, best):
+            if memo[i] < 0:
+                memo[i] = 1 if _order_exact(w, x, c, i) else 0
+            if memo[i] == 0:
+                return -2
     return best
 
 
@@ -234,14 +242,17 @@ def _associate(
     out: FloatArray,
 ) -> bool:
     q = pi_w.shape[0]
+    n = max(pi_w.shape[1], ci_w.shape[1])
+    d2 = np.empty(n)
+    memo = np.empty(n, dtype=np.int64)
     thresh = np.empty((q, ci_w.shape[1]))
     if use_accept:
         for c in range(q):
             for j in range(ci_w.shape[1]):
                 thresh[c, j] = accept[c, j] * accept[c, j]
     for c in range(q):
-        pw = _winner(pi_w, x_d, c, thresh, False)  # (2)
-        cw = _winner(ci_w, x_h, c, thresh, use_accept)  # (4)
+        pw = _winner(pi_w, x_d, c, thresh, False, d2, memo)  # (2)
+        cw = _winner(ci_w, x_h, c, thresh, use_accept, d2, memo)  # (4)
         if pw == -2 or cw == -2:
             return False
         if silent[c]:
