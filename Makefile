@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: venv test lint format demo bench reproduce reliability long-run clean
+.PHONY: venv test lint format demo bench bench-memory bench-reproduce reproduce reliability long-run clean
 
 venv: $(STAMP)
 
@@ -37,6 +37,20 @@ demo: $(STAMP)
 	$(BIN)/colornav eval scenarios/corridors.yaml --untrained --passes 1
 	$(BIN)/colornav plot $(DEMO_RUN)
 	$(BIN)/colornav animate $(DEMO_RUN)
+
+# Performance (docs/performance.md): sweep/step times at 40-10,000 edges against naive shapely and
+# the NumPy reference, IR-SIM side by side when it can run (pip install '.[bench]', or a venv named
+# by COLORNAV_IRSIM_PYTHON), train iterations/s; results/bench.json and a table. Not run by CI.
+bench: $(STAMP)
+	$(BIN)/python benchmarks/bench.py
+
+# Peak RSS of a 1,000,000-iteration training run (a few minutes); merged into results/bench.json.
+bench-memory: $(STAMP)
+	$(BIN)/python benchmarks/bench.py --memory
+
+# Wall time of `colornav reproduce --seeds 20` into results/bench.json (a fresh output folder).
+bench-reproduce: $(STAMP)
+	$(BIN)/python benchmarks/bench.py --reproduce 20
 
 # The paper's claims over 20 seeds (resumable: a rerun skips finished jobs).
 reproduce: $(STAMP)

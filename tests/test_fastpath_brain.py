@@ -200,3 +200,21 @@ def test_a_brain_on_a_near_tie_takes_the_numpy_reasoning(monkeypatch: pytest.Mon
     assert fast.step(distance, hue, np.zeros(67), 0) == ref.step(distance, hue, np.zeros(67), 0)
     same_brains(fast, ref)
     assert fallbacks == [True]
+
+
+def test_converged_brains_stay_identical() -> None:
+    """Many contacts with one hue pattern: CI prototypes converge to within an ulp of it and sit
+    at their acceptance radius, the trained brain's common near-tie."""
+    fast, ref = brains(BrainParams(), 67, 3)
+    rng = np.random.default_rng(3)
+    hue = np.full(67, 0.667)
+    for i in range(900):
+        distance = np.clip(0.3 + 0.05 * rng.standard_normal(67), 0.0, 1.0)
+        contact = np.zeros(67)
+        innate = -1 if i % 3 == 0 else 0
+        if innate:
+            contact[int(rng.integers(20, 47))] = 1.0
+        assert fast.step(distance, hue, contact, innate) == ref.step(distance, hue, contact, innate)
+        same_brains(fast, ref)
+    gap = np.abs(fast.ci_weights - 0.667).max(axis=2)
+    assert gap.min() <= 4 * np.spacing(0.667)  # the regime was reached

@@ -1,0 +1,471 @@
+"""colornav's benchmark: `make bench` (and `make bench-memory`, `make bench-reproduce`).
+
+Measures, on deterministic random worlds of 40 / 400 / 2,000 / 10,000 edges (benchmarks/worlds.py):
+per-sweep and per-step times of the compiled kernel and of the NumPy reference, the naive
+shapely sweep (one intersection per ray and polygon, the test oracle) on the same states, the
+full training step (sense, brain with learning, move); IR-SIM's steps per second on an equivalent
+world when ir-sim can be run; `train` iterations per second on every shipped scenario. With
+--memory: peak RSS of a 1,000,000-iteration training run (a subprocess). With --reproduce: the
+wall time of `colornav reproduce --seeds 20`.
+
+Times are medians over repeats, in CPU seconds of this process (`time.process_time`): this is a
+shared 2-core machine, and wall clock also counts the time other processes hold the CPU. Wall
+times are recorded next to them. Results merge into results/bench.json (written atomically: temp
+file and os.replace); a short table is printed. No timing is asserted anywhere: CI never runs this.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from benchmarks.worlds import CLASSES, ROBOT, random_stage  # noqa: E402
+from colornav.brain import Brain  # noqa: E402
+from colornav.brain.params import BrainParams  # noqa: E402
+from colornav.jit import ENV_VAR  # noqa: E402
+from colornav.scenario import load_scenario  # noqa: E402
+from colornav.world import World  # noqa: E402
+
+SIZES = (40, 400, 2000, 10000)
+FAMILIES = ("constant", "fixed")
+TARGETS = {
+    "step_us_400": 25.0,
+    "shapely_ratio": 100.0,
+    "growth_10000_over_400": 4.0,
+    "irsim_ratio": 30.0,
+    "peak_rss_mb_1m": 300.0,
+    "reproduce_20_s": 60.0,
+}
+
+
+def median_time(fn: Callable[[], Any], repeats: int) -> tuple[float, float]:
+    """Median (CPU, wall) seconds of `fn()` over `repeats` calls."""
+    cpu, wall = [], []
+    for _ in range(repeats):
+        c, w = time.process_time(), time.perf_counter()
+        fn()
+        cpu.append(time.process_time() - c)
+        wall.append(time.perf_counter() - w)
+    return float(np.median(cpu)), float(np.median(wall))
+
+
+def new_brain(seed: int = 0) -> Brain:
+    s = ROBOT.sensors
+    return Brain(BrainParams(), s.count, ROBOT.max_turn, np.random.default_rng(seed), fov=s.fov)
+
+
+class Runner:
+    """The paper's loop on one world: sense, brain.step (learning on), world.step."""
+
+    def __init__(self, world: World, brain: Brain) -> None:
+        self.world, self.brain, self.innate = world, brain, 0
+
+    def run(self, n: int) -> None:
+        w, b = self.world, self.brain
+        innate = self.innate
+        for _ in range(n):
+            obs = w.sense()
+            turn = b.step(obs.distance, obs.hue, obs.contact, innate, learn=True)
+            innate = w.step(turn).behaviour
+        self.innate = innate
+
+
+def loop_split(runner: Runner, n: int) -> dict[str, float]:
+    """Median microseconds of each part of the loop, timed call by call in a running loop (so
+    every sweep sees a new pose, as in training; repeating one pose flatters the ray march)."""
+    w, b = runner.world, runner.brain
+    clock = time.perf_counter_ns
+    parts: dict[str, list[int]] = {"sense": [], "brain": [], "brain_contact": [], "move": []}
+    innate = runner.innate
+    for _ in range(n):
+        t0 = clock()
+        obs = w.sense()
+        t1 = clock()
+        turn = b.step(obs.distance, obs.hue, obs.contact, innate, learn=True)
+        t2 = clock()
+        step = w.step(turn)
+        t3 = clock()
+        parts["sense"].append(t1 - t0)
+        parts["brain_contact" if innate else "brain"].append(t2 - t1)
+        parts["move"].append(t3 - t2)
+        innate = step.behaviour
+    runner.innate = innate
+    out = {f"{k}_us": float(np.median(v)) / 1e3 if v else float("nan") for k, v in parts.items()}
+    out["contact_fraction"] = len(parts["brain_contact"]) / n
+    return out
+
+
+def bench_world(n_edges: int, family: str, quick: bool) -> dict[str, Any]:
+    stage = random_stage(n_edges, family)
+    fast = World(stage, CLASSES, ROBOT, kernel="numba")
+    ref = World(stage, CLASSES, ROBOT, kernel="numpy")
+    runner = Runner(fast, new_brain())
+    runner.run(300)  # leave the start, learn a little; compiles (or loads) every kernel
+    k = 300 if quick else 1500
+    full_cpu, full_wall = median_time(lambda: runner.run(k), 5 if quick else 9)
+    split = loop_split(runner, 2000 if quick else 6000)
+    states = []
+    for _ in range(5 if quick else 10):
+        runner.run(20)
+        states.append(fast.get_state())
+    n_oracle = 2 if n_edges >= 10000 or quick else len(states)
+    oracle_t, ref_t, fast_t, err = [], [], [], 0.0
+    for s in states[:n_oracle]:
+        fast.set_state(s)
+        ref.set_state(s)
+        oracle_t.append(median_time(fast.reference_sense, 1)[0])
+        ref_t.append(median_time(ref.sense, 3)[0])
+        fast_t.append(median_time(fast.sense, 3)[0])
+        err = max(err, float(np.abs(fast.reference_sense().distance - fast.sense().distance).max()))
+    oracle = float(np.median(oracle_t))
+    sweep = split["sense_us"] / 1e6
+    return {
+        "edges": int(len(fast.edges)),
+        "family": family,
+        "cell": fast.grid.cell,
+        "full_step_us": full_cpu / k * 1e6,
+        "full_step_wall_us": full_wall / k * 1e6,
+        **split,
+        "sweep_same_state_us": float(np.median(fast_t)) * 1e6,
+        "sweep_numpy_us": float(np.median(ref_t)) * 1e6,
+        "shapely_sweep_us": oracle * 1e6,
+        "shapely_ratio": oracle / sweep,
+        "oracle_max_abs_diff": err,
+    }
+
+
+def bench_calibration() -> dict[str, Any]:
+    """The issue's reference points, measured now: a NumPy controller step of the paper's size
+    (issue: about 27 us) and a NumPy grid sweep on about 400 edges (issue: about 55 us). Their
+    ratio to those figures says how much slower this machine is at the moment."""
+    os.environ[ENV_VAR] = "numpy"
+    try:
+        brain = new_brain()
+    finally:
+        del os.environ[ENV_VAR]
+    world = World(random_stage(400, "constant"), CLASSES, ROBOT, kernel="numpy")
+    obs = world.sense()
+    brain_s = (
+        median_time(
+            lambda: [brain.step(obs.distance, obs.hue, obs.contact, 0) for _ in range(200)], 7
+        )[0]
+        / 200
+    )
+    sweep_s = median_time(lambda: [world.sense() for _ in range(200)], 7)[0] / 200
+    return {
+        "numpy_brain_step_us": brain_s * 1e6,
+        "numpy_grid_sweep_us": sweep_s * 1e6,
+        "slowdown_vs_issue": (brain_s * 1e6 / 27.0 + sweep_s * 1e6 / 55.0) / 2.0,
+    }
+
+
+def bench_irsim(quick: bool) -> dict[str, Any]:
+    """IR-SIM side by side with colornav on the 400-edge world (20 polygons), or why not."""
+    python = os.environ.get("COLORNAV_IRSIM_PYTHON")
+    if python is None:
+        try:
+            import irsim  # noqa: F401
+
+            python = sys.executable
+        except ImportError:
+            return {"skipped": "ir-sim not importable and COLORNAV_IRSIM_PYTHON not set"}
+    stage = random_stage(400, "constant")
+    steps = 300 if quick else 2000
+    desc = {
+        "size": list(stage.world.size),
+        "radius": ROBOT.radius,
+        "start": [stage.start.x, stage.start.y, stage.start.heading],
+        "reach": ROBOT.sensors.range + ROBOT.radius,
+        "fov": ROBOT.sensors.fov,
+        "beams": ROBOT.sensors.count,
+        "speed": ROBOT.speed,
+        "max_turn": ROBOT.max_turn,
+        "polygons": [[list(p) for p in o.polygon or []] for o in stage.world.objects],
+        "steps": steps,
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "world.json"
+        path.write_text(json.dumps(desc), encoding="utf-8")
+        proc = subprocess.run(
+            [python, str(ROOT / "benchmarks" / "irsim_bench.py"), str(path)],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+    if proc.returncode != 0:
+        return {"skipped": f"ir-sim run failed: {proc.stderr.strip().splitlines()[-1:]}"}
+    got = json.loads(proc.stdout.strip().splitlines()[-1])
+    # colornav on the same world, same run: the simulator alone (sense + move, random turns)
+    # and the whole training step with the brain.
+    world = World(stage, CLASSES, ROBOT)
+    rng = np.random.default_rng(0)
+    turns = rng.uniform(-ROBOT.max_turn, ROBOT.max_turn, steps)
+
+    def sim() -> None:
+        for t in turns:
+            world.sense()
+            world.step(float(t))
+
+    sim()
+    sim_cpu, sim_wall = median_time(sim, 5)
+    runner = Runner(World(stage, CLASSES, ROBOT), new_brain())
+    runner.run(300)
+    full_cpu, full_wall = median_time(lambda: runner.run(steps), 5)
+    irsim_step = got["cpu_s"] / got["steps"]
+    return {
+        "irsim_version": got["version"],
+        "irsim_steps_per_s": 1.0 / irsim_step,
+        "irsim_steps_per_s_wall": got["steps"] / got["wall_s"],
+        "colornav_sim_steps_per_s": steps / sim_cpu,
+        "colornav_full_steps_per_s": steps / full_cpu,
+        "ratio_sim": irsim_step / (sim_cpu / steps),
+        "ratio_full": irsim_step / (full_cpu / steps),
+        "ratio_sim_wall": (got["wall_s"] / got["steps"]) / (sim_wall / steps),
+    }
+
+
+def bench_train(quick: bool) -> dict[str, Any]:
+    """Iterations per second of `train` (the whole loop with its bookkeeping) per scenario."""
+    from colornav.experiment import train
+
+    out: dict[str, Any] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        tiny = load_scenario(ROOT / "scenarios" / "tiny.yaml")
+        train(tiny, out_dir=Path(tmp) / "warm", handle_signals=False)  # compile/load kernels
+        for path in sorted((ROOT / "scenarios").glob("*.yaml")):
+            sc = load_scenario(path)
+            want = 3000 if quick else 15000
+            scale = min(1.0, want / sc.total_iterations)
+            c, w = time.process_time(), time.perf_counter()
+            run = train(
+                sc, out_dir=Path(tmp) / sc.name, iterations_scale=scale, handle_signals=False
+            )
+            cpu, wall = time.process_time() - c, time.perf_counter() - w
+            meta = json.loads((run / "meta.json").read_text(encoding="utf-8"))
+            n = int(meta.get("iterations_done") or meta["total_iterations"])
+            out[sc.name] = {"iterations": n, "it_per_s": n / cpu, "it_per_s_wall": n / wall}
+    return out
+
+
+def bench_memory() -> dict[str, Any]:
+    """Peak RSS and time of a 1,000,000-iteration `colornav train` in a subprocess."""
+    sc = load_scenario(ROOT / "scenarios" / "corridors.yaml")
+    scale = 1_000_000 / sc.total_iterations
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [
+            sys.executable,
+            "-m",
+            "colornav",
+            "train",
+            str(ROOT / "scenarios/corridors.yaml"),
+            "--iterations-scale",
+            repr(scale),
+            "--quiet",
+            "--out",
+            str(Path(tmp) / "run"),
+        ]
+        w = time.perf_counter()
+        proc = subprocess.run(cmd, capture_output=True, text=True, check=False, cwd=ROOT)
+        wall = time.perf_counter() - w
+        usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+        traj = sum(p.stat().st_size for p in (Path(tmp) / "run").rglob("*.npz"))
+    if proc.returncode != 0:
+        return {"failed": proc.stderr.strip().splitlines()[-3:]}
+    return {
+        "iterations": round(scale * sc.total_iterations),
+        "peak_rss_mb": usage.ru_maxrss / 1024.0,
+        "wall_s": wall,
+        "cpu_s": usage.ru_utime + usage.ru_stime,
+        "run_folder_npz_mb": traj / 2**20,
+    }
+
+
+def bench_reproduce(seeds: int) -> dict[str, Any]:
+    colornav = shutil.which("colornav", path=str(Path(sys.executable).parent))
+    cmd = [colornav or "colornav", "reproduce", "--seeds", str(seeds), "--quiet"]
+    probe = subprocess.run([*cmd[:2], "--help"], capture_output=True, text=True, check=False)
+    if probe.returncode != 0:
+        return {"skipped": "no `colornav reproduce` command"}
+    with tempfile.TemporaryDirectory() as tmp:
+        w = time.perf_counter()
+        proc = subprocess.run(
+            [*cmd, "--out", str(Path(tmp) / "r")],
+            capture_output=True,
+            text=True,
+            check=False,
+            cwd=ROOT,
+        )
+        wall = time.perf_counter() - w
+    if proc.returncode != 0:
+        return {"failed": proc.stderr.strip().splitlines()[-3:], "wall_s": wall}
+    return {"seeds": seeds, "wall_s": wall, "cpus": os.cpu_count()}
+
+
+def summary(res: dict[str, Any]) -> dict[str, Any]:
+    """Each target of issue 6 with its measured number and whether it is met."""
+    worlds = {(w["family"], w["edges"]): w for w in res.get("worlds", [])}
+    out: dict[str, Any] = {}
+
+    def put(key: str, value: float | None, lower_is_better: bool) -> None:
+        if value is None:
+            out[key] = {"target": TARGETS[key], "measured": None, "met": None}
+            return
+        met = value <= TARGETS[key] if lower_is_better else value >= TARGETS[key]
+        out[key] = {"target": TARGETS[key], "measured": round(value, 3), "met": bool(met)}
+
+    w400 = worlds.get(("constant", 400))
+    put("step_us_400", w400["full_step_us"] if w400 else None, True)
+    put("shapely_ratio", min((w["shapely_ratio"] for w in worlds.values()), default=None), False)
+    growth = None
+    for fam in FAMILIES:
+        a, b = worlds.get((fam, 400)), worlds.get((fam, 10000))
+        if a and b:
+            g = b["full_step_us"] / a["full_step_us"]
+            out[f"growth_{fam}"] = round(g, 3)
+            growth = g if growth is None else max(growth, g)
+    put("growth_10000_over_400", growth, True)
+    ir = res.get("irsim", {})
+    put("irsim_ratio", ir.get("ratio_sim"), False)
+    mem = res.get("memory", {})
+    put("peak_rss_mb_1m", mem.get("peak_rss_mb"), True)
+    rep = res.get("reproduce", {})
+    put("reproduce_20_s", rep.get("wall_s") if rep.get("seeds") == 20 else None, True)
+    return out
+
+
+def machine() -> dict[str, Any]:
+    import numba
+
+    rev = subprocess.run(
+        ["git", "rev-parse", "--short", "HEAD"],
+        capture_output=True,
+        text=True,
+        check=False,
+        cwd=ROOT,
+    ).stdout.strip()
+    return {
+        "cpus": os.cpu_count(),
+        "load_avg": os.getloadavg(),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "numba": numba.__version__,
+        "machine": platform.machine(),
+        "git": rev or None,
+        "when": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+    }
+
+
+def write_json(path: Path, data: dict[str, Any]) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            json.dump(data, f, indent=2, sort_keys=True)
+            f.write("\n")
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def table(res: dict[str, Any]) -> str:
+    rows = [
+        "world      edges  cell   full us  sense us  brain us  contact us  move us  numpy sweep"
+        "  shapely  ratio"
+    ]
+    for w in res.get("worlds", []):
+        rows.append(
+            f"{w['family']:9s} {w['edges']:6d} {w['cell']:5.2f} {w['full_step_us']:8.1f} "
+            f"{w['sense_us']:9.1f} {w['brain_us']:9.1f} {w['brain_contact_us']:11.1f} "
+            f"{w['move_us']:8.1f} {w['sweep_numpy_us']:12.1f} {w['shapely_sweep_us']:8.0f} "
+            f"{w['shapely_ratio']:6.0f}"
+        )
+    cal = res.get("calibration")
+    if cal:
+        rows.append(
+            f"calibration: NumPy brain step {cal['numpy_brain_step_us']:.1f} us (issue 27), NumPy "
+            f"grid sweep {cal['numpy_grid_sweep_us']:.1f} us (issue 55): this machine now "
+            f"{cal['slowdown_vs_issue']:.2f}x the issue's"
+        )
+    ir = res.get("irsim")
+    if ir:
+        rows.append("")
+        if "skipped" in ir:
+            rows.append(f"IR-SIM: skipped ({ir['skipped']})")
+        else:
+            rows.append(
+                f"IR-SIM {ir['irsim_version']}: {ir['irsim_steps_per_s']:.0f} steps/s; colornav "
+                f"{ir['colornav_sim_steps_per_s']:.0f} (simulator), "
+                f"{ir['colornav_full_steps_per_s']:.0f} (with brain): "
+                f"{ir['ratio_sim']:.0f}x / {ir['ratio_full']:.0f}x"
+            )
+    if res.get("train"):
+        rows.append("")
+        for name, t in res["train"].items():
+            rows.append(f"train {name:10s} {t['it_per_s']:8.0f} it/s ({t['iterations']} it)")
+    mem = res.get("memory")
+    if mem and "peak_rss_mb" in mem:
+        rows.append(
+            f"1M-iteration train: peak RSS {mem['peak_rss_mb']:.0f} MB, {mem['wall_s']:.0f} s"
+        )
+    rep = res.get("reproduce")
+    if rep and "wall_s" in rep:
+        rows.append(f"reproduce --seeds {rep.get('seeds')}: {rep['wall_s']:.0f} s wall")
+    rows.append("")
+    for key, t in res.get("summary", {}).items():
+        if isinstance(t, dict):
+            state = "-" if t["met"] is None else ("met" if t["met"] else "NOT met")
+            rows.append(
+                f"{key:24s} target {t['target']:>8}  measured {t['measured']!s:>10}  {state}"
+            )
+    return "\n".join(rows)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=ROOT / "results" / "bench.json")
+    ap.add_argument("--quick", action="store_true", help="fewer repeats (a smoke run)")
+    ap.add_argument("--memory", action="store_true", help="only the 1M-iteration peak RSS run")
+    ap.add_argument("--reproduce", type=int, metavar="SEEDS", help="only `colornav reproduce`")
+    args = ap.parse_args(argv)
+    res: dict[str, Any] = {}
+    if args.out.exists():
+        res = json.loads(args.out.read_text(encoding="utf-8"))
+    res["machine"] = machine()
+    if args.memory:
+        res["memory"] = bench_memory()
+    elif args.reproduce is not None:
+        res["reproduce"] = bench_reproduce(args.reproduce)
+    else:
+        res["calibration"] = bench_calibration()
+        res["worlds"] = [bench_world(n, fam, args.quick) for fam in FAMILIES for n in SIZES]
+        res["irsim"] = bench_irsim(args.quick)
+        res["train"] = bench_train(args.quick)
+    res["machine"]["load_avg_end"] = os.getloadavg()
+    res["summary"] = summary(res)
+    write_json(args.out, res)
+    print(table(res))
+    print(f"\n{args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

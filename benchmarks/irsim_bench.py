@@ -1,0 +1,98 @@
+"""IR-SIM's steps per second on a world equivalent to a colornav benchmark world.
+
+Run by benchmarks/bench.py, in its own process and possibly with another interpreter (the one
+that has `ir-sim` installed: `pip install 'colornav[bench]'` or a separate venv named by
+$COLORNAV_IRSIM_PYTHON). It reads a JSON world description from argv[1] and prints one JSON line:
+{"version", "steps", "cpu_s", "wall_s", "beams"}. It imports nothing from colornav.
+
+The equivalent world: the same arena and polygons, one disc robot of the same radius with
+differential-drive kinematics, a 2-D lidar of the same beam count, field of view and reach
+(range + radius from the centre), the arena walls as a closed line, collision mode "stop",
+no rendering. Each step sends
+(speed / step_time, turn / step_time) with a random turn, as colornav's robot moves.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+
+def world_yaml(desc: dict) -> str:
+    w, h = desc["size"]
+    dt = 0.1
+    lines = [
+        "world:",
+        f"  width: {w}",
+        f"  height: {h}",
+        f"  step_time: {dt}",
+        f"  sample_time: {dt}",
+        "  collision_mode: 'stop'",
+        "  control_mode: 'auto'",
+        "robot:",
+        "  - kinematics: {name: 'diff'}",
+        f"    shape: {{name: 'circle', radius: {desc['radius']}}}",
+        f"    state: [{desc['start'][0]}, {desc['start'][1]}, {math.radians(desc['start'][2])}]",
+        "    vel_max: [100, 100]",
+        "    sensors:",
+        "      - name: 'lidar2d'",
+        "        range_min: 0",
+        f"        range_max: {desc['reach']}",
+        f"        angle_range: {math.radians(desc['fov'])}",
+        f"        number: {desc['beams']}",
+        "        noise: False",
+        "obstacle:",
+    ]
+    # The arena walls: colornav's `walls` object, 4 edges the lidar sees.
+    ring = f"[[0, 0], [{w}, 0], [{w}, {h}], [0, {h}], [0, 0]]"
+    lines.append(f"  - shape: {{name: 'linestring', vertices: {ring}}}")
+    lines.append("    state: [0, 0, 0]")
+    for poly in desc["polygons"]:
+        pts = ", ".join(f"[{x:.6f}, {y:.6f}]" for x, y in poly)
+        lines.append(f"  - shape: {{name: 'polygon', vertices: [{pts}]}}")
+        lines.append("    state: [0, 0, 0]")
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    desc = json.loads(open(sys.argv[1], encoding="utf-8").read())
+    steps = int(desc.get("steps", 2000))
+    import irsim
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "world.yaml")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(world_yaml(desc))
+        env = irsim.make(path, display=False, headless=True, log_level="ERROR")
+    rng = np.random.default_rng(0)
+    dt = 0.1
+    speed = desc["speed"] / dt
+    turns = np.radians(rng.uniform(-desc["max_turn"], desc["max_turn"], steps + 50)) / dt
+    for i in range(50):  # warm-up
+        env.step(np.array([[speed], [turns[i]]]))
+    c0, w0 = time.process_time(), time.perf_counter()
+    for i in range(steps):
+        env.step(np.array([[speed], [turns[50 + i]]]))
+    cpu, wall = time.process_time() - c0, time.perf_counter() - w0
+    scan = env.get_lidar_scan()
+    print(
+        json.dumps(
+            {
+                "version": irsim.__version__,
+                "steps": steps,
+                "cpu_s": cpu,
+                "wall_s": wall,
+                "beams": len(scan["ranges"]),
+            }
+        )
+    )
+
+
+if __name__ == "__main__":
+    main()
