@@ -71,6 +71,14 @@ class _Reasoning:
     turn: float
 
 
+def _fill_unseen(x_h: FloatArray, hue_w: FloatArray) -> FloatArray:
+    """CI input with each unseen sensor replaced by the mean hue its window does see (ci_fill)."""
+    seen = hue_w >= 0.0
+    n = seen.sum(axis=1)
+    mean = np.where(seen, hue_w, 0.0).sum(axis=1) / np.maximum(n, 1)
+    return np.where(seen | (n[:, None] == 0), x_h, mean[:, None])
+
+
 class Brain:
     """The paper's modular network for `n_sensors` sensor positions spread over `fov` degrees."""
 
@@ -224,6 +232,8 @@ class Brain:
             raise ValueError(f"brain.step: innate must be -1, 0 or +1, got {innate!r}")
         p = self.params
         x_d, x_h, silent = self._inputs(distance, hue)
+        if p.ci_fill == "seen":
+            x_h = _fill_unseen(x_h, hue[self._windows])
         res = self._reason(x_d, x_h, silent)
         learning_now = learn and innate != 0
         e_before = self._pi_e.copy() if learning_now else self._pi_e

@@ -91,6 +91,12 @@ class BrainParams(BaseModel):
     no_hue_value: float = Field(
         -1.0, ge=-10, le=10, description="CI input for a sensor that sees nothing"
     )
+    ci_fill: Literal["none", "seen"] = Field(
+        "none",
+        description="CI input of a window's sensors that see nothing: none (no_hue_value), or "
+        "seen: the mean hue of the window's sensors that see something (a partly filled "
+        "window then looks like a filled one)",
+    )
     ci_silent: Literal["never", "window_empty", "centre_empty"] = Field(
         "window_empty",
         description="when a CI column has no winner (outputs all 0): never, when no sensor "
