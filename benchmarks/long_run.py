@@ -9,8 +9,8 @@ metrics.csv (rows, last global iteration). At the end it checks, and exits 1 unl
 - the run finished (exit 0, DONE written) with every metrics row present, none repeated;
 - memory stayed flat: after warm-up, resident memory grows by less than MAX_GROWTH_MB (and the
   fitted slope is below MAX_SLOPE_MB per million iterations);
-- metrics were written incrementally: metrics.csv gained rows between (almost) every two samples,
-  not all at the end.
+- metrics were written incrementally: new rows kept reaching metrics.csv during the run (they come
+  in bursts, at least at every checkpoint), never a wait of more than a quarter of the run.
 
 Writes samples.csv (time, iteration, rss_mb, metrics_rows) and summary.json next to the run.
 """
@@ -80,25 +80,33 @@ def check(
     samples: list[dict[str, float]], total: int, rows: list[dict[str, str]]
 ) -> dict[str, Any]:
     """The verdicts (see the module docstring) from the samples and the final metrics rows."""
-    it = np.array([s["iteration"] for s in samples], dtype=float)
+    sec = np.array([s["seconds"] for s in samples], dtype=float)
     mem = np.array([s["rss_mb"] for s in samples], dtype=float)
     grow = np.array([s["metrics_rows"] for s in samples], dtype=float)
+    # Progress in iterations, from time (the rows on disk say it only in bursts).
+    it = sec / sec[-1] * total if samples else sec
     warm = it >= 0.1 * total  # after the first tenth: imports, first checkpoints, caches
     growth = slope = float("nan")
     if warm.sum() >= 3:
         base = float(np.median(mem[warm][: max(3, warm.sum() // 5)]))
         growth = float(mem[warm].max() - base)
         slope = float(np.polyfit(it[warm] / 1e6, mem[warm], 1)[0])
-    steps = np.diff(grow[it > 0])
-    incremental = float((steps > 0).mean()) if steps.size else 0.0
+    # Rows reach the disk in bursts (the log is buffered and synced at every checkpoint), so
+    # "incremental" means: new rows keep appearing, with no wait longer than a quarter of the run.
+    t = np.array([0.0] + [s["seconds"] for s in samples])
+    seen = np.concatenate([[0.0], grow])
+    arrivals = t[1:][np.diff(seen) > 0]
+    waits = np.diff(np.concatenate([[0.0], arrivals, t[-1:]]))
+    longest = float(waits.max() / t[-1]) if t[-1] > 0 else 1.0
     keys = [(r["kind"], r["stage"], r["pass"], r["iteration"]) for r in rows]
     last = int(rows[-1]["global_iteration"]) if rows else 0
     return {
         "memory_growth_mb": round(growth, 2),
         "memory_slope_mb_per_million": round(slope, 3),
         "memory_flat": bool(growth < MAX_GROWTH_MB and slope < MAX_SLOPE_MB),
-        "fraction_of_intervals_with_new_rows": round(incremental, 3),
-        "metrics_incremental": bool(incremental >= 0.9),
+        "times_new_rows_appeared": int(arrivals.size),
+        "longest_wait_for_new_rows": round(longest, 3),  # as a fraction of the run's time
+        "metrics_incremental": bool(arrivals.size >= 3 and longest < 0.25),
         "metrics_rows": len(rows),
         "metrics_complete": bool(last == total and len(keys) == len(set(keys))),
     }
@@ -135,12 +143,12 @@ def main(argv: list[str] | None = None) -> int:
         mem = rss_mb(proc.pid)
         if mem is None:
             break
-        rows, iteration = metrics_progress(run / "metrics.csv")
+        n_rows, iteration = metrics_progress(run / "metrics.csv")
         s = {"seconds": time.perf_counter() - t0, "iteration": iteration, "rss_mb": mem}
-        samples.append({**s, "metrics_rows": rows})
+        samples.append({**s, "metrics_rows": n_rows})
         rate = iteration / max(s["seconds"], 1e-9)
         print(
-            f"{s['seconds']:8.0f} s  {iteration:>11,} it  {mem:7.1f} MB  {rows:6d} rows  "
+            f"{s['seconds']:8.0f} s  {iteration:>11,} it  {mem:7.1f} MB  {n_rows:6d} rows  "
             f"{rate:6.0f} it/s",
             flush=True,
         )
