@@ -126,10 +126,17 @@ def _scenario_text(
 def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[str, Any]:
     """JSON-able description of a variant's protocol (resolved scenario texts included)."""
     scale = QUICK_SCALE if quick else 1.0
+    from colornav.brain.params import preset_params
+
+    block = dict(v.brain)
+    resolved = preset_params(str(block.pop("preset", "default")), **block).model_dump()
     return {
         "variant": v.name,
         "label": v.label,
         "brain": v.brain,
+        # The resolved parameters are part of the job's identity: a changed default must not
+        # reuse jobs computed with the old one.
+        "brain_resolved": resolved,
         "train": [_scenario_text(scenarios / f, v.repeats, scale, None) for f in v.train],
         "tests": {
             role: _scenario_text(
