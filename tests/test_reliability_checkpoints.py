@@ -20,10 +20,10 @@ from typing import Any
 
 import numpy as np
 import pytest
-from reliability_helpers import SCENARIOS, assert_clean_refusal, folder_bytes, record
+from reliability_helpers import SCENARIOS, assert_clean_refusal, folder_bytes, record, size
 from typer.testing import CliRunner
 
-from colornav import experiment, runio
+from colornav import checkpoint, experiment, runio
 from colornav.checkpoint import load_npz
 from colornav.cli import app
 from colornav.scenario import parse_scenario
@@ -121,17 +121,29 @@ def _pickled(path: Path, marker: Path) -> None:
     path.write_bytes(buf.getvalue())
 
 
+# A zip bomb: a few MB that inflate past the unpacked-size limit. At full size it is the real
+# limit (1 GiB; 1.28 GB of zeros take ~10 s to deflate); in CI the limit is lowered to 64 MiB.
+BOMB_BYTES = size(80_000_000, 1_280_000_000)
+
+
+@pytest.fixture(autouse=True)
+def _bomb_limit(monkeypatch: pytest.MonkeyPatch) -> None:
+    if BOMB_BYTES < checkpoint.MAX_NPZ_BYTES:
+        monkeypatch.setattr(checkpoint, "MAX_NPZ_BYTES", 64 << 20)
+
+
 def _zip_bomb(path: Path) -> None:
-    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=1) as zf:
         with zf.open("brain/pi_w.npy", "w", force_zip64=True) as f:
             header = io.BytesIO()
             np.lib.format.write_array_header_1_0(
-                header, {"descr": "<f8", "fortran_order": False, "shape": (160_000_000,)}
+                header, {"descr": "<f8", "fortran_order": False, "shape": (BOMB_BYTES // 8,)}
             )
             f.write(header.getvalue())
             zeros = bytes(1 << 22)
-            for _ in range(1_280_000_000 // len(zeros)):
+            for _ in range(BOMB_BYTES // len(zeros)):
                 f.write(zeros)
+    assert path.stat().st_size < BOMB_BYTES // 100
 
 
 def _huge_header(path: Path) -> None:
