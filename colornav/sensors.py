@@ -1,9 +1,11 @@
-"""Ray casting for the distance / hue sensors: pure NumPy, no shapely.
+"""Ray casting for the distance / hue sensors: NumPy (and the compiled march), no shapely.
 
 The robot's sensor ray `i` looks at relative angle `-fov/2 + i * fov/(count-1)` (index 0 = right).
 `cast_rays` is the plain kernel (every ray against every edge, an `(R, E)` matrix); `EdgeGrid`
 first gathers the edges of the grid cells the sweep can reach and runs the same kernel on those
-only. Both evaluate the same formula edge by edge, so they return bit-identical results.
+only (kernel "numpy"), or marches each ray through the cells until its first hit
+(`colornav.fastpath.march`, kernel "numba", the default). All evaluate the same formula edge by
+edge, so they return bit-identical results.
 
 Edges are rows `(x1, y1, x2, y2)` of a float64 `(E, 4)` array.
 """
@@ -170,9 +172,11 @@ class EdgeGrid:
     """Uniform-grid pre-filter over a fixed set of edges.
 
     Each edge is registered in every cell its (padded) bounding box overlaps; a query gathers the
-    edges of the cells overlapping a box, deduplicated and in ascending edge order. `cast` queries
-    the bounding box of the sweep's ray segments, so it feeds the kernel every edge a ray can hit
-    within `max_dist` and returns exactly what `cast_rays` returns on all edges.
+    edges of the cells overlapping a box, deduplicated and in ascending edge order. With kernel
+    "numpy", `cast` queries the bounding box of the sweep's ray segments, so it feeds the kernel
+    every edge a ray can hit within `max_dist`; with "numba" each ray visits its cells in order
+    and stops past its first hit. Either way it returns exactly what `cast_rays` returns on all
+    edges. `kernel=None` reads $COLORNAV_KERNEL (`colornav.jit.resolve_kernel`).
     """
 
     def __init__(self, edges: ArrayLike, cell: float, kernel: str | None = None) -> None:
