@@ -104,10 +104,11 @@ def _loop(r: Run) -> None:
                 step = world.step(turn)
                 c.innate = int(step.behaviour)
                 # --- bookkeeping -------------------------------------------------------------
-                x, y, heading = (float(v) for v in world.pose)
+                x, y, heading = world.pose.tolist()  # Python floats
                 captured = step.captured >= 0
+                here = cell_of(x, y, cell)
                 for t in (r.window, r.pass_tally):
-                    t.add(c.innate, step.collision, captured, step.moved, cell_of(x, y, cell))
+                    t.add(c.innate, step.collision, captured, step.moved, here)
                 r.record.add(x, y, heading)
                 if step.collision:
                     r.record.collisions.append(iteration)
