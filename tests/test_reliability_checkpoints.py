@@ -14,7 +14,7 @@ import os
 import shutil
 import signal
 import zipfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -322,5 +322,7 @@ def test_an_intact_checkpoint_still_works(runs: dict[str, Path], tmp_path: Path)
     assert runio.is_complete(run)
 
 
-def test_zz_checkpoint_figures() -> None:
+@pytest.fixture(scope="module", autouse=True)
+def _figures() -> Iterator[None]:
+    yield
     record("checkpoints", refused=len(REFUSED), cases=len(ALL))

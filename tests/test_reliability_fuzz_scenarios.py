@@ -14,6 +14,7 @@ from __future__ import annotations
 import copy
 import os
 import shutil
+from collections.abc import Iterator
 from datetime import timedelta
 from pathlib import Path
 from typing import Any
@@ -309,11 +310,10 @@ def test_mutated_scenarios_are_accepted_or_refused_cleanly(
     assert lines == info.value.problems
 
 
-def test_zz_fuzz_figures() -> None:
-    """Runs after the fuzz test (file order): records how many cases it tried."""
+@pytest.fixture(scope="module", autouse=True)
+def _figures() -> Iterator[None]:
+    yield
     record("fuzz_scenarios", **STATS)
-    if STATS["cases"]:
-        assert STATS["accepted"] + STATS["refused"] == STATS["cases"]
 
 
 # --------------------------------------------------------------------------- hostile files

@@ -12,6 +12,7 @@ arena, and that every reported contact is a real touch.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -98,7 +99,9 @@ def test_random_worlds_never_overlap_nor_tunnel(seed: int, driver: str, full_spe
     TOTAL["steps"] += STEPS
 
 
-def test_zz_geometry_figures() -> None:
+@pytest.fixture(scope="module", autouse=True)
+def _figures() -> Iterator[None]:
+    yield
     record("geometry", **TOTAL)
 
 

@@ -11,6 +11,8 @@ every other array is finite. Every 100 iterations the brain's state reloads into
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -86,7 +88,9 @@ def test_long_random_episodes_keep_every_invariant(seed: int) -> None:
     TOTAL["iterations"] += ITERATIONS
 
 
-def test_zz_numerics_figures() -> None:
+@pytest.fixture(scope="module", autouse=True)
+def _figures() -> Iterator[None]:
+    yield
     record("numerics", **TOTAL)
 
 
