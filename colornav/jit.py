@@ -53,6 +53,11 @@ def _compile_module(name: str) -> None:
     """Replace every lazy kernel of module `name` by its numba dispatcher (in the module too, so
     kernels calling kernels, and callers going through the module, reach numba directly)."""
     module = sys.modules[name]
+    # Kernels that call another module's kernels need those compiled first (numba resolves the
+    # callee when it compiles the caller): such a module lists them in JIT_DEPENDS.
+    for dep in getattr(module, "JIT_DEPENDS", ()):
+        importlib.import_module(dep)
+        _compile_module(dep)
     for attr, obj in list(vars(module).items()):
         if isinstance(obj, _Lazy) and obj.dispatcher is None:
             obj.dispatcher = _njit(obj.f, obj.inline)

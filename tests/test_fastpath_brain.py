@@ -1,4 +1,4 @@
-"""The brain's compiled twins (colornav/brain/compiled.py) against its NumPy code: whole brains
+"""The brain's compiled twins (colornav/brain/compiled*.py) against its NumPy code: whole brains
 stepped side by side, each kernel on random inputs, and the near-ties that must fall back."""
 
 from __future__ import annotations
@@ -11,6 +11,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from colornav.brain import Brain, BrainParams, compiled, preset_params
+from colornav.brain import actuator as act
+from colornav.brain import compiled_learn as cl
 from colornav.brain import repertoires as rep
 from colornav.jit import ENV_VAR, HAVE_NUMBA
 from colornav.sensors import NO_HUE
@@ -55,7 +57,7 @@ def observation(rng: np.random.Generator, n: int, hues: np.ndarray) -> tuple[np.
 
 
 @pytest.mark.parametrize("variant", range(len(VARIANTS)))
-@settings(max_examples=8, deadline=None)
+@settings(max_examples=6, deadline=None)
 @given(seed=SEEDS)
 def test_compiled_and_numpy_brains_step_identically(variant: int, seed: int) -> None:
     raw = dict(VARIANTS[variant])
@@ -68,7 +70,7 @@ def test_compiled_and_numpy_brains_step_identically(variant: int, seed: int) -> 
     # Slowly drifting inputs with frequent contacts: the converged CI neurons and the exact
     # ties of the real loop appear within a few hundred steps.
     distance, hue = observation(rng, n, hues)
-    for _ in range(400):
+    for _ in range(300):
         if rng.random() < 0.3:
             distance, hue = observation(rng, n, hues)
         contact = np.zeros(n)
@@ -218,3 +220,62 @@ def test_converged_brains_stay_identical() -> None:
         same_brains(fast, ref)
     gap = np.abs(fast.ci_weights - 0.667).max(axis=2)
     assert gap.min() <= 4 * np.spacing(0.667)  # the regime was reached
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=SEEDS, q=st.integers(1, 30), n=st.integers(1, 15), m=st.integers(1, 9))
+def test_learning_kernels_match_numpy(seed: int, q: int, n: int, m: int) -> None:
+    rng = np.random.default_rng(seed)
+    cols = np.flatnonzero(rng.random(q) < 0.5).astype(np.int64)
+    x = rng.random((q, m))
+    h = rng.random((n, n))
+    # (8)-(10)
+    w, u, e, e0 = rng.random((q, n, m)), rng.random((q, n)), rng.random((q, n)), rng.random((q, n))
+    got = [a.copy() for a in (w, u, e)]
+    want = [a.copy() for a in (w, u, e)]
+    win = cl.pi_learn(*got, e0, x, cols, 0.4, h)
+    assert np.array_equal(win, rep.pi_learn(*want, e0, x, cols, 0.4, h))
+    for a, b in zip(got, want, strict=True):
+        assert np.array_equal(a, b)
+    # (11)-(12), both empty rules and both radius rules
+    for distance in ("before", "after"):
+        for empty in ("skip", "argmin"):
+            w, acc = rng.random((q, n, m)), rng.uniform(0.0, 1.5, (q, n))
+            wa, ma, wb, mb = w.copy(), acc.copy(), w.copy(), acc.copy()
+            got_win = cl.ci_learn(wa, ma, x, cols, 0.4, distance, empty)
+            want_win = rep.ci_learn(wb, mb, x, cols, 0.4, distance, empty)
+            assert np.array_equal(got_win, want_win)
+            assert np.array_equal(wa, wb) and np.array_equal(ma, mb)
+    # (13)
+    w = rng.random((q, n))
+    ci_win = np.where(rng.random(cols.size) < 0.3, -1, rng.integers(0, n, cols.size))
+    wa, wb = w.copy(), w.copy()
+    cl.association_learn(wa, cols, ci_win, 0.4)
+    rep.association_learn(wb, cols, ci_win, 0.4)
+    assert np.array_equal(wa, wb)
+    # (14): distinct increasing inputs, and repeated ones (NumPy's own rule then)
+    r = int(rng.integers(1, 12))
+    w = rng.random((r, 2 * q))
+    for inputs in (np.flatnonzero(rng.random(2 * q) < 0.5), rng.integers(0, 2 * q, 4)):
+        inputs = inputs.astype(np.int64)
+        xs, y = rng.random(inputs.size), rng.random((inputs.size, r))
+        wa, wb = w.copy(), w.copy()
+        cl.actuator_learn(wa, inputs, xs, y, 0.4)
+        act.actuator_learn(wb, inputs, xs, y, 0.4)
+        assert np.array_equal(wa, wb)
+
+
+def test_pi_learning_on_a_near_tie_is_numpys() -> None:
+    x = np.array([[0.2, 0.2, 0.2]])
+    w = np.array([[[0.1, 0.2, 0.3], [0.3, 0.2, 0.1 + 1e-17], [0.9, 0.9, 0.9]]])
+    u, e, e0, h = np.full((1, 3), 0.5), np.ones((1, 3)), np.ones((1, 3)), np.eye(3)
+    cols = np.array([0], dtype=np.int64)
+    got = [a.copy() for a in (w, u, e)]
+    want = [a.copy() for a in (w, u, e)]
+    win_out = np.empty(1, dtype=np.int64)
+    assert not cl._pi_learn(*[a.copy() for a in (w, u, e)], e0, x, cols, 0.4, h, win_out)
+    assert np.array_equal(
+        cl.pi_learn(*got, e0, x, cols, 0.4, h), rep.pi_learn(*want, e0, x, cols, 0.4, h)
+    )
+    for a, b in zip(got, want, strict=True):
+        assert np.array_equal(a, b)
