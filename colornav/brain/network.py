@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 
 from colornav.brain import actuator as act
 from colornav.brain import compiled
+from colornav.brain import compiled_learn as cl
 from colornav.brain import innate as reflex
 from colornav.brain import repertoires as rep
 from colornav.brain.params import BrainParams
@@ -105,6 +106,8 @@ class Brain:
         self._windows = column_windows(self.n_sensors, q, m)
         self._centres = column_centres(self.n_sensors, q)
         self._sensor_column = sensor_to_column(self.n_sensors, q)
+        # position of each column's centre sensor inside its window (ends shift inwards, D1)
+        self._window_centre = np.argmax(self._windows == self._centres[:, None], axis=1)
         self._sensor_angles = sensor_angles_deg(self.n_sensors, self.fov)
         self.column_angles: FloatArray = self._sensor_angles[self._centres]
         self.directions: FloatArray = actuator_directions(r, self.max_turn, p.directions)
@@ -313,13 +316,21 @@ class Brain:
             colour_cols = np.flatnonzero(match & ~silent)
         else:
             colour_cols = contact_cols[~silent[contact_cols]]
+        near_cols = contact_cols
+        if p.pi_learning == "near" or p.repel_credit == "near":
+            # Columns that see the touched object close (frontal columns in a corner): the
+            # contact column is seldom one of them, yet they must learn to fire before contact.
+            close = x_d[colour_cols, self._window_centre[colour_cols]] <= p.near_distance
+            near_cols = np.union1d(colour_cols[close], contact_cols).astype(np.int64)
         if p.pi_learning == "hue":
             pi_cols = np.union1d(colour_cols, contact_cols).astype(np.int64)
+        elif p.pi_learning == "near":
+            pi_cols = near_cols
         else:
             pi_cols = contact_cols
 
         u_before = self._pi_u[pi_cols].copy() if p.ablation != "none" else None
-        pi_win = rep.pi_learn(
+        pi_win = (cl.pi_learn if self._compiled else rep.pi_learn)(
             self._pi_w, self._pi_u, self._pi_e, e_before, x_d, pi_cols, p.eta, self._h
         )  # (8)-(10)
         if u_before is not None and p.ablation == "proximity_frozen":
@@ -329,7 +340,7 @@ class Brain:
             gain = self._pi_u[pi_cols, pi_win] - u_before[rows, pi_win]
             self._pi_u[pi_cols] = u_before + gain[:, None]  # ablation: (10) without a gradient
         if p.ablation != "colour":  # the colour ablation skips (11)-(13) altogether
-            ci_win = rep.ci_learn(
+            ci_win = (cl.ci_learn if self._compiled else rep.ci_learn)(
                 self._ci_w,
                 self._ci_m,
                 x_h,
@@ -339,7 +350,8 @@ class Brain:
                 p.ci_empty,
             )  # (11)-(12)
             assoc = self._ar_w if behaviour > 0 else self._rr_w
-            rep.association_learn(assoc, colour_cols, ci_win, p.eta)  # (13)
+            assoc_learn = cl.association_learn if self._compiled else rep.association_learn
+            assoc_learn(assoc, colour_cols, ci_win, p.eta)  # (13)
 
         # (14): the innate repertoire imposes the activation y_j of the actuator neurons.
         if p.actuator_inputs == "after_learning":
@@ -353,7 +365,7 @@ class Brain:
             inputs = np.arange(2 * q, dtype=np.int64)
             cols = inputs % q
         else:
-            cols = contact_cols if credit == "contact" else colour_cols
+            cols = {"contact": contact_cols, "near": near_cols}.get(credit, colour_cols)
             inputs = cols + offset
         targets = reflex.teaching_targets(
             behaviour,
@@ -365,7 +377,8 @@ class Brain:
             p.repel_target,
         )
         y = act.teacher(self.directions, targets, p.teacher, p.bump_width)
-        act.actuator_learn(self._act_w, inputs, outputs[inputs], y, p.eta)  # (14)
+        act_learn = cl.actuator_learn if self._compiled else act.actuator_learn
+        act_learn(self._act_w, inputs, outputs[inputs], y, p.eta)  # (14)
         return colour_cols, pi_cols
 
     # ------------------------------------------------------------------ diagnostics
