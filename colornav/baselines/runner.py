@@ -122,6 +122,7 @@ def run_baselines(
     tmp.mkdir()
     try:
         started = runio.timestamp()
+        revision = runio.git_revision()  # of the code that runs, not of what is there at the end
         runio.atomic_write_text(tmp / runio.CONFIG, dump_scenario_yaml(scenario))
         runio.atomic_write_text(
             tmp / runio.COMMAND, (command or "colornav.baselines.run_baselines()") + "\n"
@@ -169,7 +170,7 @@ def run_baselines(
                 "ppo_kwargs": dict(ppo_kwargs or {}),
                 "seconds": seconds,
                 "environment": {**runio.environment(), **_rl_versions()},
-                "git": runio.git_revision(),
+                "git": revision,
                 "started": started,
                 "ended": runio.timestamp(),
                 "status": "complete",

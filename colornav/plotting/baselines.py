@@ -22,6 +22,8 @@ from colornav import runio
 
 FIGURE = "baselines.png"
 COLOURS = {"paper": "tab:blue", "random": "0.45", "braitenberg": "tab:orange", "ppo": "tab:green"}
+# Agents often sit on the same line (0 collisions): distinct dashes keep each one visible.
+STYLES = {"paper": "-", "random": "-", "braitenberg": (0, (5, 2)), "ppo": (0, (1, 1.5))}
 DPI = 150
 
 
@@ -84,16 +86,24 @@ def plot_baselines(run_dir: Path, out_dir: Path | None = None) -> Path:
             steps, rates = agent_curves(rows, agent, what)
             colour = COLOURS.get(agent)
             n = rates.shape[0]
-            ax.plot(steps, np.median(rates, axis=0), color=colour, lw=1.6, label=f"{agent} ({n})")
+            ax.plot(
+                steps,
+                np.median(rates, axis=0),
+                color=colour,
+                ls=STYLES.get(agent, "-"),
+                lw=1.8,
+                label=f"{agent} ({n})",
+            )
             if n > 1:
                 lo, hi = rates.min(axis=0), rates.max(axis=0)
                 ax.fill_between(steps, lo, hi, color=colour, alpha=0.18, lw=0)
         target = targets.get(f"{what}_per_1000") if isinstance(targets, dict) else None
         if target is not None:
-            ax.axhline(float(target), color="k", ls="--", lw=0.8, label=f"target {target:g}")
+            ax.axhline(float(target), color="k", ls=":", lw=0.8, label=f"target {target:g}")
         ax.set_xlabel("iterations of experience")
         ax.set_ylabel(label)
-        ax.set_ylim(bottom=0)
+        # A little below 0, so that a curve lying at 0 (no collisions) is not hidden by the axis.
+        ax.set_ylim(bottom=-0.025 * ax.get_ylim()[1])
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, title="agent (seeds)", title_fontsize=8)
     scenario = str(summary.get("scenario") or run_dir.name)
