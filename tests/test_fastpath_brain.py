@@ -3,12 +3,13 @@ stepped side by side, each kernel on random inputs, and the near-ties that must 
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Literal, get_args, get_origin
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from pydantic import ValidationError
 
 from colornav.brain import Brain, BrainParams, compiled, preset_params
 from colornav.brain import actuator as act
@@ -279,3 +280,33 @@ def test_pi_learning_on_a_near_tie_is_numpys() -> None:
     )
     for a, b in zip(got, want, strict=True):
         assert np.array_equal(a, b)
+
+
+def _option_variants() -> list[tuple[str, Any]]:
+    """Every value of every choice field of BrainParams (new options are covered as they come)."""
+    out = []
+    for name, field in BrainParams.model_fields.items():
+        if get_origin(field.annotation) is Literal:
+            out += [(name, value) for value in get_args(field.annotation)]
+    return out
+
+
+@pytest.mark.parametrize(("name", "value"), _option_variants())
+def test_every_brain_option_steps_identically(name: str, value: Any) -> None:
+    try:
+        params = BrainParams.model_validate({name: value})
+    except ValidationError:
+        pytest.skip(f"{name}={value!r} needs other fields")
+    fast, ref = brains(params, 67, 5)
+    rng = np.random.default_rng(5)
+    hues = np.array([0.05, 0.333, 0.667])
+    distance, hue = observation(rng, 67, hues)
+    for _ in range(80):
+        if rng.random() < 0.3:
+            distance, hue = observation(rng, 67, hues)
+        contact = np.zeros(67)
+        innate = int(rng.choice([0, 0, 1, -1]))
+        if innate:
+            contact[int(rng.integers(67))] = 1.0
+        assert fast.step(distance, hue, contact, innate) == ref.step(distance, hue, contact, innate)
+        same_brains(fast, ref)
