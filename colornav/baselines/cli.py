@@ -92,6 +92,12 @@ def baseline(
             require_sb3()
         except MissingExtra as exc:
             _fail(str(exc))
+    if steps < window * target_windows and not quiet:
+        typer.echo(
+            f"note: --steps {steps} gives fewer than --target-windows {target_windows} windows "
+            f"of {window}: no agent can reach a target rate",
+            err=True,
+        )
     rewards = _pairs(reward, "--reward")
     ppo_kwargs = _pairs(ppo, "--ppo")
 
