@@ -171,6 +171,9 @@ def bench_calibration() -> dict[str, Any]:
     return {
         "numpy_brain_step_us": brain_s * 1e6,
         "numpy_grid_sweep_us": sweep_s * 1e6,
+        # The sweep is the steadier reference: the NumPy brain's cost moves with the model.
+        "slowdown_sweep": sweep_s * 1e6 / 55.0,
+        "slowdown_brain": brain_s * 1e6 / 27.0,
         "slowdown_vs_issue": (brain_s * 1e6 / 27.0 + sweep_s * 1e6 / 55.0) / 2.0,
     }
 
@@ -302,6 +305,7 @@ def bench_reproduce(seeds: int) -> dict[str, Any]:
     probe = subprocess.run([*cmd[:2], "--help"], capture_output=True, text=True, check=False)
     if probe.returncode != 0:
         return {"skipped": "no `colornav reproduce` command"}
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     with tempfile.TemporaryDirectory() as tmp:
         w = time.perf_counter()
         proc = subprocess.run(
@@ -314,7 +318,9 @@ def bench_reproduce(seeds: int) -> dict[str, Any]:
         wall = time.perf_counter() - w
     if proc.returncode != 0:
         return {"failed": proc.stderr.strip().splitlines()[-3:], "wall_s": wall}
-    return {"seeds": seeds, "wall_s": wall, "cpus": os.cpu_count()}
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)  # the command and its worker processes
+    cpu = usage.ru_utime + usage.ru_stime - before.ru_utime - before.ru_stime
+    return {"seeds": seeds, "wall_s": wall, "cpu_s": cpu, "cpus": os.cpu_count()}
 
 
 def summary(res: dict[str, Any]) -> dict[str, Any]:
