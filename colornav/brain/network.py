@@ -112,6 +112,8 @@ class Brain:
         self._h = neighbourhood(n_neur)
         self._mag = p.reflex_turn * self.max_turn
         self._acceptance_in_reasoning = p.ci_reasoning == "accepted"
+        self._rr_inhibits = p.ar_rr == "rr_inhibits"
+        self._ar_flat = p.ablation == "proximity_ar"
         self._map_rate = np.full(q, p.pi_map_rate * p.eta)
         # Compiled twins of the hot steps (colornav/brain/compiled.py), same results as NumPy.
         self._compiled = resolve_kernel(None) == "numba"
@@ -129,6 +131,10 @@ class Brain:
         self._reflex_dir = 0.0
         self._since = _SINCE_MAX
         self._steps = 0
+        # capture_input = "previous": the last observation (nothing seen before the first step).
+        self._keep_prev = p.capture_input == "previous"
+        self._prev_distance = np.ones(self.n_sensors)
+        self._prev_hue = np.full(self.n_sensors, NO_HUE)
 
         self._last: _Reasoning | None = None
         self._last_turn = 0.0
@@ -181,6 +187,10 @@ class Brain:
             )  # (1)-(5); None on a near-tie of distances: then NumPy decides
             if fast is not None:
                 pi_win, ci_win, ar, rr, ar_rr = fast
+                if self._ar_flat:
+                    ar[:] = self._flat_ar(ci_win)  # a view of ar_rr (D28)
+                if self._rr_inhibits:
+                    ar[rr > 0.0] = 0.0  # a view of ar_rr: the actuator sees it too (D24)
                 y = act.actuator_activations(self._act_w, ar_rr, p.tanh_slope)  # (6)
                 turn = act.read_out(y, self.directions, self.max_turn)  # (7)
                 return _Reasoning(pi_win, ci_win, ar, rr, y, turn)
@@ -192,12 +202,24 @@ class Brain:
         ar = rep.association_outputs(
             rep.association_sums(pi_out, self._ar_w, ci_win), p.alpha, p.phi_ar
         )  # (5)
+        if self._ar_flat:
+            ar = self._flat_ar(ci_win)
         rr = rep.association_outputs(
             rep.association_sums(pi_out, self._rr_w, ci_win), p.alpha, p.phi_rr
         )  # (5)
+        if self._rr_inhibits:
+            ar = np.where(rr > 0.0, 0.0, ar)  # D24: what repels does not also attract
         y = act.actuator_activations(self._act_w, np.concatenate((ar, rr)), p.tanh_slope)  # (6)
         turn = act.read_out(y, self.directions, self.max_turn)  # (7)
         return _Reasoning(pi_win, ci_win, ar, rr, y, turn)
+
+    def _flat_ar(self, ci_win: IntArray) -> FloatArray:
+        """Eq. (5) for AR with each column's mean u in place of its PI winner's (ablation
+        proximity_ar, D28): attraction keeps its level but carries no distance."""
+        p = self.params
+        u_flat = self._pi_u.mean(axis=1)
+        s = rep.association_sums(u_flat, self._ar_w, ci_win)
+        return rep.association_outputs(s, p.alpha, p.phi_ar)
 
     # ------------------------------------------------------------------ step
     def step(
@@ -260,7 +282,26 @@ class Brain:
                 )
                 self._since = 0
                 turn = self._reflex_dir * self._mag
-            if learn:
+            if learn and innate > 0 and self._keep_prev and self._steps > 0:
+                # The world removed the captured target before this observation: learn from the
+                # last one, in which the touched target was still seen (D22).
+                l_d, l_h, l_s = self._inputs(self._prev_distance, self._prev_hue)
+                if p.ci_fill == "seen":
+                    l_h = _fill_unseen(l_h, self._prev_hue[self._windows])
+                learning_cols, pi_cols = self._learn(
+                    l_d,
+                    l_h,
+                    l_s,
+                    self._prev_hue,
+                    e_before,
+                    sensor,
+                    contact_col,
+                    angle,
+                    innate,
+                    turn,
+                    res,
+                )
+            elif learn:
                 learning_cols, pi_cols = self._learn(
                     x_d, x_h, silent, hue, e_before, sensor, contact_col, angle, innate, turn, res
                 )
@@ -277,6 +318,9 @@ class Brain:
                 gain = self._h[res.pi_win] * rate[:, None]
                 self._pi_w += gain[:, :, None] * (x_d[:, None, :] - self._pi_w)
 
+        if self._keep_prev:
+            self._prev_distance = distance.copy()
+            self._prev_hue = hue.copy()
         self._steps += 1
         self._last = res
         self._last_turn = turn
@@ -444,7 +488,7 @@ class Brain:
     # ------------------------------------------------------------------ checkpoints
     def state_dict(self) -> dict[str, NDArray[np.generic]]:
         """Every array needed for a bit-exact resume (copies)."""
-        return {
+        out: dict[str, NDArray[np.generic]] = {
             "pi_w": self._pi_w.copy(),
             "pi_u": self._pi_u.copy(),
             "pi_e": self._pi_e.copy(),
@@ -457,10 +501,14 @@ class Brain:
             "reflex_since": np.array(self._since, dtype=np.int64),
             "steps": np.array(self._steps, dtype=np.int64),
         }
+        if self._keep_prev:
+            out["prev_distance"] = self._prev_distance.copy()
+            out["prev_hue"] = self._prev_hue.copy()
+        return out
 
     def load_state_dict(self, state: dict[str, NDArray[np.generic]]) -> None:
         """Replace the whole state; raises CheckpointError (and changes nothing) if invalid."""
-        new = validate_state(state, self.params)
+        new = validate_state(state, self.params, self.n_sensors)
         f64 = np.float64  # validate_state guarantees the dtype; astype(copy=False) is free
         self._pi_w = new["pi_w"].astype(f64, copy=False)
         self._pi_u = new["pi_u"].astype(f64, copy=False)
@@ -473,6 +521,9 @@ class Brain:
         self._reflex_dir = float(new["reflex_dir"])
         self._since = int(new["reflex_since"])
         self._steps = int(new["steps"])
+        if self._keep_prev:
+            self._prev_distance = new["prev_distance"].astype(f64, copy=True)
+            self._prev_hue = new["prev_hue"].astype(f64, copy=True)
         self._last = None
 
     def config_hash(self) -> str:

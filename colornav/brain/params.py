@@ -65,6 +65,12 @@ class BrainParams(BaseModel):
     alpha: float = Field(1.3, gt=0, le=100, description="slope of eq. (5)")
     phi_ar: float = Field(1.1, ge=0, le=10, description="threshold phi of eq. (5) for AR")
     phi_rr: float = Field(1.1, ge=0, le=10, description="threshold phi of eq. (5) for RR")
+    ar_rr: Literal["independent", "rr_inhibits"] = Field(
+        "independent",
+        description="AR and RR of one column: independent (eq. 5 alone), or rr_inhibits: an "
+        "active RR neuron silences its column's AR neuron (an object seen as repulsive does "
+        "not also attract)",
+    )
 
     # --- learning ---
     eta: float = Field(0.4, gt=0, le=1, description="learning rate of every rule")
@@ -96,6 +102,12 @@ class BrainParams(BaseModel):
         description="CI input of a window's sensors that see nothing: none (no_hue_value), or "
         "seen: the mean hue of the window's sensors that see something (a partly filled "
         "window then looks like a filled one)",
+    )
+    capture_input: Literal["current", "previous"] = Field(
+        "current",
+        description="sensor input of attractive-contact learning (8)-(14): current (the world "
+        "has already removed the captured target, so the windows show what lies behind it) or "
+        "previous (the last iteration's, in which the touched target was still seen)",
     )
     ci_silent: Literal["never", "window_empty", "centre_empty"] = Field(
         "window_empty",
@@ -183,11 +195,14 @@ class BrainParams(BaseModel):
     )
 
     # --- ablations (issue 5, claim 6): switch one learning mechanism off ---
-    ablation: Literal["none", "proximity_flat", "proximity_frozen", "colour"] = Field(
-        "none",
-        description="proximity_flat: eq. (10) gives every neuron of the column the winner's "
-        "increment (u carries no distance); proximity_frozen: u stays u(0); colour: no CI/AR/RR "
-        "learning (11)-(13)",
+    ablation: Literal["none", "proximity_flat", "proximity_frozen", "proximity_ar", "colour"] = (
+        Field(
+            "none",
+            description="proximity_flat: eq. (10) gives every neuron of the column the winner's "
+            "increment (u carries no distance); proximity_frozen: u stays u(0); proximity_ar: AR "
+            "takes its column's mean u instead of the PI winner's (attraction carries no "
+            "distance; RR and eq. 10 unchanged); colour: no CI/AR/RR learning (11)-(13)",
+        )
     )
 
     @model_validator(mode="before")

@@ -17,10 +17,12 @@ _F64 = np.dtype(np.float64)
 _I64 = np.dtype(np.int64)
 
 
-def state_spec(params: BrainParams) -> dict[str, tuple[tuple[int, ...], np.dtype]]:
-    """Key -> (shape, dtype) of every array of `Brain.state_dict()`."""
+def state_spec(
+    params: BrainParams, n_sensors: int = 0
+) -> dict[str, tuple[tuple[int, ...], np.dtype]]:
+    """Key -> (shape, dtype) of every array of `Brain.state_dict()` for `n_sensors` sensors."""
     q, n, m, r = params.columns, params.neurons, params.window, params.actuators
-    return {
+    spec: dict[str, tuple[tuple[int, ...], np.dtype]] = {
         "pi_w": ((q, n, m), _F64),  # PI prototypes, eq. (2)/(9)
         "pi_u": ((q, n), _F64),  # PI activation potentials, eq. (1)/(10)
         "pi_e": ((q, n), _F64),  # PI degrees of activity, eq. (3)/(10)
@@ -33,6 +35,11 @@ def state_spec(params: BrainParams) -> dict[str, tuple[tuple[int, ...], np.dtype
         "reflex_since": ((), _I64),  # iterations since the last repulsive contact
         "steps": ((), _I64),  # iterations run
     }
+    if params.capture_input == "previous":
+        # The last observation, learned from on an attractive contact (the target still seen).
+        spec["prev_distance"] = ((n_sensors,), _F64)
+        spec["prev_hue"] = ((n_sensors,), _F64)
+    return spec
 
 
 # Value ranges the dynamics can never leave; a state outside them is damaged.
@@ -47,15 +54,16 @@ def _ranges(params: BrainParams) -> dict[str, tuple[float, float]]:
         "reflex_dir": (-1.0, 1.0),
         "reflex_since": (0.0, np.inf),
         "steps": (0.0, np.inf),
+        "prev_distance": (0.0, 1.0),
     }
 
 
-def validate_state(state: State, params: BrainParams) -> State:
+def validate_state(state: State, params: BrainParams, n_sensors: int = 0) -> State:
     """Copies of `state`'s arrays after checking keys, dtypes, shapes, finiteness and ranges.
 
     Raises CheckpointError with a one-line message naming the first problem.
     """
-    spec = state_spec(params)
+    spec = state_spec(params, n_sensors)
     missing = sorted(set(spec) - set(state))
     unknown = sorted(set(state) - set(spec))
     if missing or unknown:
