@@ -19,6 +19,11 @@ Definitions used throughout (docs/reproduction.md repeats them):
   something else, does not count as seeking.
 - **contacts before seeking**: attractive contacts during training before the first reactive
   capture (infinite if none occurs).
+- **capture rate** (claim 3b): captures per iteration in which a target was left to capture (a
+  captured target is gone for the rest of the pass, so a stage whose targets were all taken
+  counts up to its last capture; counted over the whole stage, 7 targets in 3000 iterations
+  against the control's 2 cap the ratio at 8/3 with the pseudo-event, below the threshold 3
+  whatever the brain does).
 - Ratios of counts use one pseudo-event on each side, (a + 1) / (b + 1), so a seed with zero
   events on one side gives a finite, conservative (shrunk towards 1) ratio.
 - Every claim's value is the median over seeds (a share of seeds for claim 5), with a 95%
@@ -211,6 +216,24 @@ def _sum(entries: Sequence[dict[str, Any]], who: str, key: str) -> float:
     return float(sum(e[who][key] for e in entries))
 
 
+def _available(entries: Sequence[dict[str, Any]], who: str) -> float:
+    """Iterations in which a target was left to capture, summed over the entries.
+
+    A captured target is removed for the rest of the pass, so once all are taken the capture
+    rate is 0 whatever the brain does: a stage whose every target was captured counts up to its
+    last capture. (Records without capture times count the whole stage.)
+    """
+    total = 0.0
+    for e in entries:
+        row = e[who]
+        times = row.get("capture_iterations")
+        if times and len(times) >= e.get("targets", math.inf):
+            total += float(times[-1] + 1)
+        else:
+            total += float(row["iterations"])
+    return total
+
+
 def seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
     """Every per-seed number the claims use, from one `run_protocol` record."""
     train = record["train"]
@@ -249,7 +272,12 @@ def seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
         m["targets_control_captures_per_1000"] = _rate(cc, it)
         m["targets_trained_collisions_per_1000"] = _rate(rt, it)
         m["targets_control_collisions_per_1000"] = _rate(rc, it)
-        m["capture_ratio"] = ratio(ct, cc)
+        # Claim 3b compares capture *rates*: per iteration in which a target was left (see
+        # _available); with the pseudo-event, as the count ratios.
+        at, ac = _available(t, "trained"), _available(t, "control")
+        m["targets_trained_available_iterations"] = at
+        m["capture_count_ratio"] = ratio(ct, cc)
+        m["capture_ratio"] = ((ct + 1.0) / at) / ((cc + 1.0) / ac)
         m["discrimination_trained"] = ratio(ct, rt)
         m["discrimination_control"] = ratio(cc, rc)
         m["discrimination_ratio"] = ratio(ct, rt) / ratio(cc, rc)
@@ -379,13 +407,15 @@ def claims_of(ms: Sequence[dict[str, Any]], prefix: str = "") -> list[Claim]:
             "3b",
             "After training, learning off, captures per 1000 iterations are at least 3x the "
             "control's (targets world)",
-            "median over seeds of (captures trained + 1) / (captures control + 1)",
+            "median over seeds of [(captures + 1) per iteration with a target left] trained / "
+            "the same for the control",
             _col(ms, "capture_ratio"),
             3.0,
             ">=",
             extra={
                 "trained": _col(ms, "targets_trained_captures_per_1000"),
                 "control": _col(ms, "targets_control_captures_per_1000"),
+                "count ratio": _col(ms, "capture_count_ratio"),
             },
         )
         add(

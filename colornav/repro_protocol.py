@@ -102,6 +102,7 @@ def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[s
     row = tally.row()
     row.update(
         capture_order=[objs.ids[k] for _, k in captures],
+        capture_iterations=[t for t, _ in captures],
         reactive=reactive,
         free_cells=free_cells(world),
     )
