@@ -19,8 +19,9 @@ from colornav.baselines import ppo as ppo_mod
 from colornav.baselines.agents import PaperAgent, RandomAgent, make_agent
 from colornav.baselines.braitenberg import BraitenbergAgent, hue_codes
 from colornav.baselines.curves import CurveRecorder, Targets, final_rate, seed_summary
-from colornav.baselines.runner import run_baselines, run_online
+from colornav.baselines.runner import run_agent, run_baselines, run_online
 from colornav.baselines.summary import CURVES, SUMMARY_CSV, SUMMARY_JSON, summarise
+from colornav.checkpoint import load_brain
 from colornav.cli import app
 from colornav.envs import ColorNavEnv
 from colornav.experiment import train
@@ -40,7 +41,7 @@ classes:
 robot: {sensors: {count: 9}}
 curriculum:
   - name: ring
-    iterations: 200
+    iterations: 1000
     repeat: 2
     start: {x: 2, y: 8, heading: 90}
     world:
@@ -102,9 +103,16 @@ def test_paper_agent_through_the_env_matches_train(ring: Scenario, tmp_path: Pat
     run = train(ring, seed=4, out_dir=tmp_path / "run", window=100, handle_signals=False)
     rows = [r for r in runio.read_csv(run / runio.METRICS) if r["kind"] == "window"]
     env = ColorNavEnv(ring)
-    curve = run_online(env, "paper", 4, 400, 100)
+    agent = PaperAgent(env, 4)
+    curve = run_agent(env, agent, 4, 2000, 100)  # long enough for rounded turns to show
     assert [int(r["collisions"]) for r in rows] == [r["collisions"] for r in curve]
     assert sum(r["collisions"] for r in curve) > 0  # the comparison is not vacuous
+    # Not just the same counts: bit for bit the same learned state as train's final brain.
+    trained = load_brain(run / runio.FINAL_CHECKPOINT)
+    mine, theirs = agent.brain.state_dict(), trained.state_dict()
+    assert mine.keys() == theirs.keys()
+    for k in mine:
+        np.testing.assert_array_equal(mine[k], theirs[k], err_msg=k)
 
 
 def test_make_agent_kinds(ring: Scenario) -> None:

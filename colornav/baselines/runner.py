@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from colornav import runio
-from colornav.baselines.agents import AGENTS, make_agent
+from colornav.baselines.agents import AGENTS, Agent, make_agent
 from colornav.baselines.curves import CURVE_COLUMNS, CurveRecorder, Targets
 from colornav.baselines.summary import CURVES, summarise, targets_dict, write_csv
 from colornav.envs.colornav_env import ColorNavEnv, reward_weights
@@ -45,11 +45,19 @@ def run_online(
     env: ColorNavEnv, agent_name: str, seed: int, steps: int, window: int
 ) -> list[dict[str, Any]]:
     """`steps` steps of a stepped agent (paper, random, braitenberg); its curve rows."""
-    agent = make_agent(agent_name, env, seed)
-    rec = CurveRecorder(agent_name, seed, window)
+    return run_agent(env, make_agent(agent_name, env, seed), seed, steps, window)
+
+
+def run_agent(
+    env: ColorNavEnv, agent: Agent, seed: int, steps: int, window: int
+) -> list[dict[str, Any]]:
+    """`steps` steps of `agent` from `env.reset(seed=seed)`, resetting at every episode end."""
+    rec = CurveRecorder(agent.name, seed, window)
     obs, info = env.reset(seed=seed)
     for _ in range(steps):
-        action = np.array([agent.act(obs, info)], dtype=np.float32)
+        # float64, not the action space's float32: rounding the turn would make the paper
+        # agent drift away from `train`, which hands the brain's float64 turn to the world.
+        action = np.array([agent.act(obs, info)], dtype=np.float64)
         obs, reward, terminated, truncated, info = env.step(action)
         rec.add(info, reward, terminated or truncated)
         if terminated or truncated:

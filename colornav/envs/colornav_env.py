@@ -205,8 +205,10 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         return self._observe(), self._info(None)
 
     def step(
-        self, action: NDArray[np.float32]
+        self, action: NDArray[np.floating[Any]]
     ) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        """One iteration. `action` is the action space's float32, or float64 (used as it is:
+        the `paper` baseline hands over the brain's exact turn, as `train` does)."""
         if self.world is None or self._done:
             raise RuntimeError(
                 "ColorNavEnv.step: the episode is over (or never began); call reset()"
