@@ -72,8 +72,8 @@ def variants(preset: str = "default", brain: dict[str, Any] | None = None) -> li
         Variant("main", f"{preset} preset", main),
         Variant(
             "no-proximity",
-            "ablation: PI proximity learning off (u frozen)",
-            {**main, "ablation": "proximity_frozen"},
+            "ablation: PI proximity off in attraction (AR takes its column's mean u; D28)",
+            {**main, "ablation": "proximity_ar"},
             tests={"targets": "targets.yaml", "spatial": "spatial.yaml"},
         ),
         Variant(

@@ -43,7 +43,7 @@ def ar_weight_of(b: Brain, hue: float) -> float:
 
 
 def test_capture_input_previous_learns_the_target_not_what_lies_behind() -> None:
-    current = Brain(BrainParams(), N, 15.0, np.random.default_rng(0))
+    current = Brain(BrainParams(capture_input="current"), N, 15.0, np.random.default_rng(0))
     previous = Brain(BrainParams(capture_input="previous"), N, 15.0, np.random.default_rng(0))
     for _ in range(3):
         capture(current)
@@ -72,7 +72,8 @@ def test_capture_input_previous_state_round_trip() -> None:
     assert a.step(wall_d, wall_h, contact, 1) == b.step(wall_d, wall_h, contact, 1)
     for k, v in a.state_dict().items():
         assert np.array_equal(v, b.state_dict()[k]), k
-    assert "prev_hue" not in Brain(BrainParams(), N, 15.0, np.random.default_rng(0)).state_dict()
+    plain = Brain(BrainParams(capture_input="current"), N, 15.0, np.random.default_rng(0))
+    assert "prev_hue" not in plain.state_dict()
 
 
 def test_rr_inhibits_silences_ar_where_rr_fires() -> None:

@@ -75,7 +75,10 @@ def test_a_different_hue_does_not_trigger_the_learned_reaction(name: str) -> Non
     assert probe(b, 45, BLUE) < -3.0
     for other in (GREEN, 0.0, 0.95):
         assert abs(probe(b, 45, other)) < 0.5, other
-        assert max(b.last.rr.max(), b.last.ar.max()) == 0.0  # type: ignore[union-attr]
+        assert b.last.rr.max() == 0.0  # type: ignore[union-attr]
+        # With phi_AR = 0.8 (D26) a hue never touched, seen as near as the taught contacts
+        # (u near 1), may drive AR a little on proximity alone; not enough to turn.
+        assert b.last.ar.max() < 0.1  # type: ignore[union-attr]
 
 
 @pytest.mark.parametrize(("hue_a", "hue_b"), [(BLUE, GREEN), (GREEN, BLUE), (0.05, 0.9)])

@@ -33,6 +33,10 @@ PRESETS: dict[str, dict[str, Any]] = {
         "repel_target": "reflex",
         "actuator_inputs": "reasoning",
         "reflex_hold": 0,
+        "phi_ar": 1.1,
+        "phi_rr": 1.1,
+        "capture_input": "current",
+        "ar_rr": "independent",
     },
 }
 
@@ -63,10 +67,10 @@ class BrainParams(BaseModel):
 
     # --- AR / RR repertoires (eq. 5) ---
     alpha: float = Field(1.3, gt=0, le=100, description="slope of eq. (5)")
-    phi_ar: float = Field(1.1, ge=0, le=10, description="threshold phi of eq. (5) for AR")
-    phi_rr: float = Field(1.1, ge=0, le=10, description="threshold phi of eq. (5) for RR")
+    phi_ar: float = Field(0.8, ge=0, le=10, description="threshold phi of eq. (5) for AR")
+    phi_rr: float = Field(1.05, ge=0, le=10, description="threshold phi of eq. (5) for RR")
     ar_rr: Literal["independent", "rr_inhibits"] = Field(
-        "independent",
+        "rr_inhibits",
         description="AR and RR of one column: independent (eq. 5 alone), or rr_inhibits: an "
         "active RR neuron silences its column's AR neuron (an object seen as repulsive does "
         "not also attract)",
@@ -104,7 +108,7 @@ class BrainParams(BaseModel):
         "window then looks like a filled one)",
     )
     capture_input: Literal["current", "previous"] = Field(
-        "current",
+        "previous",
         description="sensor input of attractive-contact learning (8)-(14): current (the world "
         "has already removed the captured target, so the windows show what lies behind it) or "
         "previous (the last iteration's, in which the touched target was still seen)",
@@ -130,7 +134,7 @@ class BrainParams(BaseModel):
 
     # --- where learning happens on a contact ---
     pi_map_rate: float = Field(
-        0.01,
+        0.0,
         ge=0,
         le=1,
         description="eq. (9) also applied every iteration in every column at rate "
