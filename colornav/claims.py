@@ -515,8 +515,10 @@ def ablation_claims(
         cs.append(
             make_claim(
                 "6a",
-                "With PI proximity learning off (u frozen), the closer-first preference of claim 5 "
-                "falls towards chance",
+                "With the PI proximity code taken out of attraction (ablation proximity_ar: AR "
+                "takes its column's mean u, so it carries no distance; u frozen at u(0) = 0 "
+                "leaves the brain identical to the control, docs/model.md D28), the closer-first "
+                "preference of claim 5 falls towards chance",
                 "share of nearest-first captures among the (seed, arrangement) pairs with a "
                 f"capture, ablated brain; passes at <= {TOWARDS_CHANCE} (chance {CHANCE})",
                 firsts,
