@@ -50,10 +50,11 @@ class Variant:
     # stage name -> passes in the reproduction (stages not listed: as in the scenario file)
     repeats: dict[str, int] = field(
         default_factory=lambda: {
+            "hexagon-ring": 1,
             "wide-ring": 2,
             "narrow-ring": 2,
             "blocks": 1,
-            "hexagon-ring": 1,
+            "hexagon-ring-final": 2,
             "targets": 2,
         }
     )
