@@ -106,6 +106,8 @@ class Brain:
         self._windows = column_windows(self.n_sensors, q, m)
         self._centres = column_centres(self.n_sensors, q)
         self._sensor_column = sensor_to_column(self.n_sensors, q)
+        # position of each column's centre sensor inside its window (ends shift inwards, D1)
+        self._window_centre = np.argmax(self._windows == self._centres[:, None], axis=1)
         self._sensor_angles = sensor_angles_deg(self.n_sensors, self.fov)
         self.column_angles: FloatArray = self._sensor_angles[self._centres]
         self.directions: FloatArray = actuator_directions(r, self.max_turn, p.directions)
@@ -358,8 +360,16 @@ class Brain:
             colour_cols = np.flatnonzero(match & ~silent)
         else:
             colour_cols = contact_cols[~silent[contact_cols]]
+        near_cols = contact_cols
+        if p.pi_learning == "near" or p.repel_credit == "near":
+            # Columns that see the touched object close (frontal columns in a corner): the
+            # contact column is seldom one of them, yet they must learn to fire before contact.
+            close = x_d[colour_cols, self._window_centre[colour_cols]] <= p.near_distance
+            near_cols = np.union1d(colour_cols[close], contact_cols).astype(np.int64)
         if p.pi_learning == "hue":
             pi_cols = np.union1d(colour_cols, contact_cols).astype(np.int64)
+        elif p.pi_learning == "near":
+            pi_cols = near_cols
         else:
             pi_cols = contact_cols
 
@@ -399,7 +409,7 @@ class Brain:
             inputs = np.arange(2 * q, dtype=np.int64)
             cols = inputs % q
         else:
-            cols = contact_cols if credit == "contact" else colour_cols
+            cols = {"contact": contact_cols, "near": near_cols}.get(credit, colour_cols)
             inputs = cols + offset
         targets = reflex.teaching_targets(
             behaviour,

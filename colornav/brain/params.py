@@ -140,10 +140,18 @@ class BrainParams(BaseModel):
         description="eq. (9) also applied every iteration in every column at rate "
         "pi_map_rate*eta (0: only at contacts, as in the paper)",
     )
-    pi_learning: Literal["contact", "hue"] = Field(
+    pi_learning: Literal["contact", "hue", "near"] = Field(
         "contact",
         description="columns running PI learning (8)-(10) on a contact: the contact column, "
-        "or every colour-learning column",
+        "every colour-learning column, or near: the contact column and every colour-learning "
+        "column whose centre sensor sees the touched hue within near_distance",
+    )
+    near_distance: float = Field(
+        0.3,
+        ge=0,
+        le=1,
+        description="normalised distance within which a column's centre sensor sees the touched "
+        "object close (pi_learning / repel_credit: near)",
     )
     colour_learning: Literal["contact", "hue"] = Field(
         "hue",
@@ -153,10 +161,11 @@ class BrainParams(BaseModel):
     hue_match_tol: float = Field(
         0.02, ge=0, le=1, description="|hue - touched hue| below which a centre sees the hue"
     )
-    repel_credit: Literal["all_active", "contact", "learning"] = Field(
+    repel_credit: Literal["all_active", "contact", "learning", "near"] = Field(
         "contact",
         description="AR/RR inputs credited by eq. (14) on a repulsive contact: all 2q inputs, "
-        "the contact column's RR neuron, or the RR neuron of every colour-learning column",
+        "the contact column's RR neuron, the RR neuron of every colour-learning column, or "
+        "near: those of the columns of pi_learning: near",
     )
     attract_credit: Literal["all_active", "contact", "learning"] = Field(
         "learning",
