@@ -76,9 +76,12 @@ def test_a_different_hue_does_not_trigger_the_learned_reaction(name: str) -> Non
     for other in (GREEN, 0.0, 0.95):
         assert abs(probe(b, 45, other)) < 0.5, other
         assert b.last.rr.max() == 0.0  # type: ignore[union-attr]
-        # With phi_AR = 0.8 (D26) a hue never touched, seen as near as the taught contacts
-        # (u near 1), may drive AR a little on proximity alone; not enough to turn.
-        assert b.last.ar.max() < 0.1  # type: ignore[union-attr]
+        # With phi_AR = 0.75 (D26) a hue never touched, seen as near as the taught contacts
+        # (u near 1), may drive AR a little on proximity alone (u <= 1 plus an untaught CI
+        # weight), never as a learned hue would (s up to 2); not enough to turn.
+        p = VARIANTS[name]
+        bound = max(p.alpha * (1.0 + p.assoc_init_max - p.phi_ar), 0.0)
+        assert b.last.ar.max() <= bound  # type: ignore[union-attr]
 
 
 @pytest.mark.parametrize(("hue_a", "hue_b"), [(BLUE, GREEN), (GREEN, BLUE), (0.05, 0.9)])

@@ -67,7 +67,7 @@ class BrainParams(BaseModel):
 
     # --- AR / RR repertoires (eq. 5) ---
     alpha: float = Field(1.3, gt=0, le=100, description="slope of eq. (5)")
-    phi_ar: float = Field(0.8, ge=0, le=10, description="threshold phi of eq. (5) for AR")
+    phi_ar: float = Field(0.75, ge=0, le=10, description="threshold phi of eq. (5) for AR")
     phi_rr: float = Field(1.05, ge=0, le=10, description="threshold phi of eq. (5) for RR")
     ar_rr: Literal["independent", "rr_inhibits"] = Field(
         "rr_inhibits",
