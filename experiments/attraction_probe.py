@@ -13,7 +13,9 @@ Printed per seed and as median [95% bootstrap interval] (share for spatial stage
   column whose centre sensor sees a repulsive hue (attraction to walls), and the median u of
   the PI winner in those columns;
 - `targets_last_capture`: iteration of the last capture in the targets test (3000 = never all);
-- `targets_ar_share`: share of targets-test iterations with any AR neuron active.
+- `targets_ar_share`: share of targets-test iterations with any AR neuron active;
+- `targets_coverage` (cells visited / free cells) and `targets_missed` (targets not captured;
+  their ids are printed per seed) in the targets test.
 Two processes (the machine has 2 cores shared with others).
 """
 
@@ -60,6 +62,12 @@ def job(args: tuple[dict[str, Any], int]) -> dict[str, Any]:
                 res = run_pass(copy.deepcopy(b), world, st.iterations, learn=False)
                 entry[who] = res["row"]
                 if who == "trained" and role == "targets":
+                    row = res["row"]
+                    extra["targets_coverage"] = row["cells_visited"] / max(row["free_cells"], 1)
+                    ids = [world.objects.ids[k] for k in np.flatnonzero(world.objects.attractive)]
+                    missed = [i for i in ids if i not in row["capture_order"]]
+                    extra["targets_missed"] = float(len(missed))
+                    print(f"seed {seed} targets missed {missed}", flush=True)
                     caps = res["traj"]["capture_iterations"]
                     extra["targets_last_capture"] = (
                         float(caps[-1]) if caps.size == entry["targets"] else float(st.iterations)
