@@ -35,7 +35,7 @@ def fail(message: str, code: int = 2) -> None:
 def validate(
     files: list[Path] = typer.Argument(..., help="Scenario YAML files to check."),
 ) -> None:
-    """Check scenario files; print one line per problem (FILE:LINE: field: message), exit 2 if any."""
+    """Check scenario files: one line per problem (FILE:LINE: field: message), exit 2 if any."""
     bad = False
     for f in files:
         try:
@@ -144,11 +144,10 @@ def reproduce(
 ) -> None:
     """Run every claim of the paper over SEEDS seeds against the untrained control, with
     ablations and the literal preset; write OUT/report.md, OUT/claims.json and figures."""
-    from colornav.reproduce import reproduce as run
-
     import yaml
 
     from colornav.brain.params import preset_params
+    from colornav.reproduce import reproduce as run
 
     if preset not in ("default", "literal"):
         fail(f"--preset {preset}: unknown preset (default, literal)")
