@@ -173,7 +173,9 @@ def test_same_seed_same_bytes_in_separate_processes(
     reference: tuple[Path, Path, float, float], tmp_path: Path
 ) -> None:
     # Determinism across processes (the kill test relies on it): a second uninterrupted run with
-    # the same seed gives the same bytes; another seed does not.
+    # the same seed gives the same bytes; another seed does not. The other seed is compared on
+    # the final checkpoint (its random initial weights differ): on a short run the behaviour, and
+    # so metrics.csv, can coincide, since with u(0) = 0 those weights act only after learning.
     scenario, ref, _, _ = reference
     again = tmp_path / "again"
     assert _start_train(scenario, again).wait(timeout=120) == 0
@@ -181,4 +183,5 @@ def test_same_seed_same_bytes_in_separate_processes(
     other = tmp_path / "other"
     args = ["train", str(scenario), "--out", str(other), *TRAIN_ARGS[2:], "--seed", "6"]
     assert run_colornav(args, timeout=120).returncode == 0
-    assert (other / runio.METRICS).read_bytes() != (ref / runio.METRICS).read_bytes()
+    final = runio.FINAL_CHECKPOINT
+    assert (other / final).read_bytes() != (ref / final).read_bytes()
