@@ -56,9 +56,14 @@ INTERPRET = {
         "the preference or the reach is not reliable enough",
     ),
     "6a": (
-        "without proximity learning the preference is lost",
-        "the preference survives (or "
-        "was never there), so proximity learning is not what carries it",
+        "without proximity learning claim 5 no longer holds (see the far-alone shares: a brain "
+        "that reaches nothing has lost the seeking, not only the preference)",
+        "the preference survives without proximity learning",
+    ),
+    "6a-distance": (
+        "without u's distance in attraction the preference is lost: the proximity code carries it",
+        "the preference survives without u's distance in attraction: the nearer target's "
+        "larger image (more columns see it) carries it, not the proximity code",
     ),
     "6b": (
         "without colour learning discrimination is gone",
@@ -232,7 +237,9 @@ def _setup(specs: dict[str, Any], meta: dict[str, Any]) -> list[str]:
         "and RR never fire, so it drives straight between contacts).",
         "- **Contacts** are contact episodes: collisions (repulsive) and captures (attractive; a "
         "touched target is collected at once). Ratios of counts use one pseudo-event on each "
-        "side, (a + 1) / (b + 1), which shrinks them towards 1 (conservative). With u(0) = 0 "
+        "side, (a + 1) / (b + 1), which shrinks them towards 1 (conservative); in claims 4 "
+        "and 6b a seed whose brain touches nothing in the test counts as 1 x the control (no "
+        "evidence either way). With u(0) = 0 "
         "(default preset) the control "
         "is the same for every seed: its random initial weights never act (AR and RR stay "
         "below threshold), so only the trained brain varies over seeds.",
@@ -245,7 +252,8 @@ def _setup(specs: dict[str, Any], meta: dict[str, Any]) -> list[str]:
         "12 degrees of its bearing) was active, so that turns made to avoid walls are not "
         "taken for seeking. "
         "'Attractive contacts before seeking' counts captures before the first reactive one.",
-        "- **Intervals**: median over seeds (share of seeds for claims 5 and 6a) with a 95% "
+        "- **Intervals**: median over seeds (share of seeds for claim 5, of (seed, "
+        "arrangement) pairs for 6a) with a 95% "
         "percentile bootstrap interval over seeds (4000 resamples, seeded Generator).",
         f"- **Stage repeats in training**: {meta['repeats']} (others as in the scenario files).",
         "- **Variants**: " + "; ".join(f"`{k}`: {v}" for k, v in meta["variants"].items()),

@@ -72,6 +72,12 @@ def variants(preset: str = "default", brain: dict[str, Any] | None = None) -> li
     out = [
         Variant("main", f"{preset} preset", main),
         Variant(
+            "u-frozen",
+            "ablation: PI proximity learning off (u frozen at u(0), eq. 10 off)",
+            {**main, "ablation": "proximity_frozen"},
+            tests={"spatial": "spatial.yaml"},
+        ),
+        Variant(
             "no-proximity",
             "ablation: PI proximity off in attraction (AR takes its column's mean u; D28)",
             {**main, "ablation": "proximity_ar"},
@@ -244,7 +250,7 @@ def reproduce(
     brain: dict[str, Any] | None = None,
 ) -> Path:
     """Run (or resume) the reproduction and write OUT/report.md; returns its path."""
-    from colornav.claims import evaluate_claims
+    from colornav.claimset import evaluate_claims
     from colornav.plotting.report import write_figures
     from colornav.report_md import write_report
     from colornav.sweep import run_jobs

@@ -37,7 +37,7 @@ def test_claims_json_schema(run: Path) -> None:
     assert sorted(data) == ["claims", "colornav_version", "seeds"]
     assert data["seeds"] == 2
     ids = [c["id"] for c in data["claims"]]
-    for want in ("1a", "1b", "1c", "2", "3a", "3b", "4", "4-swapped", "6a", "6b"):
+    for want in ("1a", "1b", "1c", "2", "3a", "3b", "4", "4-swapped", "6a", "6a-distance", "6b"):
         assert want in ids
     assert sum(i.startswith("5-") for i in ids) == 4  # the four spatial stages
     for c in data["claims"]:
@@ -70,7 +70,7 @@ def test_rerun_reuses_every_job(run: Path) -> None:
     res = CliRunner().invoke(app, args)
     assert res.exit_code == 0, res.output
     assert "Wall time" in (run / "report.md").read_text()
-    assert "0 of 10 jobs computed now" in (run / "report.md").read_text()
+    assert "0 of 12 jobs computed now" in (run / "report.md").read_text()
 
 
 def _straight(n: int, heading: float = 90.0) -> tuple[np.ndarray, np.ndarray]:
