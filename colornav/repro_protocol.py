@@ -27,13 +27,13 @@ import numpy as np
 from shapely import contains_xy
 from shapely.geometry import Point, Polygon, box
 
-from colornav import runio
+from colornav import fastloop, runio
 from colornav.brain import Brain
 from colornav.brain.params import preset_params
 from colornav.claims import reactive_capture
-from colornav.runstate import Tally, cell_of
+from colornav.runstate import Tally
 from colornav.scenario import Scenario, StageSpec
-from colornav.world import World
+from colornav.world import StepResult, World
 
 TRAJ = "traj"
 
@@ -54,37 +54,66 @@ def free_cells(world: World) -> int:
 
 
 def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[str, Any]:
-    """One pass from the stage's start: the paper's loop, with everything the claims need."""
+    """One pass from the stage's start: the paper's loop, with everything the claims need.
+
+    Quiet iterations (no contact pending) run in compiled spans (`colornav.fastloop`) when the
+    brain and the world have the compiled path; contact iterations, and every iteration of any
+    other configuration, run step by step. Both give the same bits (tests/test_fastloop.py).
+    """
     world.reset()
     poses = np.empty((iterations + 1, 3), dtype=np.float64)
     poses[0] = world.pose
     turns = np.empty(iterations, dtype=np.float64)
+    moved = np.empty(iterations, dtype=np.float64)
     contact = np.zeros(iterations, dtype=np.int8)  # behaviour at the end of each step
     attract = np.zeros(iterations, dtype=np.int64)  # bit k: AR neuron k active in the step
     bits = np.left_shift(np.int64(1), np.arange(brain.params.columns, dtype=np.int64))
-    tally = Tally()
-    cell = 2.0 * world.radius
     collisions: list[int] = []
     captures: list[tuple[int, int]] = []
-    innate = 0
-    for t in range(iterations):
-        obs = world.sense()
-        turn = brain.step(obs.distance, obs.hue, obs.contact, innate, learn=learn)
-        trace = brain.last
-        if trace is not None:
-            attract[t] = int(bits[trace.ar > 0.0].sum())
-        step = world.step(turn)
-        innate = int(step.behaviour)
-        pose = world.pose
-        poses[t + 1] = pose
-        turns[t] = turn
-        contact[t] = innate
-        got = step.captured >= 0
-        tally.add(innate, step.collision, got, step.moved, cell_of(pose[0], pose[1], cell))
+    fast = fastloop.available(brain, world)
+
+    def record(t: int, step: StepResult) -> int:
+        contact[t] = step.behaviour
         if step.collision:
             collisions.append(t)
-        if got:
+        if step.captured >= 0:
             captures.append((t, int(step.captured)))
+        return int(step.behaviour)
+
+    innate = 0
+    t = 0
+    while t < iterations:
+        if fast and innate == 0 and world.quiet:
+            span = fastloop.run_quiet(
+                brain, world, learn, t, iterations, poses, turns, moved, attract, bits
+            )
+            t = span.t
+            if span.step is not None:
+                innate = record(t - 1, span.step)
+            if span.status != fastloop.BRAIN or t >= iterations:
+                continue
+        # One iteration step by step (a contact, a near-tie, or no compiled path).
+        obs = world.sense()
+        turn = brain.step(obs.distance, obs.hue, obs.contact, innate, learn=learn)
+        ar = brain.last_ar()
+        if ar is not None:
+            attract[t] = int(bits[ar > 0.0].sum())
+        step = world.step(turn)
+        innate = record(t, step)
+        poses[t + 1] = world.pose
+        turns[t] = turn
+        moved[t] = step.moved
+        t += 1
+    tally = Tally()
+    tally.add_steps(
+        contact,
+        len(collisions),
+        len(captures),
+        moved,
+        poses[1:, 0],
+        poses[1:, 1],
+        2.0 * world.radius,
+    )
     objs = world.objects
     reactive = [
         reactive_capture(

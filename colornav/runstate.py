@@ -50,6 +50,32 @@ class Tally:
         self.distance += step_length
         self.cells.add(cell)
 
+    def add_steps(
+        self,
+        behaviour: np.ndarray,
+        collisions: int,
+        captures: int,
+        moved: np.ndarray,
+        x: np.ndarray,
+        y: np.ndarray,
+        size: float,
+    ) -> None:
+        """`add` for a run of iterations at once (arrays in iteration order, `x`/`y` the new
+        positions, `size` the cell of `cell_of`): the same counts, cells and distance bits."""
+        b = np.asarray(behaviour)
+        self.iterations += int(b.size)
+        self.collisions += int(collisions)
+        self.captures += int(captures)
+        self.attractive_contacts += int(np.count_nonzero(b > 0))
+        self.repulsive_contacts += int(np.count_nonzero(b < 0))
+        if b.size:
+            # cumsum adds one term at a time, left to right: `distance += step_length` repeated
+            steps = np.concatenate(([self.distance], np.asarray(moved, dtype=np.float64)))
+            self.distance = float(np.cumsum(steps)[-1])
+        cx = np.floor(np.asarray(x, dtype=np.float64) / size).astype(np.int64)
+        cy = np.floor(np.asarray(y, dtype=np.float64) / size).astype(np.int64)
+        self.cells.update(zip(cx.tolist(), cy.tolist(), strict=True))
+
     def row(self) -> dict[str, Any]:
         """The metrics.csv / eval columns of this tally (cells as a count)."""
         return {

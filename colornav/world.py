@@ -368,10 +368,38 @@ class World:
     ) -> tuple[float, float, float, tuple[NDArray[np.int64], int, int] | None]:
         """`_move_numpy` in one compiled call (same candidates, formulas and tie rules)."""
         moved, x, y, win, count, qx, qy = fastpath.move(x, y, dx, dy, self._near, *self._move_args)
+        return moved, x, y, self._touch_found(x, y, hr, win, count, qx, qy)
+
+    def _touch_found(
+        self, x: float, y: float, hr: float, win: int, count: int, qx: float, qy: float
+    ) -> tuple[NDArray[np.int64], int, int] | None:
+        """`_touch`'s result from what `fastpath.move` returned (touching edges in `_near`)."""
         if win < 0:
-            return moved, x, y, None
+            return None
         sensor = nearest_sensor(math.atan2(qy - y, qx - x) - hr, self.n_sensors, self.fov)
-        return moved, x, y, (self.edge_obj[self._near[:count]], int(self.edge_obj[win]), sensor)
+        return self.edge_obj[self._near[:count]], int(self.edge_obj[win]), sensor
+
+    @property
+    def quiet(self) -> bool:
+        """True when the compiled kernels run this world and no contact is pending (no touched
+        object, contact sensor -1): the state in which `colornav.fastloop` may take over."""
+        return self.kernel == "numba" and self._contact_sensor < 0 and not self._touch_dirty
+
+    def settle_compiled_move(
+        self,
+        moved: float,
+        x: float,
+        y: float,
+        heading: float,
+        win: int,
+        count: int,
+        qx: float,
+        qy: float,
+    ) -> StepResult:
+        """Finish a step whose turn and `fastpath.move` ran in compiled code (`fastloop`): the
+        pose and the contact resolution, exactly as `step` does after its move."""
+        found = self._touch_found(x, y, math.radians(heading), win, count, qx, qy)
+        return self._settle(moved, x, y, heading, found)
 
     def step(self, turn_deg: float) -> StepResult:
         """Turn by `turn_deg` (clamped to +-max_turn), then move `speed` forward or, if that would
@@ -388,6 +416,17 @@ class World:
             moved, x, y, found = self._move_compiled(x, y, dx, dy, hr)
         else:
             moved, x, y, found = self._move_numpy(x, y, dx, dy, hr)
+        return self._settle(moved, x, y, heading, found)
+
+    def _settle(
+        self,
+        moved: float,
+        x: float,
+        y: float,
+        heading: float,
+        found: tuple[NDArray[np.int64], int, int] | None,
+    ) -> StepResult:
+        """The end of a step: the new pose, then the contact resolution of what it touches."""
         self._pose[0], self._pose[1], self._pose[2] = x, y, heading
         if found is None:
             if self._touch_dirty:  # clearing costs a NumPy call; skip it when already clear

@@ -14,6 +14,7 @@ Order of one `step` (docs/model.md, 'Order of an iteration'):
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -21,6 +22,7 @@ from numpy.typing import NDArray
 from colornav.brain import actuator as act
 from colornav.brain import compiled
 from colornav.brain import compiled_learn as cl
+from colornav.brain import compiled_quiet as cq
 from colornav.brain import innate as reflex
 from colornav.brain import repertoires as rep
 from colornav.brain.params import BrainParams
@@ -72,6 +74,12 @@ class _Reasoning:
     turn: float
 
 
+_IN_BUFFERS = _Reasoning(
+    np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0), np.zeros(0), np.zeros(0), 0.0
+)
+"""`Brain._last` when the last step ran in the quiet kernel: its reasoning is in `_qbuf`."""
+
+
 def _fill_unseen(x_h: FloatArray, hue_w: FloatArray) -> FloatArray:
     """CI input with each unseen sensor replaced by the mean hue its window does see (ci_fill)."""
     seen = hue_w >= 0.0
@@ -120,6 +128,22 @@ class Brain:
         # Compiled twins of the hot steps (colornav/brain/compiled.py), same results as NumPy.
         self._compiled = resolve_kernel(None) == "numba"
         self._silent_mode = compiled.SILENT_MODES[p.ci_silent]
+        # A non-contact iteration in one compiled call when every option that acts on it has a
+        # value the kernel implements (compiled_quiet.QUIET_OPTIONS); the rest step in NumPy.
+        self._quiet = self._compiled and cq.quiet_supported(p)
+        self._qpar = {lrn: cq.packed_params(p, self.max_turn, lrn) for lrn in (False, True)}
+        self._qbuf = (
+            np.empty((q, m)),  # x_d
+            np.empty((q, m)),  # x_h
+            np.empty(q, dtype=np.bool_),  # silent
+            np.empty(q, dtype=np.int64),  # pi_win
+            np.empty(q, dtype=np.int64),  # ci_win
+            np.empty(2 * q),  # AR then RR outputs
+            np.empty(r),  # actuator activations
+            np.empty(n_neur),  # scratch of the winners
+            np.empty(n_neur, dtype=np.int64),
+            np.empty((q, n_neur)),
+        )
 
         # Learned state. PI and CI prototypes start anywhere in the input range [0, 1].
         self._pi_w = rng.uniform(0.0, 1.0, (q, n_neur, m))
@@ -242,6 +266,12 @@ class Brain:
                 f"brain.step: distance, hue and contact must have shape ({n},), got "
                 f"{distance.shape}, {hue.shape}, {contact.shape}"
             )
+        if self._quiet and innate == 0:
+            turn = cq.quiet_step(distance, hue, contact, *self.quiet_args(learn))
+            if turn == turn:
+                self.quiet_done(1, turn)
+                return turn
+            # NaN: a near-tie or a non-finite input; the step below decides (or raises)
         if self._compiled:
             finite = compiled.all_finite(distance, hue, contact)
         else:
@@ -425,11 +455,66 @@ class Brain:
         act_learn(self._act_w, inputs, outputs[inputs], y, p.eta)  # (14)
         return colour_cols, pi_cols
 
+    # ------------------------------------------------------------------ compiled quiet steps
+    @property
+    def quiet_kernel(self) -> bool:
+        """True when non-contact steps run in one compiled call (`compiled_quiet.quiet_step`)."""
+        return self._quiet
+
+    def quiet_args(self, learn: bool) -> tuple[Any, ...]:
+        """The arguments of `compiled_quiet.quiet_step` after (distance, hue, contact): the
+        current state arrays (rebuilt per call: learning and checkpoints may replace them), the
+        packed parameters and the preallocated buffers."""
+        fpar, ipar = self._qpar[bool(learn)]
+        return (
+            self._windows,
+            self._centres,
+            self._pi_w,
+            self._pi_u,
+            self._pi_e,
+            self._ci_w,
+            self._ci_m,
+            self._ar_w,
+            self._rr_w,
+            self._act_w,
+            self.directions,
+            self._h,
+            self._map_rate,
+            self._prev_distance,
+            self._prev_hue,
+            fpar,
+            ipar,
+            *self._qbuf,
+        )
+
+    def quiet_done(self, count: int, turn: float) -> None:
+        """Book `count` quiet iterations run by the compiled kernel, the last returning `turn`
+        (its reasoning is in the buffers); the counters `step` keeps in Python."""
+        self._since = min(self._since + count, _SINCE_MAX)
+        self._steps += count
+        self._last = _IN_BUFFERS
+        self._last_turn = turn
+        self._last_reflex = False
+        self._last_contact_col = -1
+        self._last_learning_cols = np.zeros(0, dtype=np.int64)
+
+    def _last_reasoning(self) -> _Reasoning | None:
+        if self._last is not _IN_BUFFERS:
+            return self._last
+        b = self._qbuf
+        q = self.params.columns
+        return _Reasoning(b[3], b[4], b[5][:q], b[5][q:], b[6], self._last_turn)
+
+    def last_ar(self) -> FloatArray | None:
+        """The last step's AR outputs (q,) (a copy; `last.ar` without building the trace)."""
+        res = self._last_reasoning()
+        return None if res is None else res.ar.copy()
+
     # ------------------------------------------------------------------ diagnostics
     @property
     def last(self) -> StepTrace | None:
         """The last step's AR/RR outputs, actuator activations, turn and reflex (None before)."""
-        res = self._last
+        res = self._last_reasoning()
         if res is None:
             return None
         return StepTrace(

@@ -1,0 +1,122 @@
+"""The brain's compiled quiet iteration (colornav/brain/compiled_quiet.py) against NumPy.
+
+Whole brains stepped side by side over every option value are in test_fastpath_brain.py (they
+run the quiet kernel on every innate == 0 step); here: which options the kernel may run, the
+actuator twin, and the cases that must hand the iteration back to NumPy unchanged.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from colornav.brain import Brain, BrainParams
+from colornav.brain import actuator as act
+from colornav.brain import compiled_quiet as cq
+from colornav.jit import ENV_VAR, HAVE_NUMBA
+
+pytestmark = pytest.mark.skipif(not HAVE_NUMBA, reason="numba not installed")
+
+
+def _brains(params: BrainParams, seed: int) -> tuple[Brain, Brain]:
+    pair = []
+    for kernel in ("numba", "numpy"):
+        with pytest.MonkeyPatch.context() as mp:
+            mp.setenv(ENV_VAR, kernel)
+            pair.append(Brain(params, 67, 15.0, np.random.default_rng(seed)))
+    return pair[0], pair[1]
+
+
+def test_every_brain_field_is_classified() -> None:
+    """A new BrainParams field must be declared quiet-safe (with its values) or learning-only."""
+    fields = set(BrainParams.model_fields)
+    assert not fields - set(cq.QUIET_OPTIONS) - cq.LEARNING_ONLY
+    assert not set(cq.QUIET_OPTIONS) & cq.LEARNING_ONLY
+
+
+@pytest.mark.parametrize(
+    ("overrides", "quiet"),
+    [
+        ({}, True),
+        ({"preset": "literal"}, True),
+        ({"ci_fill": "seen"}, False),
+        ({"ablation": "proximity_ar"}, False),
+        ({"ablation": "colour", "ar_rr": "independent", "ci_silent": "centre_empty"}, True),
+    ],
+)
+def test_the_kernel_runs_only_whitelisted_options(overrides: dict[str, Any], quiet: bool) -> None:
+    params = BrainParams.model_validate(overrides)
+    assert cq.quiet_supported(params) is quiet
+    fast, ref = _brains(params, 0)
+    assert fast.quiet_kernel is quiet and not ref.quiet_kernel
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), r=st.integers(1, 15), n=st.integers(1, 60))
+def test_actuator_twin_is_the_reference(seed: int, r: int, n: int) -> None:
+    rng = np.random.default_rng(seed)
+    w = rng.uniform(0.0, 1.0, (r, n))
+    x = np.where(rng.random(n) < 0.6, 0.0, rng.uniform(0.0, 1.0, n))
+    slope = float(rng.uniform(0.1, 5.0))
+    directions = np.sort(rng.uniform(-15.0, 15.0, r))
+    y = np.empty(r)
+    turn = cq.actuator_turn(w, x, slope, directions, 15.0, y)
+    want = act.actuator_activations(w, x, slope)
+    assert np.array_equal(y, want)
+    assert turn == act.read_out(want, directions, 15.0)
+
+
+def _observation(seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    distance = np.where(rng.random(67) < 0.3, 1.0, rng.random(67))
+    hue = np.where(distance < 1.0, rng.choice([0.05, 0.333], 67), -1.0)
+    return distance, hue, np.zeros(67)
+
+
+def test_a_near_tie_returns_nan_and_changes_nothing() -> None:
+    fast, ref = _brains(BrainParams(pi_map_rate=0.01), 1)
+    distance, hue, contact = np.full(67, 0.2), np.full(67, 0.5), np.zeros(67)
+    state = fast.state_dict()
+    x = distance[fast.column_windows[0]]
+    delta = np.array([1.0, 2.0, 3.0, -3.0, -2.0]) * 1e-3
+    state["pi_w"][0, 0] = x + delta
+    state["pi_w"][0, 1] = x - delta[::-1]
+    for b in (fast, ref):
+        b.load_state_dict(state)
+    before = fast.state_dict()
+    assert np.isnan(cq.quiet_step(distance, hue, contact, *fast.quiet_args(True)))
+    for key, value in fast.state_dict().items():
+        assert np.array_equal(value, before[key]), key
+    # ... and Brain.step then takes the reference path for that iteration
+    assert fast.step(distance, hue, contact, 0) == ref.step(distance, hue, contact, 0)
+    for key, value in fast.state_dict().items():
+        assert np.array_equal(value, ref.state_dict()[key]), key
+
+
+def test_a_non_finite_input_is_refused_as_before() -> None:
+    fast, _ = _brains(BrainParams(), 2)
+    distance, hue, contact = _observation(2)
+    hue[3] = np.nan
+    assert np.isnan(cq.quiet_step(distance, hue, contact, *fast.quiet_args(True)))
+    with pytest.raises(ValueError, match="finite"):
+        fast.step(distance, hue, contact, 0)
+
+
+def test_last_and_last_ar_after_quiet_steps() -> None:
+    fast, ref = _brains(BrainParams(phi_ar=0.0, phi_rr=0.3, actuator_init_max=0.5), 3)
+    for seed in range(20):
+        obs = _observation(seed)
+        assert fast.step(*obs, 0) == ref.step(*obs, 0)
+        ta, tb = fast.last, ref.last
+        assert ta is not None and tb is not None
+        for field in ta.__dataclass_fields__:
+            assert np.array_equal(getattr(ta, field), getattr(tb, field)), field
+        ar = fast.last_ar()
+        assert ar is not None and np.array_equal(ar, tb.ar)
+    assert (tb.ar > 0).any() and tb.turn != 0.0  # the actuator was exercised
+    fast.load_state_dict(fast.state_dict())
+    assert fast.last is None and fast.last_ar() is None
