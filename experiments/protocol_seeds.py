@@ -2,7 +2,7 @@
 attraction metrics, per seed and as medians with 95% bootstrap intervals.
 
 Usage: .venv/bin/python experiments/protocol_seeds.py [--seeds 10] [--first-seed 0]
-           [--repeat STAGE=N ...] [brain.key=value ...]
+           [--repeat STAGE=N ...] [--jobs 1] [brain.key=value ...]
 Same jobs as experiments/probe.py (colornav.repro_protocol.run_protocol, metrics of
 colornav.claims.seed_metrics); without --repeat it uses the reproduction's repeats
 (colornav.reproduce.Variant), so its numbers are those `colornav reproduce` computes.
@@ -39,6 +39,7 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--first-seed", type=int, default=0)
     ap.add_argument("--repeat", action="append", default=[], help="STAGE=N")
+    ap.add_argument("--jobs", type=int, default=1, help="worker processes (CPU is shared)")
     ap.add_argument("sets", nargs="*")
     a = ap.parse_args()
     brain = {
@@ -49,8 +50,11 @@ def main() -> None:
     )
     sp = spec(brain, False, repeats)
     seeds = range(a.first_seed, a.first_seed + a.seeds)
-    with Pool(2) as pool:
-        ms = pool.map(job, [(sp, s) for s in seeds])
+    if a.jobs > 1:
+        with Pool(a.jobs) as pool:
+            ms = pool.map(job, [(sp, s) for s in seeds])
+    else:
+        ms = [job((sp, s)) for s in seeds]
     for m in ms:
         f = m["first_pass_coverage"]
         m["coverage_ratio"] = m["last_pass_coverage"] / f if f else 0.0
