@@ -68,28 +68,31 @@ def _same(a: tuple, b: tuple) -> None:
 
 
 CASES = [
-    ("corridors", "default", 0, 1500),
-    ("targets", "default", 1, 1500),
-    ("targets", "literal", 2, 1200),
-    ("spatial", "default", 3, 1000),
-    ("corridors", "literal", 4, 1000),
+    ("corridors", {}, 0, 1500),
+    ("targets", {}, 1, 1500),
+    ("targets", {"preset": "literal"}, 2, 1200),
+    ("spatial", {}, 3, 1000),
+    ("corridors", {"preset": "literal"}, 4, 1000),
+    ("targets", {"ablation": "proximity_ar"}, 6, 1200),
+    ("corridors", {"ablation": "proximity_frozen"}, 8, 1000),
+    ("targets", {"ablation": "colour", "ci_silent": "centre_empty"}, 9, 800),
 ]
 
 
-@pytest.mark.parametrize(("name", "preset", "seed", "iterations"), CASES)
+@pytest.mark.parametrize(("name", "block", "seed", "iterations"), CASES)
 def test_spans_give_the_step_by_step_and_numpy_passes(
-    name: str, preset: str, seed: int, iterations: int
+    name: str, block: dict[str, Any], seed: int, iterations: int
 ) -> None:
     sc = load_scenario(SCENARIOS / f"{name}.yaml")
     stage = _short(sc.curriculum[0], iterations)
     spans: list = []
-    fast = _passes(sc, stage, {"preset": preset}, "spans", seed, spans)
-    _same(fast, _passes(sc, stage, {"preset": preset}, "steps", seed, []))
-    _same(fast, _passes(sc, stage, {"preset": preset}, "numpy", seed, []))
+    fast = _passes(sc, stage, block, "spans", seed, spans)
+    _same(fast, _passes(sc, stage, block, "steps", seed, []))
+    _same(fast, _passes(sc, stage, block, "numpy", seed, []))
     covered = sum(end - start for start, end, _ in spans)
     assert covered > stage.iterations  # most iterations of both passes ran in spans
     assert any(status == fastloop.TOUCH for *_, status in spans)
-    if name == "targets":
+    if name == "targets" and not block:
         assert fast[0][0]["row"]["captures"] > 0  # a capture ended a span
 
 

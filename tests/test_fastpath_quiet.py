@@ -44,7 +44,7 @@ def test_every_brain_field_is_classified() -> None:
         ({}, True),
         ({"preset": "literal"}, True),
         ({"ci_fill": "seen"}, False),
-        ({"ablation": "proximity_ar"}, False),
+        ({"ablation": "proximity_ar"}, True),
         ({"ablation": "colour", "ar_rr": "independent", "ci_silent": "centre_empty"}, True),
     ],
 )

@@ -64,8 +64,7 @@ QUIET_OPTIONS: dict[str, tuple[Any, ...] | None] = {
     "ci_reasoning": ("argmin", "accepted"),
     "pi_map_rate": None,
     "capture_input": ("current", "previous"),
-    # proximity_ar replaces AR's input by the column's mean u (np.mean): step by step
-    "ablation": ("none", "proximity_flat", "proximity_frozen", "colour"),
+    "ablation": ("none", "proximity_flat", "proximity_frozen", "proximity_ar", "colour"),
     "preset": None,
 }
 LEARNING_ONLY = frozenset(
@@ -85,14 +84,14 @@ LEARNING_ONLY = frozenset(
         "actuator_inputs",
         "reflex_turn",
         "reflex_hold",
-        "contact_run_learning",
+        "contact_run_lessons",
     }
 )
 """BrainParams fields that act only on contact iterations (innate != 0)."""
 
 # Layout of the packed parameters (one array each keeps the call's argument count down).
 F_NO_HUE, F_ALPHA, F_PHI_AR, F_PHI_RR, F_SLOPE, F_MAX_TURN, F_GAIN, F_LOSS, F_E_MAX = range(9)
-I_SILENT, I_ACCEPT, I_RR_INHIBITS, I_MAP, I_KEEP_PREV = range(5)
+I_SILENT, I_ACCEPT, I_RR_INHIBITS, I_MAP, I_KEEP_PREV, I_AR_FLAT = range(6)
 
 
 def quiet_supported(params: BrainParams) -> bool:
@@ -123,6 +122,7 @@ def packed_params(params: BrainParams, max_turn: float, learn: bool) -> tuple[Fl
             int(p.ar_rr == "rr_inhibits"),
             int(learn and p.pi_map_rate > 0.0),
             int(p.capture_input == "previous"),
+            int(p.ablation == "proximity_ar"),
         ],
         dtype=np.int64,
     )
@@ -224,6 +224,17 @@ def quiet_core(
     if not ok:
         return np.nan  # a near-tie: the reference reasoning decides this iteration
     q = pi_w.shape[0]
+    if ipar[I_AR_FLAT] != 0:
+        # ablation proximity_ar (D28): AR from the column's mean u, summed left to right as
+        # Brain._flat_ar does
+        n = pi_u.shape[1]
+        for c in range(q):
+            s = 0.0
+            for j in range(n):
+                s += pi_u[c, j]
+            cw = ci_win[c]
+            ca = ar_w[c, cw] if cw >= 0 else 0.0
+            out[c] = min(max(fpar[F_ALPHA] * ((s / n + ca) - fpar[F_PHI_AR]), 0.0), 1.0)  # (5)
     if ipar[I_RR_INHIBITS] != 0:
         for c in range(q):
             if out[q + c] > 0.0:

@@ -217,8 +217,10 @@ class Brain:
                     ar[:] = self._flat_ar(ci_win)  # a view of ar_rr (D28)
                 if self._rr_inhibits:
                     ar[rr > 0.0] = 0.0  # a view of ar_rr: the actuator sees it too (D24)
-                y = act.actuator_activations(self._act_w, ar_rr, p.tanh_slope)  # (6)
-                turn = act.read_out(y, self.directions, self.max_turn)  # (7)
+                y = np.empty(p.actuators)
+                turn = cq.actuator_turn(
+                    self._act_w, ar_rr, p.tanh_slope, self.directions, self.max_turn, y
+                )  # (6)-(7), in actuator.actuator_activations / read_out's order
                 return _Reasoning(pi_win, ci_win, ar, rr, y, turn)
         cols = np.arange(p.columns)
         pi_win = rep.pi_winners(self._pi_w, x_d)  # (2)
@@ -243,7 +245,8 @@ class Brain:
         """Eq. (5) for AR with each column's mean u in place of its PI winner's (ablation
         proximity_ar, D28): attraction keeps its level but carries no distance."""
         p = self.params
-        u_flat = self._pi_u.mean(axis=1)
+        # The mean summed left to right (cumsum), an order the compiled step repeats.
+        u_flat = np.cumsum(self._pi_u, axis=1)[:, -1] / self._pi_u.shape[1]
         s = rep.association_sums(u_flat, self._ar_w, ci_win)
         return rep.association_outputs(s, p.alpha, p.phi_ar)
 
