@@ -174,8 +174,6 @@ def _run(
     ci_win: IntArray,
     out: FloatArray,
     y_act: FloatArray,
-    d2: FloatArray,
-    memo: IntArray,
     thresh: FloatArray,
 ) -> tuple[int, int, float, float, float, float, int, int, float, float, float]:
     q = pi_w.shape[0]
@@ -235,8 +233,6 @@ def _run(
             ci_win,
             out,
             y_act,
-            d2,
-            memo,
             thresh,
         )
         if turn != turn:

@@ -111,40 +111,44 @@ def test_spans_against_the_arena_barrier() -> None:
     assert (steps < 0.5 * speed).any()  # the barrier was reached
 
 
-def test_a_near_tie_hands_the_iteration_to_the_reference() -> None:
-    """PI neurons 0 and 1 of column 0 mirrored around the first input: the span stops before
-    iteration 0 (status BRAIN), brain.step takes NumPy's reasoning, and spans resume."""
+def test_near_ties_in_spans_are_numpys() -> None:
+    """PI neurons 0 and 1 of column 0 mirrored around the first input (a near-tie of distances):
+    decided inside the span as the NumPy reference decides it."""
     sc = load_scenario(SCENARIOS / "corridors.yaml")
     stage = _short(sc.curriculum[0], 400)
 
-    def tied(mode: str, spans: list) -> tuple:
+    def tied(mode: str) -> tuple:
+        kernel = "numpy" if mode == "numpy" else "numba"
         with pytest.MonkeyPatch.context() as mp:
-            mp.setenv(ENV_VAR, "numpy" if mode == "numpy" else "numba")
+            mp.setenv(ENV_VAR, kernel)
             brain = make_brain(sc, {}, 7)
-        world = World(stage, sc.classes, sc.robot, kernel="numpy" if mode == "numpy" else None)
+        world = World(stage, sc.classes, sc.robot, kernel=kernel)
         state = brain.state_dict()
         x = world.sense().distance[brain.column_windows[0]]
         delta = np.array([1.0, 2.0, 3.0, -3.0, -2.0])[: x.size] * 1e-3
         state["pi_w"][0, 0] = x + delta
         state["pi_w"][0, 1] = x - delta[::-1]
         brain.load_state_dict(state)
-        real = fastloop.run_quiet
+        return [run_pass(brain, world, stage.iterations, True)], brain.state_dict()
 
-        def counting(*args: Any) -> fastloop.Span:
-            span = real(*args)
-            spans.append((args[3], span.t, span.status))
-            return span
+    _same(tied("spans"), tied("numpy"))
 
-        with pytest.MonkeyPatch.context() as mp:
-            mp.setattr(fastloop, "run_quiet", counting)
-            out = [run_pass(brain, world, stage.iterations, True)]
-        return out, brain.state_dict()
 
-    spans: list = []
-    fast = tied("spans", spans)
-    _same(fast, tied("numpy", []))
-    assert spans[0] == (0, 0, fastloop.BRAIN)
-    assert len(spans) > 1
+def test_a_hand_set_heading_is_left_to_world_step() -> None:
+    """The span's heading wrap assumes a wrapped heading; any other hands the step back."""
+    sc = load_scenario(SCENARIOS / "corridors.yaml")
+    stage = _short(sc.curriculum[0], 50)
+    world = World(stage, sc.classes, sc.robot)
+    brain = make_brain(sc, {}, 1)
+    state = world.get_state()
+    state["pose"][2] = 350.0
+    world.set_state(state)
+    n = 10
+    buf = np.zeros((n + 1, 3)), np.zeros(n), np.zeros(n), np.zeros(n, dtype=np.int64)
+    bits = np.ones(brain.params.columns, dtype=np.int64)
+    span = fastloop.run_quiet(brain, world, True, 0, n, *buf, bits)
+    assert (span.t, span.status, span.step) == (0, fastloop.BRAIN, None)
+    assert world.pose[2] == 350.0 and brain.steps == 0
 
 
 def test_add_steps_counts_as_add_does() -> None:

@@ -14,6 +14,7 @@ from pydantic import ValidationError
 from colornav.brain import Brain, BrainParams, compiled, preset_params
 from colornav.brain import actuator as act
 from colornav.brain import compiled_learn as cl
+from colornav.brain import compiled_quiet as cq
 from colornav.brain import repertoires as rep
 from colornav.jit import ENV_VAR, HAVE_NUMBA
 from colornav.sensors import NO_HUE
@@ -178,7 +179,9 @@ def test_activity_map_and_input_kernels_match_numpy(seed: int, q: int, n: int, m
     assert not compiled.all_finite(distance, hue, bad)
 
 
-def test_a_brain_on_a_near_tie_takes_the_numpy_reasoning(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_brain_decides_a_near_tie_without_falling_back(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The reasoning's distances are summed in a fixed order (`network.squared_distances`), so
+    the compiled winners are NumPy's even within rounding of a tie: no NumPy fallback."""
     params = BrainParams()
     fast, ref = brains(params, 67, 1)
     state = fast.state_dict()
@@ -192,17 +195,21 @@ def test_a_brain_on_a_near_tie_takes_the_numpy_reasoning(monkeypatch: pytest.Mon
     for b in (fast, ref):
         b.load_state_dict(state)
     fallbacks = []
-    real = compiled.associate
+    real = cq.associate
 
     def counting(*args: Any) -> Any:
         got = real(*args)
         fallbacks.append(got is None)
         return got
 
-    monkeypatch.setattr(compiled, "associate", counting)
+    monkeypatch.setattr(cq, "associate", counting)
+    contact = np.zeros(67)
+    contact[30] = 1.0
+    assert fast.step(distance, hue, contact, -1) == ref.step(distance, hue, contact, -1)
+    same_brains(fast, ref)
     assert fast.step(distance, hue, np.zeros(67), 0) == ref.step(distance, hue, np.zeros(67), 0)
     same_brains(fast, ref)
-    assert fallbacks == [True]
+    assert fallbacks and not any(fallbacks)
 
 
 def test_converged_brains_stay_identical() -> None:

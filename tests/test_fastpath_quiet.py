@@ -77,7 +77,9 @@ def _observation(seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return distance, hue, np.zeros(67)
 
 
-def test_a_near_tie_returns_nan_and_changes_nothing() -> None:
+def test_near_ties_are_decided_as_numpy_decides() -> None:
+    """Mirrored PI neurons (distances equal up to rounding) and identical CI neurons: the fixed
+    summation order gives both kernels the same bits, so no iteration needs a fallback."""
     fast, ref = _brains(BrainParams(pi_map_rate=0.01), 1)
     distance, hue, contact = np.full(67, 0.2), np.full(67, 0.5), np.zeros(67)
     state = fast.state_dict()
@@ -85,16 +87,33 @@ def test_a_near_tie_returns_nan_and_changes_nothing() -> None:
     delta = np.array([1.0, 2.0, 3.0, -3.0, -2.0]) * 1e-3
     state["pi_w"][0, 0] = x + delta
     state["pi_w"][0, 1] = x - delta[::-1]
+    state["ci_w"][1, 3] = state["ci_w"][1, 7] = 0.5 + np.spacing(0.5)  # an exact tie
     for b in (fast, ref):
         b.load_state_dict(state)
+    assert np.isfinite(cq.quiet_step(distance, hue, contact, *fast.quiet_args(True)))
+    for b in (fast, ref):
+        b.load_state_dict(state)
+    for _ in range(3):
+        assert fast.step(distance, hue, contact, 0) == ref.step(distance, hue, contact, 0)
+        for key, value in fast.state_dict().items():
+            assert np.array_equal(value, ref.state_dict()[key]), key
+        ta, tb = fast.last, ref.last
+        assert ta is not None and tb is not None
+        assert np.array_equal(ta.pi_winner, tb.pi_winner)
+        assert np.array_equal(ta.ci_winner, tb.ci_winner)
+    assert tb.ci_winner[1] in (3, -1)  # the lower index of the exact tie, if accepted
+
+
+def test_a_nan_distance_returns_nan_and_changes_nothing() -> None:
+    """Not reachable through the API (inputs and checkpoints are checked): the kernel leaves a
+    NaN distance to the reference's argmin instead of guessing."""
+    fast, _ = _brains(BrainParams(pi_map_rate=0.01), 2)
+    distance, hue, contact = _observation(2)
+    fast._pi_w[4, 2, 0] = np.nan
     before = fast.state_dict()
     assert np.isnan(cq.quiet_step(distance, hue, contact, *fast.quiet_args(True)))
     for key, value in fast.state_dict().items():
-        assert np.array_equal(value, before[key]), key
-    # ... and Brain.step then takes the reference path for that iteration
-    assert fast.step(distance, hue, contact, 0) == ref.step(distance, hue, contact, 0)
-    for key, value in fast.state_dict().items():
-        assert np.array_equal(value, ref.state_dict()[key]), key
+        assert np.array_equal(value, before[key], equal_nan=True), key
 
 
 def test_a_non_finite_input_is_refused_as_before() -> None:

@@ -161,7 +161,7 @@ def _order_exact(w: FloatArray, x: FloatArray, c: int, j: int) -> bool:
     return not inexact and total < 2.0**53 * g
 
 
-@jit_inline
+@jit
 def _winner(
     w: FloatArray,
     x: FloatArray,
@@ -241,59 +241,11 @@ def _associate(
     ci_win: IntArray,
     out: FloatArray,
 ) -> bool:
+    q = pi_w.shape[0]
     n = max(pi_w.shape[1], ci_w.shape[1])
     d2 = np.empty(n)
     memo = np.empty(n, dtype=np.int64)
-    thresh = np.empty((pi_w.shape[0], ci_w.shape[1]))
-    return associate_into(
-        pi_w,
-        x_d,
-        pi_u,
-        ci_w,
-        x_h,
-        silent,
-        accept,
-        use_accept,
-        ar_w,
-        rr_w,
-        alpha,
-        phi_ar,
-        phi_rr,
-        pi_win,
-        ci_win,
-        out,
-        d2,
-        memo,
-        thresh,
-    )
-
-
-@jit_inline
-def associate_into(
-    pi_w: FloatArray,
-    x_d: FloatArray,
-    pi_u: FloatArray,
-    ci_w: FloatArray,
-    x_h: FloatArray,
-    silent: BoolArray,
-    accept: FloatArray,
-    use_accept: bool,
-    ar_w: FloatArray,
-    rr_w: FloatArray,
-    alpha: float,
-    phi_ar: float,
-    phi_rr: float,
-    pi_win: IntArray,
-    ci_win: IntArray,
-    out: FloatArray,
-    d2: FloatArray,
-    memo: IntArray,
-    thresh: FloatArray,
-) -> bool:
-    """Winners (2)/(4) into pi_win / ci_win and AR then RR outputs (5) into out (2q,); False on a
-    near-tie (then nothing but the scratch arrays d2, memo (one entry per neuron) and thresh
-    (q, l) may have changed). Compiled callers pass their own scratch: no allocation."""
-    q = pi_w.shape[0]
+    thresh = np.empty((q, ci_w.shape[1]))
     if use_accept:
         for c in range(q):
             for j in range(ci_w.shape[1]):

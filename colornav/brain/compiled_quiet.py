@@ -130,6 +130,155 @@ def packed_params(params: BrainParams, max_turn: float, learn: bool) -> tuple[Fl
 
 
 @jit_inline
+def _winner(w: FloatArray, x: FloatArray, c: int, thresh: FloatArray, use_thresh: bool) -> int:
+    """Eq. (2)/(4) winner of column c: the first argmin of the squared distances summed left to
+    right (`network.squared_distances`' order, so the same bits), among the neurons below
+    thresh[c] when use_thresh; -1 when none is, -2 on a NaN (NumPy's argmin would pick it)."""
+    best = -1
+    bv = np.inf
+    for j in range(w.shape[1]):
+        acc = 0.0
+        for k in range(x.shape[1]):
+            d = w[c, j, k] - x[c, k]
+            acc += d * d
+        if acc != acc:
+            return -2
+        if use_thresh and not acc < thresh[c, j]:
+            continue  # not accepted: out of the competition, as np.where(.., inf) does
+        if acc < bv:
+            bv = acc
+            best = j
+    return best
+
+
+@jit_inline
+def associate_into(
+    pi_w: FloatArray,
+    x_d: FloatArray,
+    pi_u: FloatArray,
+    ci_w: FloatArray,
+    x_h: FloatArray,
+    silent: NDArray[np.bool_],
+    accept: FloatArray,
+    use_accept: bool,
+    ar_w: FloatArray,
+    rr_w: FloatArray,
+    alpha: float,
+    phi_ar: float,
+    phi_rr: float,
+    pi_win: IntArray,
+    ci_win: IntArray,
+    out: FloatArray,
+    thresh: FloatArray,
+) -> bool:
+    """`Brain._reason`'s (1)-(5): winners into pi_win / ci_win (-1: silent), AR then RR outputs
+    into out (2q,); False on a NaN distance. `thresh` (q, l) is scratch."""
+    q = pi_w.shape[0]
+    if use_accept:
+        for c in range(q):
+            for j in range(ci_w.shape[1]):
+                thresh[c, j] = accept[c, j] * accept[c, j]
+    for c in range(q):
+        pw = _winner(pi_w, x_d, c, thresh, False)  # (2)
+        cw = _winner(ci_w, x_h, c, thresh, use_accept)  # (4)
+        if pw == -2 or cw == -2:
+            return False
+        if silent[c]:
+            cw = -1
+        pi_win[c] = pw
+        ci_win[c] = cw
+        u = pi_u[c, pw]  # (1)
+        ca = ar_w[c, cw] if cw >= 0 else 0.0
+        cr = rr_w[c, cw] if cw >= 0 else 0.0
+        out[c] = min(max(alpha * ((u + ca) - phi_ar), 0.0), 1.0)  # (5)
+        out[q + c] = min(max(alpha * ((u + cr) - phi_rr), 0.0), 1.0)  # (5)
+    return True
+
+
+@jit
+def _associate(
+    pi_w: FloatArray,
+    x_d: FloatArray,
+    pi_u: FloatArray,
+    ci_w: FloatArray,
+    x_h: FloatArray,
+    silent: NDArray[np.bool_],
+    accept: FloatArray,
+    use_accept: bool,
+    ar_w: FloatArray,
+    rr_w: FloatArray,
+    alpha: float,
+    phi_ar: float,
+    phi_rr: float,
+    pi_win: IntArray,
+    ci_win: IntArray,
+    out: FloatArray,
+) -> bool:
+    thresh = np.empty((pi_w.shape[0], ci_w.shape[1]))
+    return associate_into(
+        pi_w,
+        x_d,
+        pi_u,
+        ci_w,
+        x_h,
+        silent,
+        accept,
+        use_accept,
+        ar_w,
+        rr_w,
+        alpha,
+        phi_ar,
+        phi_rr,
+        pi_win,
+        ci_win,
+        out,
+        thresh,
+    )
+
+
+def associate(
+    pi_w: FloatArray,
+    x_d: FloatArray,
+    pi_u: FloatArray,
+    ci_w: FloatArray,
+    x_h: FloatArray,
+    silent: NDArray[np.bool_],
+    accept: FloatArray | None,
+    ar_w: FloatArray,
+    rr_w: FloatArray,
+    alpha: float,
+    phi_ar: float,
+    phi_rr: float,
+) -> tuple[IntArray, IntArray, FloatArray, FloatArray, FloatArray] | None:
+    """Reasoning (1)-(5) as `Brain._reason` computes it, in fresh arrays: (pi_win, ci_win, ar,
+    rr, ar then rr), or None on a NaN distance. `accept`: the CI acceptance radii when they gate
+    the CI winner (ci_reasoning = "accepted"), else None."""
+    q = pi_w.shape[0]
+    pi_win, ci_win, out = np.empty(q, dtype=np.int64), np.empty(q, dtype=np.int64), np.empty(2 * q)
+    ok = _associate(
+        pi_w,
+        x_d,
+        pi_u,
+        ci_w,
+        x_h,
+        silent,
+        pi_u if accept is None else accept,
+        accept is not None,
+        ar_w,
+        rr_w,
+        alpha,
+        phi_ar,
+        phi_rr,
+        pi_win,
+        ci_win,
+        out,
+    )
+    if not ok:
+        return None
+    return pi_win, ci_win, out[:q], out[q:], out
+
+
+@jit_inline
 def actuator_turn(
     act_w: FloatArray,
     inputs: FloatArray,
@@ -190,8 +339,6 @@ def quiet_core(
     ci_win: IntArray,
     out: FloatArray,
     y: FloatArray,
-    d2: FloatArray,
-    memo: IntArray,
     thresh: FloatArray,
 ) -> float:
     """`Brain.step` for innate == 0; the turn, or NaN (nothing changed) to let NumPy decide."""
@@ -200,7 +347,7 @@ def quiet_core(
     compiled._column_inputs(
         distance, hue, windows, centres, fpar[F_NO_HUE], ipar[I_SILENT], x_d, x_h, silent
     )
-    ok = compiled.associate_into(
+    ok = associate_into(
         pi_w,
         x_d,
         pi_u,
@@ -217,12 +364,10 @@ def quiet_core(
         pi_win,
         ci_win,
         out,
-        d2,
-        memo,
         thresh,
     )  # (1)-(5)
     if not ok:
-        return np.nan  # a near-tie: the reference reasoning decides this iteration
+        return np.nan  # a NaN distance: the reference reasoning decides this iteration
     q = pi_w.shape[0]
     if ipar[I_AR_FLAT] != 0:
         # ablation proximity_ar (D28): AR from the column's mean u, summed left to right as
@@ -279,8 +424,6 @@ def quiet_step(
     ci_win: IntArray,
     out: FloatArray,
     y: FloatArray,
-    d2: FloatArray,
-    memo: IntArray,
     thresh: FloatArray,
 ) -> float:
     """One quiet iteration (see `quiet_core`); the arguments after `contact` are
@@ -313,7 +456,5 @@ def quiet_step(
         ci_win,
         out,
         y,
-        d2,
-        memo,
         thresh,
     )

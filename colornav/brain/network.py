@@ -74,6 +74,20 @@ class _Reasoning:
     turn: float
 
 
+def squared_distances(w: FloatArray, x: FloatArray) -> FloatArray:
+    """(q, l) squared distances of eqs. (2) and (4), ||x^k - w_j^k||^2, summed over the window
+    left to right with one rounding per product and per sum: a fixed order the compiled
+    reasoning (`compiled_quiet._winner`) repeats bit for bit, so the winners agree without a
+    near-tie rule (`np.einsum`'s order, as in `repertoires.squared_distances`, depends on the
+    CPU). Learning's winner (8) and the CI radii (12) keep `repertoires`' einsum."""
+    diff = w - x[:, None, :]
+    sq = diff * diff
+    acc = sq[:, :, 0].copy()
+    for k in range(1, sq.shape[2]):
+        acc += sq[:, :, k]
+    return acc
+
+
 _IN_BUFFERS = _Reasoning(
     np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0), np.zeros(0), np.zeros(0), 0.0
 )
@@ -140,9 +154,7 @@ class Brain:
             np.empty(q, dtype=np.int64),  # ci_win
             np.empty(2 * q),  # AR then RR outputs
             np.empty(r),  # actuator activations
-            np.empty(n_neur),  # scratch of the winners
-            np.empty(n_neur, dtype=np.int64),
-            np.empty((q, n_neur)),
+            np.empty((q, n_neur)),  # scratch: squared CI acceptance radii
         )
 
         # Learned state. PI and CI prototypes start anywhere in the input range [0, 1].
@@ -197,7 +209,7 @@ class Brain:
         p = self.params
         if self._compiled:
             accept = self._ci_m if self._acceptance_in_reasoning else None
-            fast = compiled.associate(
+            fast = cq.associate(
                 self._pi_w,
                 x_d,
                 self._pi_u,
@@ -210,7 +222,7 @@ class Brain:
                 p.alpha,
                 p.phi_ar,
                 p.phi_rr,
-            )  # (1)-(5); None on a near-tie of distances: then NumPy decides
+            )  # (1)-(5), the same bits as below; None on a NaN distance: then NumPy decides
             if fast is not None:
                 pi_win, ci_win, ar, rr, ar_rr = fast
                 if self._ar_flat:
@@ -223,10 +235,13 @@ class Brain:
                 )  # (6)-(7), in actuator.actuator_activations / read_out's order
                 return _Reasoning(pi_win, ci_win, ar, rr, y, turn)
         cols = np.arange(p.columns)
-        pi_win = rep.pi_winners(self._pi_w, x_d)  # (2)
+        pi_win = np.argmin(squared_distances(self._pi_w, x_d), axis=1)  # (2)
         pi_out = self._pi_u[cols, pi_win]  # (1): the winner's u, the rest 0
-        accept = self._ci_m if self._acceptance_in_reasoning else None
-        ci_win = rep.ci_winners(self._ci_w, x_h, silent, accept)  # (4)
+        d2 = squared_distances(self._ci_w, x_h)
+        if self._acceptance_in_reasoning:
+            d2 = np.where(d2 < self._ci_m * self._ci_m, d2, np.inf)  # accepted only (D7)
+        ci_win = np.argmin(d2, axis=1)
+        ci_win = np.where(silent | np.isinf(d2[cols, ci_win]), -1, ci_win)  # (4)
         ar = rep.association_outputs(
             rep.association_sums(pi_out, self._ar_w, ci_win), p.alpha, p.phi_ar
         )  # (5)
