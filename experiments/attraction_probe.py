@@ -16,7 +16,7 @@ Printed per seed and as median [95% bootstrap interval] (share for spatial stage
 - `targets_ar_share`: share of targets-test iterations with any AR neuron active;
 - `targets_coverage` (cells visited / free cells) and `targets_missed` (targets not captured;
   their ids are printed per seed) in the targets test.
-Two processes (the machine has 2 cores shared with others).
+`--jobs N` processes (default 1: the machine has 2 cores shared with others).
 """
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ import yaml
 from colornav.claims import bootstrap, seed_metrics
 from colornav.repro_protocol import _targets_of, make_brain, run_pass
 from colornav.reproduce import variant_spec, variants
-from colornav.scenario import parse_scenario
+from colornav.scenario import apply_overrides, dump_scenario_yaml, parse_scenario
 from colornav.world import World
 
 
@@ -115,12 +115,33 @@ def _diag(brain: Any, world: World, iterations: int) -> dict[str, float]:
     }
 
 
+def flip_hues(spec: dict[str, Any]) -> dict[str, Any]:
+    """The spec with every class hue h of every scenario text replaced by 1 - h."""
+
+    def flip(text: str) -> str:
+        sc = parse_scenario(text, "probe:flip")
+        over = {f"classes.{n}.hue": round(1.0 - c.hue, 6) for n, c in sc.classes.items()}
+        return dump_scenario_yaml(apply_overrides(sc, over))
+
+    return {
+        **spec,
+        "train": [flip(t) for t in spec["train"]],
+        "tests": {r: flip(t) for r, t in spec["tests"].items()},
+    }
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--seeds", type=int, default=8)
     ap.add_argument("--first-seed", type=int, default=0)
     ap.add_argument("--variant", default="main")
     ap.add_argument("--json", default="", help="write per-seed metrics to this file")
+    ap.add_argument("--jobs", type=int, default=1, help="worker processes (1: no pool)")
+    ap.add_argument(
+        "--flip-hues",
+        action="store_true",
+        help="every class hue h becomes 1 - h in training and tests (is a hue special?)",
+    )
     ap.add_argument("sets", nargs="*")
     a = ap.parse_args()
     brain = {
@@ -128,9 +149,14 @@ def main() -> None:
     }
     v = next(x for x in variants("default", brain) if x.name == a.variant)
     spec = variant_spec(v, quick=False)
+    if a.flip_hues:
+        spec = flip_hues(spec)
     seeds = range(a.first_seed, a.first_seed + a.seeds)
-    with Pool(2) as pool:
-        ms = pool.map(job, [(spec, s) for s in seeds])
+    if a.jobs > 1:
+        with Pool(a.jobs) as pool:
+            ms = pool.map(job, [(spec, s) for s in seeds])
+    else:
+        ms = [job((spec, s)) for s in seeds]
     print(f"# {a.variant} brain {brain} seeds {list(seeds)}")
     keys = [k for k, x in ms[0].items() if isinstance(x, float) and k != "seed"]
     for k in keys:

@@ -168,6 +168,7 @@ class Brain:
         self._act_w = rng.uniform(0.0, p.actuator_init_max, (r, 2 * q))
         self._reflex_dir = 0.0
         self._since = _SINCE_MAX
+        self._run = 0  # length of the current run of repulsive contacts (contact_run_lessons)
         self._steps = 0
         # capture_input = "previous": the last observation (nothing seen before the first step).
         self._keep_prev = p.capture_input == "previous"
@@ -315,6 +316,7 @@ class Brain:
         self._since = min(self._since + 1, _SINCE_MAX)
 
         turn = res.turn
+        past_lessons = False
         contact_col = -1
         learning_cols = np.zeros(0, dtype=np.int64)
         pi_cols = learning_cols
@@ -327,6 +329,9 @@ class Brain:
             if innate > 0:
                 turn = reflex.attraction_turn(angle, self._mag)
             else:
+                # contacts in this run of consecutive repulsive contacts, this one included
+                self._run = self._run + 1 if self._since == 1 else 1
+                past_lessons = 0 < p.contact_run_lessons < self._run
                 self._reflex_dir = reflex.repulsion_direction(
                     angle, distance, self._reflex_dir, self._since, p.reflex_hold
                 )
@@ -351,7 +356,7 @@ class Brain:
                     turn,
                     res,
                 )
-            elif learn:
+            elif learn and not past_lessons:  # D30: a long run teaches only its first lessons
                 learning_cols, pi_cols = self._learn(
                     x_d, x_h, silent, hue, e_before, sensor, contact_col, angle, innate, turn, res
                 )
@@ -617,6 +622,8 @@ class Brain:
         if self._keep_prev:
             out["prev_distance"] = self._prev_distance.copy()
             out["prev_hue"] = self._prev_hue.copy()
+        if self.params.contact_run_lessons > 0:
+            out["run_length"] = np.array(self._run, dtype=np.int64)
         return out
 
     def load_state_dict(self, state: dict[str, NDArray[np.generic]]) -> None:
@@ -637,6 +644,8 @@ class Brain:
         if self._keep_prev:
             self._prev_distance = new["prev_distance"].astype(f64, copy=True)
             self._prev_hue = new["prev_hue"].astype(f64, copy=True)
+        if self.params.contact_run_lessons > 0:
+            self._run = int(new["run_length"])
         self._last = None
 
     def config_hash(self) -> str:

@@ -189,6 +189,14 @@ class BrainParams(BaseModel):
         description="repulsive teaching direction: the executed reflex (with hysteresis), "
         "away from the contact column, or away from each credited column",
     )
+    contact_run_lessons: int = Field(
+        0,
+        ge=0,
+        le=1_000_000,
+        description="learning (8)-(14) in a run of consecutive repulsive contacts (a robot "
+        "pressed against a wall, turning on the spot): 0: every contact learns; N: only the "
+        "first N contacts of the run learn (the reflex acts on every one) (D30)",
+    )
     actuator_inputs: Literal["after_learning", "reasoning"] = Field(
         "after_learning",
         description="AR/RR outputs x_i used in eq. (14): recomputed after PI/CI/AR/RR learned "

@@ -39,6 +39,9 @@ def state_spec(
         # The last observation, learned from on an attractive contact (the target still seen).
         spec["prev_distance"] = ((n_sensors,), _F64)
         spec["prev_hue"] = ((n_sensors,), _F64)
+    if params.contact_run_lessons > 0:
+        # Contacts so far in the current run of consecutive repulsive contacts (D30).
+        spec["run_length"] = ((), _I64)
     return spec
 
 
@@ -55,6 +58,7 @@ def _ranges(params: BrainParams) -> dict[str, tuple[float, float]]:
         "reflex_since": (0.0, np.inf),
         "steps": (0.0, np.inf),
         "prev_distance": (0.0, 1.0),
+        "run_length": (0.0, np.inf),
     }
 
 
