@@ -52,6 +52,12 @@ def test_only_the_first_contacts_of_a_run_learn(lessons: int) -> None:
     assert run_of_contacts(b, [40])[0]
 
 
+def test_default_caps_a_run_at_a_quarter_turn_of_the_reflex() -> None:
+    assert BrainParams().contact_run_lessons == 6  # 90 degrees / max_turn 15 (D30)
+    b = Brain(BrainParams(), N, 15.0, np.random.default_rng(0))
+    assert run_of_contacts(b, SWEEP) == [k < 6 for k in range(len(SWEEP))]
+
+
 def test_zero_learns_at_every_contact_of_a_run() -> None:
     unlimited = Brain(BrainParams(contact_run_lessons=0), N, 15.0, np.random.default_rng(0))
     assert all(run_of_contacts(unlimited, SWEEP))

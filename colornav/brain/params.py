@@ -37,6 +37,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "phi_rr": 1.1,
         "capture_input": "current",
         "ar_rr": "independent",
+        "contact_run_lessons": 0,
     },
 }
 
@@ -190,7 +191,7 @@ class BrainParams(BaseModel):
         "away from the contact column, or away from each credited column",
     )
     contact_run_lessons: int = Field(
-        0,
+        6,
         ge=0,
         le=1_000_000,
         description="learning (8)-(14) in a run of consecutive repulsive contacts (a robot "
