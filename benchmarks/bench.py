@@ -36,6 +36,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from benchmarks.worlds import CLASSES, ROBOT, random_stage  # noqa: E402
+from colornav import fastloop  # noqa: E402
 from colornav.brain import Brain  # noqa: E402
 from colornav.brain.params import BrainParams  # noqa: E402
 from colornav.jit import ENV_VAR  # noqa: E402
@@ -46,6 +47,7 @@ SIZES = (40, 400, 2000, 10000)
 FAMILIES = ("constant", "fixed")
 TARGETS = {
     "step_us_400": 25.0,
+    "step_spans_us_400": 25.0,
     "shapely_ratio": 100.0,
     "growth_10000_over_400": 4.0,
     "irsim_ratio": 30.0,
@@ -86,6 +88,30 @@ class Runner:
         self.innate = innate
 
 
+class SpanRunner(Runner):
+    """The same loop with quiet iterations in compiled spans (`colornav.fastloop`), contact
+    iterations step by step: what `colornav reproduce` runs (identical results)."""
+
+    def run(self, n: int) -> None:
+        w, b = self.world, self.brain
+        buf = (np.zeros((n + 1, 3)), np.zeros(n), np.zeros(n), np.zeros(n, dtype=np.int64))
+        bits = np.zeros(b.params.columns, dtype=np.int64)
+        innate, t = self.innate, 0
+        while t < n:
+            if innate == 0 and w.quiet:
+                span = fastloop.run_quiet(b, w, True, t, n, *buf, bits)
+                t = span.t
+                if span.step is not None:
+                    innate = span.step.behaviour
+                if span.status != fastloop.BRAIN or t >= n:
+                    continue
+            obs = w.sense()
+            turn = b.step(obs.distance, obs.hue, obs.contact, innate, learn=True)
+            innate = w.step(turn).behaviour
+            t += 1
+        self.innate = innate
+
+
 def loop_split(runner: Runner, n: int) -> dict[str, float]:
     """Median microseconds of each part of the loop, timed call by call in a running loop (so
     every sweep sees a new pose, as in training; repeating one pose flatters the ray march)."""
@@ -119,6 +145,10 @@ def bench_world(n_edges: int, family: str, quick: bool) -> dict[str, Any]:
     runner.run(300)  # leave the start, learn a little; compiles (or loads) every kernel
     k = 300 if quick else 1500
     full_cpu, full_wall = median_time(lambda: runner.run(k), 5 if quick else 9)
+    spans = SpanRunner(fast, runner.brain)
+    spans.innate = runner.innate
+    span_cpu, span_wall = median_time(lambda: spans.run(k), 5 if quick else 9)
+    runner.innate = spans.innate
     split = loop_split(runner, 2000 if quick else 6000)
     states = []
     for _ in range(5 if quick else 10):
@@ -141,6 +171,8 @@ def bench_world(n_edges: int, family: str, quick: bool) -> dict[str, Any]:
         "cell": fast.grid.cell,
         "full_step_us": full_cpu / k * 1e6,
         "full_step_wall_us": full_wall / k * 1e6,
+        "full_step_spans_us": span_cpu / k * 1e6,
+        "full_step_spans_wall_us": span_wall / k * 1e6,
         **split,
         "sweep_same_state_us": float(np.median(fast_t)) * 1e6,
         "sweep_numpy_us": float(np.median(ref_t)) * 1e6,
@@ -337,6 +369,9 @@ def summary(res: dict[str, Any]) -> dict[str, Any]:
 
     w400 = worlds.get(("constant", 400))
     put("step_us_400", w400["full_step_us"] if w400 else None, True)
+    # the same loop with quiet iterations in compiled spans (what `colornav reproduce` runs)
+    spans = w400.get("full_step_spans_us") if w400 else None
+    put("step_spans_us_400", spans, True)
     put("shapely_ratio", min((w["shapely_ratio"] for w in worlds.values()), default=None), False)
     growth = None
     for fam in FAMILIES:
@@ -394,13 +429,14 @@ def write_json(path: Path, data: dict[str, Any]) -> None:
 
 def table(res: dict[str, Any]) -> str:
     rows = [
-        "world      edges  cell   full us  sense us  brain us  contact us  move us  numpy sweep"
-        "  shapely  ratio"
+        "world      edges  cell   full us  spans us  sense us  brain us  contact us  move us"
+        "  numpy sweep  shapely  ratio"
     ]
     for w in res.get("worlds", []):
         rows.append(
             f"{w['family']:9s} {w['edges']:6d} {w['cell']:5.2f} {w['full_step_us']:8.1f} "
-            f"{w['sense_us']:9.1f} {w['brain_us']:9.1f} {w['brain_contact_us']:11.1f} "
+            f"{w.get('full_step_spans_us', float('nan')):9.1f} {w['sense_us']:9.1f} "
+            f"{w['brain_us']:9.1f} {w['brain_contact_us']:11.1f} "
             f"{w['move_us']:8.1f} {w['sweep_numpy_us']:12.1f} {w['shapely_sweep_us']:8.0f} "
             f"{w['shapely_ratio']:6.0f}"
         )
