@@ -240,44 +240,45 @@ def ablation_claims(
     u's distance gradient, rather than the nearer target's larger image, carries the choice.
     """
     cs = []
-    if u_frozen:
+
+    def preference(cid: str, statement: str, metric: str, ms: Sequence[Any], only: bool) -> None:
         cs.append(
             make_claim(
-                "6a",
-                "With PI proximity learning off (u frozen at u(0); eq. 10 off), the closer-first "
-                "preference of claim 5 falls towards chance",
-                "share of (seed, arrangement) pairs whose first capture (learning off) is the "
-                "nearer target, as in claim 5 (no capture counts as not nearer-first); passes at "
-                f"<= {TOWARDS_CHANCE} (chance {CHANCE})",
-                _nearest_first_pairs(u_frozen, captured_only=False),
+                cid,
+                statement,
+                f"{metric}; passes at <= {TOWARDS_CHANCE} (chance {CHANCE})",
+                _nearest_first_pairs(ms, captured_only=only),
                 TOWARDS_CHANCE,
                 "<=",
                 stat=share,
                 extra={
-                    "pairs with any capture": _any_capture_pairs(u_frozen),
-                    "alone": _spatial(u_frozen, "trained", "alone"),
+                    "pairs with any capture": _any_capture_pairs(ms),
+                    "alone": _spatial(ms, "trained", "alone"),
                 },
             )
         )
+
+    if u_frozen:
+        preference(
+            "6a",
+            "With PI proximity learning off (u frozen at u(0); eq. 10 off), the closer-first "
+            "preference of claim 5 falls towards chance",
+            "share of (seed, arrangement) pairs whose first capture (learning off) is the "
+            "nearer target, as in claim 5 (no capture counts as not nearer-first)",
+            u_frozen,
+            False,
+        )
     if no_proximity:
-        cs.append(
-            make_claim(
-                "6a-distance",
-                "With only the distance taken out of attraction (ablation proximity_ar: AR takes "
-                "its column's mean u, docs/model.md D28), the closer-first preference falls "
-                "towards chance, i.e. the learned proximity code, not the nearer target's larger "
-                "image, carries it",
-                "share of nearest-first captures among the (seed, arrangement) pairs with a "
-                f"capture, ablated brain; passes at <= {TOWARDS_CHANCE} (chance {CHANCE})",
-                _nearest_first_pairs(no_proximity, captured_only=True),
-                TOWARDS_CHANCE,
-                "<=",
-                stat=share,
-                extra={
-                    "pairs with any capture": _any_capture_pairs(no_proximity),
-                    "alone": _spatial(no_proximity, "trained", "alone"),
-                },
-            )
+        preference(
+            "6a-distance",
+            "With only the distance taken out of attraction (ablation proximity_ar: AR takes "
+            "its column's mean u, docs/model.md D28), the closer-first preference falls "
+            "towards chance, i.e. the learned proximity code, not the nearer target's larger "
+            "image, carries it",
+            "share of nearest-first captures among the (seed, arrangement) pairs with a "
+            "capture, ablated brain",
+            no_proximity,
+            True,
         )
     if no_colour:
         cs.append(
