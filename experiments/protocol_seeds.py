@@ -2,7 +2,7 @@
 attraction metrics, per seed and as medians with 95% bootstrap intervals.
 
 Usage: .venv/bin/python experiments/protocol_seeds.py [--seeds 10] [--first-seed 0]
-           [--repeat STAGE=N ...] [--jobs 1] [brain.key=value ...]
+           [--repeat STAGE=N ...] [--jobs 1] [--split 10] [brain.key=value ...]
 Same jobs as experiments/probe.py (colornav.repro_protocol.run_protocol, metrics of
 colornav.claims.seed_metrics); without --repeat it uses the reproduction's repeats
 (colornav.reproduce.Variant), so its numbers are those `colornav reproduce` computes.
@@ -40,6 +40,7 @@ def main() -> None:
     ap.add_argument("--first-seed", type=int, default=0)
     ap.add_argument("--repeat", action="append", default=[], help="STAGE=N")
     ap.add_argument("--jobs", type=int, default=1, help="worker processes (CPU is shared)")
+    ap.add_argument("--split", type=int, default=0, help="also print medians per N seeds")
     ap.add_argument("sets", nargs="*")
     a = ap.parse_args()
     brain = {
@@ -63,9 +64,15 @@ def main() -> None:
         v = np.array([m[k] for m in ms], dtype=np.float64)
         med, lo, hi = bootstrap(v)
         print(f"  {k:32s} {med:7.3f} [{lo:.3f}, {hi:.3f}]  per seed {np.round(v, 2).tolist()}")
+        if a.split:
+            parts = [np.median(v[i : i + a.split]) for i in range(0, v.size, a.split)]
+            print(f"  {'':32s} per {a.split} seeds: {np.round(parts, 3).tolist()}")
     for k in ms[0].get("spatial", {}):
         if not k.startswith("kind"):
-            print(f"  spatial {k:28s} share {np.mean([m['spatial'][k] for m in ms]):.2f}")
+            sh = np.array([m["spatial"][k] for m in ms], dtype=np.float64)
+            step = a.split or sh.size
+            parts = [sh[i : i + step].mean() for i in range(0, sh.size, step)]
+            print(f"  spatial {k:28s} share {sh.mean():.2f} {np.round(parts, 2).tolist()}")
 
 
 if __name__ == "__main__":

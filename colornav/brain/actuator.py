@@ -72,3 +72,20 @@ def actuator_learn(
         return
     wi = w[:, inputs]
     w[:, inputs] = wi + eta * y.T * x[None, :] * (1.0 - wi)
+
+
+def scale_to_budget(w: FloatArray, q: int, budget: float) -> None:
+    """Synaptic scaling after eq. (14), in place (D29): per actuator neuron j, the weights from
+    the AR inputs (0..q-1) and those from the RR inputs (q..2q-1) are each scaled by one factor
+    so that they sum to at most `budget`; a sum already within it is left unchanged.
+
+    Eq. (14) only ever raises weights, so every column taught a direction adds to the same
+    neuron's input; the scaling keeps the relative weights (what each column was taught) and
+    bounds the total, so eq. (6) stays graded when many columns are active.
+    """
+    for lo, hi in ((0, q), (q, 2 * q)):
+        block = w[:, lo:hi]
+        total = block.sum(axis=1)
+        over = total > budget
+        if over.any():
+            block[over] *= (budget / total[over])[:, None]

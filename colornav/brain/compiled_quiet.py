@@ -85,6 +85,7 @@ LEARNING_ONLY = frozenset(
         "reflex_turn",
         "reflex_hold",
         "contact_run_lessons",
+        "actuator_budget",
     }
 )
 """BrainParams fields that act only on contact iterations (innate != 0)."""

@@ -476,6 +476,10 @@ class Brain:
         y = act.teacher(self.directions, targets, p.teacher, p.bump_width)
         act_learn = cl.actuator_learn if self._compiled else act.actuator_learn
         act_learn(self._act_w, inputs, outputs[inputs], y, p.eta)  # (14)
+        if p.actuator_budget > 0.0:
+            # D29: many columns taught the same direction otherwise saturate eq. (6) on both
+            # sides at once, and eq. (7) averages the saturated extremes to no turn at all.
+            act.scale_to_budget(self._act_w, q, p.actuator_budget)
         return colour_cols, pi_cols
 
     # ------------------------------------------------------------------ compiled quiet steps

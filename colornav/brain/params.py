@@ -198,6 +198,14 @@ class BrainParams(BaseModel):
         "pressed against a wall, turning on the spot): 0: every contact learns; N: only the "
         "first N contacts of the run learn (the reflex acts on every one) (D30)",
     )
+    actuator_budget: float = Field(
+        0.0,
+        ge=0,
+        le=1000,
+        description="synaptic budget of eq. (14): after each update, every actuator neuron's "
+        "weights from the AR inputs, and separately from the RR inputs, are scaled down to sum "
+        "at most this (0: no bound, the paper's eq. 14 alone) (D29)",
+    )
     actuator_inputs: Literal["after_learning", "reasoning"] = Field(
         "after_learning",
         description="AR/RR outputs x_i used in eq. (14): recomputed after PI/CI/AR/RR learned "
