@@ -7,6 +7,8 @@ actuator twin, and the cases that must hand the iteration back to NumPy unchange
 
 from __future__ import annotations
 
+import copy
+import pickle
 from typing import Any
 
 import numpy as np
@@ -139,3 +141,16 @@ def test_last_and_last_ar_after_quiet_steps() -> None:
     assert (tb.ar > 0).any() and tb.turn != 0.0  # the actuator was exercised
     fast.load_state_dict(fast.state_dict())
     assert fast.last is None and fast.last_ar() is None
+
+
+def test_a_copied_or_pickled_brain_keeps_its_last_trace() -> None:
+    """The last quiet step's trace lives in the brain's buffers; copies carry it along."""
+    fast, _ = _brains(BrainParams(phi_ar=0.0, actuator_init_max=0.5), 4)
+    fast.step(*_observation(4), 0)
+    want = fast.last
+    assert want is not None
+    for other in (copy.deepcopy(fast), pickle.loads(pickle.dumps(fast))):
+        got = other.last
+        assert got is not None
+        for field in want.__dataclass_fields__:
+            assert np.array_equal(getattr(got, field), getattr(want, field)), field

@@ -88,9 +88,21 @@ def squared_distances(w: FloatArray, x: FloatArray) -> FloatArray:
     return acc
 
 
-_IN_BUFFERS = _Reasoning(
-    np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0), np.zeros(0), np.zeros(0), 0.0
-)
+class _Buffered:
+    """The type of `_IN_BUFFERS`: one instance, kept by copy, deepcopy and pickle (a copied
+    brain copies its buffers too)."""
+
+    def __copy__(self) -> _Buffered:
+        return self
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> _Buffered:
+        return self
+
+    def __reduce__(self) -> str:
+        return "_IN_BUFFERS"
+
+
+_IN_BUFFERS = _Buffered()
 """`Brain._last` when the last step ran in the quiet kernel: its reasoning is in `_qbuf`."""
 
 
@@ -175,7 +187,7 @@ class Brain:
         self._prev_distance = np.ones(self.n_sensors)
         self._prev_hue = np.full(self.n_sensors, NO_HUE)
 
-        self._last: _Reasoning | None = None
+        self._last: _Reasoning | _Buffered | None = None
         self._last_turn = 0.0
         self._last_reflex = False
         self._last_contact_col = -1
@@ -526,7 +538,7 @@ class Brain:
         self._last_learning_cols = np.zeros(0, dtype=np.int64)
 
     def _last_reasoning(self) -> _Reasoning | None:
-        if self._last is not _IN_BUFFERS:
+        if not isinstance(self._last, _Buffered):
             return self._last
         b = self._qbuf
         q = self.params.columns
