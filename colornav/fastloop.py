@@ -42,8 +42,21 @@ END, TOUCH, BRAIN = 0, 1, 2
 iteration needs the step-by-step brain."""
 
 
+# What a span replaces; a subclass or a patched method (instrumentation) must run as written.
+_REPLACED = (
+    (World, "sense", World.sense),
+    (World, "step", World.step),
+    (Brain, "step", Brain.step),
+)
+
+
 def available(brain: Brain, world: World) -> bool:
-    """True when both sides have the compiled quiet path (numba kernels, supported options)."""
+    """True when both sides have the compiled quiet path (numba kernels, supported options) and
+    run colornav's own `World.sense`, `World.step` and `Brain.step`, which the span replaces."""
+    for obj, cls in ((world, World), (brain, Brain)):
+        for owner, name, original in _REPLACED:
+            if owner is cls and getattr(type(obj), name) is not original:
+                return False
     # The kernel's heading wrap is exact for |heading + turn| <= 360 (World.step wraps anything).
     return brain.quiet_kernel and world.kernel == "numba" and world.max_turn <= 180.0
 

@@ -184,3 +184,31 @@ def test_add_steps_counts_as_add_does() -> None:
     )
     assert one.row() == many.row() and one.cells == many.cells
     assert math.isfinite(many.distance) and many.distance.hex() == one.distance.hex()
+
+
+def test_an_overridden_step_keeps_the_step_by_step_loop(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A span replaces World.sense / World.step / Brain.step: with any of them overridden (a
+    subclass, a patch) the override must run, so no span is taken."""
+    sc = load_scenario(SCENARIOS / "corridors.yaml")
+    stage = _short(sc.curriculum[0], 60)
+    brain = make_brain(sc, {}, 1)
+    world = World(stage, sc.classes, sc.robot)
+    assert fastloop.available(brain, world)
+    calls = []
+    real = World.step
+
+    def counting(self: World, turn: float) -> Any:
+        calls.append(turn)
+        return real(self, turn)
+
+    monkeypatch.setattr(World, "step", counting)
+    assert not fastloop.available(brain, world)
+    run_pass(brain, world, stage.iterations, True)
+    assert len(calls) == stage.iterations
+    monkeypatch.undo()
+
+    class Slower(World):
+        def sense(self) -> Any:
+            return super().sense()
+
+    assert not fastloop.available(brain, Slower(stage, sc.classes, sc.robot))
