@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from colornav import runio
+from colornav import fastloop, runio
 from colornav.runckpt import write_checkpoint
 from colornav.runner import (
     KEEP_CHECKPOINTS,
@@ -46,11 +46,12 @@ from colornav.runner import (
 )
 from colornav.runstate import PassRecord, Tally, cell_of
 from colornav.scenario import Scenario, StageSpec
-from colornav.world import World
+from colornav.world import StepResult, World
 
 DEFAULT_WINDOW = 500  # iterations per metrics.csv window row
 DEFAULT_CHECKPOINT_EVERY = 5000  # iterations between periodic checkpoints (0: none)
 EXIT_INTERRUPTED = 130  # the shell's code for "stopped by SIGINT"; also used for SIGTERM
+PROGRESS_TICK = 256  # iterations between progress-bar updates; also the longest span
 
 
 class Interrupted(Exception):
@@ -68,20 +69,14 @@ class Interrupted(Exception):
 # --------------------------------------------------------------------------- the run
 
 
-def _targets_left(world: World, behaviours: list[int]) -> int:
-    alive = np.asarray(world.alive, dtype=bool)
-    return int(sum(1 for i, b in enumerate(behaviours) if b > 0 and alive[i]))
-
-
 def _loop(r: Run) -> None:
     """Run the curriculum from `r.cursor` to the end (or to a stop request)."""
     sc, c = r.scenario, r.cursor
-    cell = 2.0 * sc.robot.radius  # cells_visited grid: one robot diameter
     for stage_index in range(c.stage_index, len(sc.curriculum)):
         stage = sc.curriculum[stage_index]
         c.stage_index = stage_index
         world = new_world(stage, sc)
-        ids, classes, behaviours = object_table(world)
+        book = _Book(r, world, stage)
         task = _progress_task(r, stage, stage_index)
         for pass_no in range(c.pass_no, stage.repeat + 1):
             c.pass_no = pass_no
@@ -96,56 +91,32 @@ def _loop(r: Run) -> None:
             elif r.world_state is not None:
                 world.set_state(r.world_state)
                 r.world_state = None
-            assert r.record is not None
-            for iteration in range(c.iteration, stage.iterations):
-                # --- the paper's loop --------------------------------------------------------
-                obs = world.sense()
-                turn = r.brain.step(obs.distance, obs.hue, obs.contact, c.innate, learn=True)
-                step = world.step(turn)
-                c.innate = int(step.behaviour)
-                # --- bookkeeping -------------------------------------------------------------
-                x, y, heading = world.pose.tolist()  # Python floats
-                captured = step.captured >= 0
-                here = cell_of(x, y, cell)
-                for t in (r.window, r.pass_tally):
-                    t.add(c.innate, step.collision, captured, step.moved, here)
-                r.record.add(x, y, heading)
-                if step.collision:
-                    r.record.collisions.append(iteration)
-                if captured:
-                    r.record.captures.append(iteration)
-                    r.record.capture_ids.append(ids[step.captured])
-                obj = step.contact_obj if step.contact_obj >= 0 else step.captured
-                if obj >= 0:
-                    r.events.write(
-                        {
-                            "global_iteration": c.global_iteration,
-                            "stage": stage.name,
-                            "pass": pass_no,
-                            "iteration": iteration,
-                            "x": x,
-                            "y": y,
-                            "object": ids[obj],
-                            "class": classes[obj],
-                            "behaviour": behaviours[obj],
-                            "sensor": int(step.contact_sensor),
-                            "collision": bool(step.collision),
-                            "captured": captured,
-                        }
-                    )
-                c.iteration, c.global_iteration = iteration + 1, c.global_iteration + 1
+            book.one_step = False
+            while c.iteration < stage.iterations:
+                if book.spans and not book.one_step and c.innate == 0 and world.quiet:
+                    # --- the paper's loop, quiet iterations in one compiled call ------------
+                    if book.span(_span_stop(r, stage)) == 0:
+                        continue  # the brain asked for its step-by-step path at once
+                else:
+                    # --- the paper's loop, one iteration ------------------------------------
+                    obs = world.sense()
+                    turn = r.brain.step(obs.distance, obs.hue, obs.contact, c.innate, learn=True)
+                    book.step(world.step(turn))
+                    book.one_step = False
+                # --- at an iteration boundary: window row, progress, checkpoint, signal -----
                 if c.iteration % r.window_size == 0:
-                    r.metrics_row("window", stage, r.window, _targets_left(world, behaviours))
+                    r.metrics_row("window", stage, r.window, book.targets_left())
                     r.window = Tally()
-                if task is not None and c.iteration % 256 == 0:
-                    r.progress.update(task, advance=256)
+                if task is not None and c.iteration % PROGRESS_TICK == 0:
+                    r.progress.update(task, advance=PROGRESS_TICK)
                 periodic = r.checkpoint_every > 0 and c.global_iteration % r.checkpoint_every == 0
                 if periodic or r.stop.signum is not None:
                     r.save_checkpoint(world)
                     if r.stop.signum is not None:
                         raise Interrupted(r.run_dir, c.global_iteration)
             # --- end of the pass: the last partial window, the pass row, the trajectory -------
-            left = _targets_left(world, behaviours)
+            assert r.record is not None
+            left = book.targets_left()
             if r.window.iterations:
                 r.metrics_row("window", stage, r.window, left)
             r.metrics_row("pass", stage, r.pass_tally, left)
@@ -160,6 +131,114 @@ def _loop(r: Run) -> None:
             r.window, r.pass_tally = Tally(), Tally()
         c.pass_no = 1
     c.stage_index, c.finished = len(sc.curriculum), True
+
+
+def _span_stop(r: Run, stage: StageSpec) -> int:
+    """Where a span must end: the pass's next iteration boundary at which the loop writes
+    something (a window row, a progress tick, a checkpoint) or the end of the pass. A signal
+    is seen when the compiled call returns, so the tick also bounds how long a stop waits."""
+    c = r.cursor
+    i, w = c.iteration, r.window_size
+    stop = min(stage.iterations, (i // w + 1) * w, (i // PROGRESS_TICK + 1) * PROGRESS_TICK)
+    if r.checkpoint_every > 0:
+        stop = min(stop, i + r.checkpoint_every - c.global_iteration % r.checkpoint_every)
+    return stop
+
+
+class _Book:
+    """One stage's iterations as the run records them (tallies, trajectory, events.csv, cursor),
+    whether they ran one by one (`step`) or in a compiled span (`span`)."""
+
+    def __init__(self, r: Run, world: World, stage: StageSpec) -> None:
+        self.r, self.world, self.stage = r, world, stage
+        self.ids, self.classes, self.behaviours = object_table(world)
+        self.cell = 2.0 * r.scenario.robot.radius  # cells_visited grid: one robot diameter
+        self.spans = fastloop.available(r.brain, world)
+        self.one_step = False  # the next iteration needs `brain.step` (the kernel left it)
+        if self.spans:
+            # What `fastloop.run_quiet` records, for at most PROGRESS_TICK iterations a span.
+            self.poses = np.empty((PROGRESS_TICK + 1, 3), dtype=np.float64)
+            self.turns = np.empty(PROGRESS_TICK, dtype=np.float64)
+            self.moved = np.empty(PROGRESS_TICK, dtype=np.float64)
+            self.attract = np.empty(PROGRESS_TICK, dtype=np.int64)
+            self.bits = np.zeros(r.brain.params.columns, dtype=np.int64)  # AR bits: unused
+
+    def targets_left(self) -> int:
+        alive = self.world.alive
+        return int(sum(1 for i, b in enumerate(self.behaviours) if b > 0 and alive[i]))
+
+    def step(self, step: StepResult) -> None:
+        """Book iteration `r.cursor.iteration`, which has just ended with `step`."""
+        r, c = self.r, self.r.cursor
+        assert r.record is not None
+        iteration = c.iteration
+        c.innate = int(step.behaviour)
+        x, y, heading = self.world.pose.tolist()  # Python floats
+        captured = step.captured >= 0
+        here = cell_of(x, y, self.cell)
+        for t in (r.window, r.pass_tally):
+            t.add(c.innate, step.collision, captured, step.moved, here)
+        r.record.add(x, y, heading)
+        if step.collision:
+            r.record.collisions.append(iteration)
+        if captured:
+            r.record.captures.append(iteration)
+            r.record.capture_ids.append(self.ids[step.captured])
+        obj = step.contact_obj if step.contact_obj >= 0 else step.captured
+        if obj >= 0:
+            r.events.write(
+                {
+                    "global_iteration": c.global_iteration,
+                    "stage": self.stage.name,
+                    "pass": c.pass_no,
+                    "iteration": iteration,
+                    "x": x,
+                    "y": y,
+                    "object": self.ids[obj],
+                    "class": self.classes[obj],
+                    "behaviour": self.behaviours[obj],
+                    "sensor": int(step.contact_sensor),
+                    "collision": bool(step.collision),
+                    "captured": captured,
+                }
+            )
+        c.iteration, c.global_iteration = iteration + 1, c.global_iteration + 1
+
+    def span(self, stop: int) -> int:
+        """Run iterations `r.cursor.iteration`.. `stop` - 1 while quiet (call only when the world
+        is quiet and the innate signal 0) and book them; return how many ran."""
+        r, c = self.r, self.r.cursor
+        assert r.record is not None
+        span = fastloop.run_quiet(
+            r.brain,
+            self.world,
+            True,
+            0,
+            stop - c.iteration,
+            self.poses,
+            self.turns,
+            self.moved,
+            self.attract,
+            self.bits,
+        )
+        # Iterations before a touch are quiet: behaviour 0, no event, the pose rows the span
+        # wrote; Tally.add_steps counts them with the bits of `add` one at a time.
+        n = span.t - (span.step is not None)
+        if n:
+            rows, moved = self.poses[1 : n + 1], self.moved[:n]
+            zeros = np.zeros(n, dtype=np.int8)
+            for t in (r.window, r.pass_tally):
+                t.add_steps(zeros, 0, 0, moved, rows[:, 0], rows[:, 1], self.cell)
+            add = r.record.add
+            for x, y, heading in rows.tolist():
+                add(x, y, heading)
+            c.innate = 0
+            c.iteration += n
+            c.global_iteration += n
+        if span.step is not None:  # the last iteration touched something: book it as `step`
+            self.step(span.step)
+        self.one_step = span.status == fastloop.BRAIN
+        return span.t
 
 
 def _progress_task(r: Run, stage: StageSpec, index: int) -> Any:

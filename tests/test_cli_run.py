@@ -10,6 +10,7 @@ import subprocess
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 from run_helpers import (
     CORRIDOR,
@@ -25,8 +26,12 @@ from run_helpers import (
 
 from colornav import runio
 from colornav.evaluate import KEYS
+from colornav.runstate import unpack_json
 
-LONG = ("--iterations-scale", "2", "--checkpoint-every", "1000", "--window", "300")
+# MULTI scaled x6: passes of 7800, 7800 and 10200 iterations (25800 in all), a checkpoint every
+# 4000: long enough that a run is caught between two checkpoints however fast its loop is.
+SCALE, EVERY, TOTAL = 6, 4000, 25800
+LONG = ("--iterations-scale", str(SCALE), "--checkpoint-every", str(EVERY), "--window", "300")
 
 
 @pytest.fixture(scope="module")
@@ -36,7 +41,7 @@ def multi_yaml(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory: pytest.TempPathFactory, multi_yaml: Path) -> Path:
-    """The MULTI run (scaled x2: 8600 iterations) left alone."""
+    """The MULTI run (scaled x6: 25800 iterations) left alone."""
     out = tmp_path_factory.mktemp("ref") / "run"
     run_cli("train", multi_yaml, "--out", out, "--quiet", *LONG)
     return out
@@ -59,6 +64,31 @@ def wait_for(path: Path, proc: subprocess.Popen[str], timeout: float = 60.0) -> 
         assert proc.poll() is None, f"run ended before {path.name} appeared: {proc.stderr}"
         assert time.monotonic() < end, f"{path} did not appear"
         time.sleep(0.01)
+
+
+def events_recorded(run_dir: Path, global_iteration: int) -> int:
+    """The byte size of events.csv that checkpoint `global_iteration` recorded."""
+    path = run_dir / runio.CHECKPOINTS / runio.checkpoint_name(global_iteration)
+    with np.load(path, allow_pickle=False) as z:
+        return int(unpack_json(z["run/state_json"])["logs"]["events"][0])
+
+
+def wait_past_checkpoint(run_dir: Path, proc: subprocess.Popen[str], timeout: float = 60) -> int:
+    """Wait until events.csv on disk is longer than its newest checkpoint recorded (rows of
+    iterations after it, flushed by the file's buffer); return that checkpoint's iteration."""
+    end = time.monotonic() + timeout
+    recorded: dict[int, int] = {}
+    while True:
+        assert proc.poll() is None, f"run ended before writing past a checkpoint: {proc.stderr}"
+        assert time.monotonic() < end, "no rows past a checkpoint appeared"
+        ckpts = runio.list_checkpoints(run_dir)
+        if ckpts:
+            g = ckpts[-1][0]
+            if g not in recorded:
+                recorded[g] = events_recorded(run_dir, g)
+            if (run_dir / runio.EVENTS).stat().st_size > recorded[g]:
+                return g
+        time.sleep(0.005)
 
 
 def test_train_prints_the_folder_and_is_deterministic(tmp_path: Path) -> None:
@@ -84,7 +114,7 @@ def test_signal_then_resume_equals_uninterrupted(
 ) -> None:
     out = tmp_path / "run"
     proc = start_train(multi_yaml, out)
-    wait_for(out / "checkpoints" / "ckpt_1000.npz", proc)
+    wait_for(out / "checkpoints" / runio.checkpoint_name(EVERY), proc)
     proc.send_signal(sig)
     stdout, stderr = proc.communicate(timeout=60)
     assert proc.returncode == 130, stderr
@@ -93,7 +123,7 @@ def test_signal_then_resume_equals_uninterrupted(
     assert not runio.is_complete(out)
     assert json.loads((out / "meta.json").read_text())["status"] == "interrupted"
     stopped_at = max(i for i, _ in runio.list_checkpoints(out))
-    assert 1000 <= stopped_at < 8600
+    assert EVERY <= stopped_at < TOTAL
     # Unfinished: eval and plot say so.
     for cmd in (("eval", "--checkpoint", out), ("plot", out)):
         r = run_cli(*cmd, check=False)
@@ -108,13 +138,21 @@ def test_signal_then_resume_equals_uninterrupted(
 def test_sigkill_then_resume_loses_and_duplicates_nothing(
     tmp_path: Path, multi_yaml: Path, reference: Path
 ) -> None:
+    """Killed as soon as events.csv holds rows written after the newest checkpoint: resuming
+    from it must cut them back and write them again exactly once. No sleep: the kill follows
+    what the run has written, not how fast it runs."""
     out = tmp_path / "run"
     proc = start_train(multi_yaml, out)
-    wait_for(out / "checkpoints" / "ckpt_2000.npz", proc)
-    time.sleep(0.2)  # let it write rows past the checkpoint
+    wait_for(out / "checkpoints" / runio.checkpoint_name(EVERY), proc)
+    newest = wait_past_checkpoint(out, proc)
     proc.kill()
     proc.communicate(timeout=60)
+    assert proc.returncode == -signal.SIGKILL
     assert not runio.is_complete(out)
+    # No checkpoint came between the trigger and the kill (the row buffer fills ~1,300
+    # iterations after one, the next is 4000 later): the rows past it are still on disk.
+    assert runio.list_checkpoints(out)[-1][0] == newest < TOTAL
+    assert (out / runio.EVENTS).stat().st_size > events_recorded(out, newest)
     run_cli("resume", out)
     assert_same_run(out, reference)
 
@@ -140,7 +178,7 @@ def test_eval_json_schema_and_checkpoint_sources(tmp_path: Path, reference: Path
     assert (entry["name"], entry["pass"], entry["iterations"], entry["targets"]) == (
         "open",
         1,
-        3400,
+        1700 * SCALE,
         1,
     )
     assert entry["captures"] == len(entry["capture_order"]) <= 1
