@@ -7,6 +7,11 @@ Read `_loop` top to bottom: it is the whole experiment. Per iteration (architect
     step = world.step(turn)                                       # move or touch; step.behaviour
     innate = step.behaviour                                       # feeds the next brain step
 
+Between two contacts those three calls need no Python: when the brain and the world have the
+compiled path (`colornav.fastloop.available`), such quiet iterations run back to back in one
+compiled call up to the next window row, progress tick, checkpoint or the pass's end, with the
+same bits (colornav.trainbook books both kinds; tests/test_train_spans.py).
+
 Everything else is bookkeeping that a researcher can trace: metrics.csv (a row per window and per
 pass), events.csv (a row per contact step), one trajectory .npz per pass, periodic checkpoints of
 the exact state, and on SIGINT/SIGTERM a last checkpoint and exit status 130 (`resume` goes on
@@ -24,9 +29,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from colornav import fastloop, runio
+from colornav import runio
 from colornav.runckpt import write_checkpoint
 from colornav.runner import (
     KEEP_CHECKPOINTS,
@@ -35,7 +38,6 @@ from colornav.runner import (
     catch_signals,
     new_brain,
     new_world,
-    object_table,
     progress_bar,
     rebuild,
     resolve_seed,
@@ -44,14 +46,13 @@ from colornav.runner import (
     spool_path,
     untrained_brain,
 )
-from colornav.runstate import PassRecord, Tally, cell_of
+from colornav.runstate import PassRecord, Tally
 from colornav.scenario import Scenario, StageSpec
-from colornav.world import StepResult, World
+from colornav.trainbook import PROGRESS_TICK, StageBook
 
 DEFAULT_WINDOW = 500  # iterations per metrics.csv window row
 DEFAULT_CHECKPOINT_EVERY = 5000  # iterations between periodic checkpoints (0: none)
 EXIT_INTERRUPTED = 130  # the shell's code for "stopped by SIGINT"; also used for SIGTERM
-PROGRESS_TICK = 256  # iterations between progress-bar updates; also the longest span
 
 
 class Interrupted(Exception):
@@ -76,7 +77,7 @@ def _loop(r: Run) -> None:
         stage = sc.curriculum[stage_index]
         c.stage_index = stage_index
         world = new_world(stage, sc)
-        book = _Book(r, world, stage)
+        book = StageBook(r, world, stage)
         task = _progress_task(r, stage, stage_index)
         for pass_no in range(c.pass_no, stage.repeat + 1):
             c.pass_no = pass_no
@@ -95,7 +96,7 @@ def _loop(r: Run) -> None:
             while c.iteration < stage.iterations:
                 if book.spans and not book.one_step and c.innate == 0 and world.quiet:
                     # --- the paper's loop, quiet iterations in one compiled call ------------
-                    if book.span(_span_stop(r, stage)) == 0:
+                    if book.span() == 0:
                         continue  # the brain asked for its step-by-step path at once
                 else:
                     # --- the paper's loop, one iteration ------------------------------------
@@ -131,114 +132,6 @@ def _loop(r: Run) -> None:
             r.window, r.pass_tally = Tally(), Tally()
         c.pass_no = 1
     c.stage_index, c.finished = len(sc.curriculum), True
-
-
-def _span_stop(r: Run, stage: StageSpec) -> int:
-    """Where a span must end: the pass's next iteration boundary at which the loop writes
-    something (a window row, a progress tick, a checkpoint) or the end of the pass. A signal
-    is seen when the compiled call returns, so the tick also bounds how long a stop waits."""
-    c = r.cursor
-    i, w = c.iteration, r.window_size
-    stop = min(stage.iterations, (i // w + 1) * w, (i // PROGRESS_TICK + 1) * PROGRESS_TICK)
-    if r.checkpoint_every > 0:
-        stop = min(stop, i + r.checkpoint_every - c.global_iteration % r.checkpoint_every)
-    return stop
-
-
-class _Book:
-    """One stage's iterations as the run records them (tallies, trajectory, events.csv, cursor),
-    whether they ran one by one (`step`) or in a compiled span (`span`)."""
-
-    def __init__(self, r: Run, world: World, stage: StageSpec) -> None:
-        self.r, self.world, self.stage = r, world, stage
-        self.ids, self.classes, self.behaviours = object_table(world)
-        self.cell = 2.0 * r.scenario.robot.radius  # cells_visited grid: one robot diameter
-        self.spans = fastloop.available(r.brain, world)
-        self.one_step = False  # the next iteration needs `brain.step` (the kernel left it)
-        if self.spans:
-            # What `fastloop.run_quiet` records, for at most PROGRESS_TICK iterations a span.
-            self.poses = np.empty((PROGRESS_TICK + 1, 3), dtype=np.float64)
-            self.turns = np.empty(PROGRESS_TICK, dtype=np.float64)
-            self.moved = np.empty(PROGRESS_TICK, dtype=np.float64)
-            self.attract = np.empty(PROGRESS_TICK, dtype=np.int64)
-            self.bits = np.zeros(r.brain.params.columns, dtype=np.int64)  # AR bits: unused
-
-    def targets_left(self) -> int:
-        alive = self.world.alive
-        return int(sum(1 for i, b in enumerate(self.behaviours) if b > 0 and alive[i]))
-
-    def step(self, step: StepResult) -> None:
-        """Book iteration `r.cursor.iteration`, which has just ended with `step`."""
-        r, c = self.r, self.r.cursor
-        assert r.record is not None
-        iteration = c.iteration
-        c.innate = int(step.behaviour)
-        x, y, heading = self.world.pose.tolist()  # Python floats
-        captured = step.captured >= 0
-        here = cell_of(x, y, self.cell)
-        for t in (r.window, r.pass_tally):
-            t.add(c.innate, step.collision, captured, step.moved, here)
-        r.record.add(x, y, heading)
-        if step.collision:
-            r.record.collisions.append(iteration)
-        if captured:
-            r.record.captures.append(iteration)
-            r.record.capture_ids.append(self.ids[step.captured])
-        obj = step.contact_obj if step.contact_obj >= 0 else step.captured
-        if obj >= 0:
-            r.events.write(
-                {
-                    "global_iteration": c.global_iteration,
-                    "stage": self.stage.name,
-                    "pass": c.pass_no,
-                    "iteration": iteration,
-                    "x": x,
-                    "y": y,
-                    "object": self.ids[obj],
-                    "class": self.classes[obj],
-                    "behaviour": self.behaviours[obj],
-                    "sensor": int(step.contact_sensor),
-                    "collision": bool(step.collision),
-                    "captured": captured,
-                }
-            )
-        c.iteration, c.global_iteration = iteration + 1, c.global_iteration + 1
-
-    def span(self, stop: int) -> int:
-        """Run iterations `r.cursor.iteration`.. `stop` - 1 while quiet (call only when the world
-        is quiet and the innate signal 0) and book them; return how many ran."""
-        r, c = self.r, self.r.cursor
-        assert r.record is not None
-        span = fastloop.run_quiet(
-            r.brain,
-            self.world,
-            True,
-            0,
-            stop - c.iteration,
-            self.poses,
-            self.turns,
-            self.moved,
-            self.attract,
-            self.bits,
-        )
-        # Iterations before a touch are quiet: behaviour 0, no event, the pose rows the span
-        # wrote; Tally.add_steps counts them with the bits of `add` one at a time.
-        n = span.t - (span.step is not None)
-        if n:
-            rows, moved = self.poses[1 : n + 1], self.moved[:n]
-            zeros = np.zeros(n, dtype=np.int8)
-            for t in (r.window, r.pass_tally):
-                t.add_steps(zeros, 0, 0, moved, rows[:, 0], rows[:, 1], self.cell)
-            add = r.record.add
-            for x, y, heading in rows.tolist():
-                add(x, y, heading)
-            c.innate = 0
-            c.iteration += n
-            c.global_iteration += n
-        if span.step is not None:  # the last iteration touched something: book it as `step`
-            self.step(span.step)
-        self.one_step = span.status == fastloop.BRAIN
-        return span.t
 
 
 def _progress_task(r: Run, stage: StageSpec, index: int) -> Any:
