@@ -37,6 +37,7 @@ def test_every_brain_field_is_classified() -> None:
     """A new BrainParams field must be declared quiet-safe (with its values) or learning-only."""
     fields = set(BrainParams.model_fields)
     assert not fields - set(cq.QUIET_OPTIONS) - cq.LEARNING_ONLY
+    assert not (set(cq.QUIET_OPTIONS) | cq.LEARNING_ONLY) - fields  # no stale names
     assert not set(cq.QUIET_OPTIONS) & cq.LEARNING_ONLY
 
 

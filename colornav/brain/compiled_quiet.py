@@ -64,7 +64,6 @@ QUIET_OPTIONS: dict[str, tuple[Any, ...] | None] = {
     "ci_reasoning": ("argmin", "accepted"),
     "pi_map_rate": None,
     "capture_input": ("current", "previous"),
-    "capture_views": (1,),  # K > 1 keeps a ring of older views every step: step by step
     "ablation": ("none", "proximity_flat", "proximity_frozen", "proximity_ar", "colour"),
     "preset": None,
 }
