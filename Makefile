@@ -21,6 +21,7 @@ lint: $(STAMP)
 	$(BIN)/ruff check colornav tests benchmarks
 	$(BIN)/ruff format --check colornav tests benchmarks
 	$(BIN)/mypy colornav
+	$(BIN)/lint-imports
 
 format: $(STAMP)
 	$(BIN)/ruff check --fix colornav tests benchmarks

@@ -36,12 +36,12 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from benchmarks.worlds import CLASSES, ROBOT, random_stage  # noqa: E402
-from colornav import fastloop  # noqa: E402
 from colornav.brain import Brain  # noqa: E402
 from colornav.brain.params import BrainParams  # noqa: E402
 from colornav.jit import ENV_VAR  # noqa: E402
+from colornav.run import fastloop  # noqa: E402
 from colornav.scenario import load_scenario  # noqa: E402
-from colornav.world import World  # noqa: E402
+from colornav.world.arena import World  # noqa: E402
 
 SIZES = (40, 400, 2000, 10000)
 FAMILIES = ("constant", "fixed")
@@ -89,7 +89,7 @@ class Runner:
 
 
 class SpanRunner(Runner):
-    """The same loop with quiet iterations in compiled spans (`colornav.fastloop`), contact
+    """The same loop with quiet iterations in compiled spans (`colornav.run.fastloop`), contact
     iterations step by step: what `colornav reproduce` runs (identical results)."""
 
     def run(self, n: int) -> None:
@@ -277,7 +277,7 @@ def bench_irsim(quick: bool) -> dict[str, Any]:
 
 def bench_train(quick: bool) -> dict[str, Any]:
     """Iterations per second of `train` (the whole loop with its bookkeeping) per scenario."""
-    from colornav.experiment import train
+    from colornav.run.training import train
 
     out: dict[str, Any] = {}
     with tempfile.TemporaryDirectory() as tmp:

@@ -31,7 +31,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     os.environ["COLORNAV_KERNEL"] = args.kernel
 
-    from colornav.experiment import train
+    from colornav.run.training import train
     from colornav.scenario import load_scenario
 
     sc = load_scenario(args.scenario)

@@ -2,8 +2,8 @@
 
     python benchmarks/repro_job.py [--seed 1] [--variants main,literal] [--repeats 1]
 
-Runs `repro_protocol.run_protocol` (the whole job: training passes, trained and control tests)
-in a temporary folder, first with `colornav.fastloop` (the default) and then step by step
+Runs `reproduce.protocol.run_protocol` (the whole job: training passes, trained and control tests)
+in a temporary folder, first with `colornav.run.fastloop` (the default) and then step by step
 (`fastloop.available` patched to False), in the same process, and prints CPU microseconds per
 iteration for both (medians over --repeats) and the load average. Both runs must return the
 same record (the script checks it): the spans change the cost, never the result.
@@ -24,9 +24,9 @@ from typing import Any
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from colornav import fastloop  # noqa: E402
-from colornav.repro_protocol import run_protocol  # noqa: E402
-from colornav.reproduce import variant_spec, variants  # noqa: E402
+from colornav.reproduce.protocol import run_protocol  # noqa: E402
+from colornav.reproduce.study import variant_spec, variants  # noqa: E402
+from colornav.run import fastloop  # noqa: E402
 from colornav.scenario import parse_scenario  # noqa: E402
 
 

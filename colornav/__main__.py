@@ -1,3 +1,3 @@
-from colornav.cli import app
+from colornav.cli.main import app
 
 app(prog_name="colornav")

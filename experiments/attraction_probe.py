@@ -4,10 +4,10 @@ Usage: .venv/bin/python experiments/attraction_probe.py [--seeds 8] [--variant m
        [brain.key=value ...]
 Variants (as colornav.reproduce.variants builds them, same scenario texts and repeats):
 main, no-proximity, no-colour, swapped. Each seed trains the brain exactly as
-colornav.repro_protocol.run_protocol does, then tests it and its control with learning off.
+colornav.reproduce.protocol.run_protocol does, then tests it and its control with learning off.
 Printed per seed and as median [95% bootstrap interval] (share for spatial stages):
 
-- the claim metrics of colornav.claims.seed_metrics (transfer ratio, captures, discrimination,
+- the claim metrics of colornav.reproduce.claims.seed_metrics (transfer ratio, captures, discrimination,
   contacts before seeking, spatial first captures);
 - `ar_on_repulsive`: share of transfer-test iterations in which an AR neuron is active in a
   column whose centre sensor sees a repulsive hue (attraction to walls), and the median u of
@@ -31,11 +31,11 @@ from typing import Any
 import numpy as np
 import yaml
 
-from colornav.claims import bootstrap, seed_metrics
-from colornav.repro_protocol import _targets_of, make_brain, run_pass
-from colornav.reproduce import variant_spec, variants
+from colornav.reproduce.claims import bootstrap, seed_metrics
+from colornav.reproduce.protocol import _targets_of, make_brain, run_pass
+from colornav.reproduce.study import variant_spec, variants
 from colornav.scenario import apply_overrides, dump_scenario_yaml, parse_scenario
-from colornav.world import World
+from colornav.world.arena import World
 
 
 def job(args: tuple[dict[str, Any], int]) -> dict[str, Any]:

@@ -19,9 +19,9 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from colornav.repro_protocol import make_brain, run_pass
+from colornav.reproduce.protocol import make_brain, run_pass
 from colornav.scenario import load_scenario
-from colornav.world import World
+from colornav.world.arena import World
 
 SC = Path(__file__).resolve().parents[1] / "scenarios" / "corridors.yaml"
 COLS = [0, 4, 8, 10, 12, 14, 16, 20, 24]

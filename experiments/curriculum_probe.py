@@ -10,7 +10,7 @@ Usage:
 cannot express without a second stage name. Prints the median collisions per 1000 iterations of
 every pass, the untrained control's rate (learning off) in the first world, and for 1a (last /
 first), 1b (last pass per 1000) and 1c (coverage last / first) the median over seeds with a 95%
-percentile bootstrap interval (colornav.claims.bootstrap), and the per-seed last-pass values.
+percentile bootstrap interval (colornav.reproduce.claims.bootstrap), and the per-seed last-pass values.
 """
 
 from __future__ import annotations
@@ -22,10 +22,10 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from colornav.claims import bootstrap
-from colornav.repro_protocol import make_brain, run_pass
+from colornav.reproduce.claims import bootstrap
+from colornav.reproduce.protocol import make_brain, run_pass
 from colornav.scenario import load_scenario
-from colornav.world import World
+from colornav.world.arena import World
 
 SC = Path(__file__).resolve().parents[1] / "scenarios"
 

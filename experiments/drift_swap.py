@@ -25,9 +25,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from stability_probe import ROOT  # noqa: E402
 
 from colornav.brain import Brain  # noqa: E402
-from colornav.repro_protocol import make_brain, run_pass  # noqa: E402
+from colornav.reproduce.protocol import make_brain, run_pass  # noqa: E402
 from colornav.scenario import load_scenario  # noqa: E402
-from colornav.world import World  # noqa: E402
+from colornav.world.arena import World  # noqa: E402
 
 TRAIN = [
     ("corridors", "hexagon-ring", 1),

@@ -1,9 +1,9 @@
 """Probe a brain configuration on the reproduction protocol; print per-claim medians.
 
 Usage: .venv/bin/python experiments/probe.py [--seeds 6] [--swapped] [brain.key=value ...]
-Runs colornav.repro_protocol.run_protocol (corridors -> targets training, tests transfer /
+Runs colornav.reproduce.protocol.run_protocol (corridors -> targets training, tests transfer /
 targets / spatial, each trained vs the untrained control) on 2 processes and prints the medians
-of colornav.claims.seed_metrics over seeds. Used for the numbers cited in docs/model.md.
+of colornav.reproduce.claims.seed_metrics over seeds. Used for the numbers cited in docs/model.md.
 """
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from colornav.claims import seed_metrics
-from colornav.repro_protocol import run_protocol
+from colornav.reproduce.claims import seed_metrics
+from colornav.reproduce.protocol import run_protocol
 from colornav.scenario import apply_overrides, load_scenario
 
 ROOT = Path(__file__).resolve().parents[1] / "scenarios"

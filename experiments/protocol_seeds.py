@@ -3,8 +3,8 @@ attraction metrics, per seed and as medians with 95% bootstrap intervals.
 
 Usage: .venv/bin/python experiments/protocol_seeds.py [--seeds 10] [--first-seed 0]
            [--repeat STAGE=N ...] [--jobs 1] [--split 10] [brain.key=value ...]
-Same jobs as experiments/probe.py (colornav.repro_protocol.run_protocol, metrics of
-colornav.claims.seed_metrics); without --repeat it uses the reproduction's repeats
+Same jobs as experiments/probe.py (colornav.reproduce.protocol.run_protocol, metrics of
+colornav.reproduce.claims.seed_metrics); without --repeat it uses the reproduction's repeats
 (colornav.reproduce.Variant), so its numbers are those `colornav reproduce` computes.
 """
 
@@ -21,8 +21,8 @@ import yaml
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from probe import job, spec  # noqa: E402
 
-from colornav.claims import bootstrap  # noqa: E402
-from colornav.reproduce import Variant  # noqa: E402
+from colornav.reproduce.claims import bootstrap  # noqa: E402
+from colornav.reproduce.study import Variant  # noqa: E402
 
 KEYS = (
     "last_over_first",

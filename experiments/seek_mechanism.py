@@ -22,10 +22,10 @@ from collections import defaultdict
 import numpy as np
 import yaml
 
-from colornav.repro_protocol import make_brain, run_pass
-from colornav.reproduce import variant_spec, variants
+from colornav.reproduce.protocol import make_brain, run_pass
+from colornav.reproduce.study import variant_spec, variants
 from colornav.scenario import parse_scenario
-from colornav.world import World
+from colornav.world.arena import World
 
 
 def train(spec: dict, seed: int):  # type: ignore[no-untyped-def]

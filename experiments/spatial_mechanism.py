@@ -16,9 +16,9 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from colornav.repro_protocol import make_brain, run_pass
+from colornav.reproduce.protocol import make_brain, run_pass
 from colornav.scenario import load_scenario
-from colornav.world import World
+from colornav.world.arena import World
 
 ROOT = Path(__file__).resolve().parents[1] / "scenarios"
 

@@ -17,10 +17,10 @@ import numpy as np
 import yaml
 from shapely.geometry import Point
 
-from colornav.repro_protocol import make_brain, run_pass
-from colornav.reproduce import variant_spec, variants
+from colornav.reproduce.protocol import make_brain, run_pass
+from colornav.reproduce.study import variant_spec, variants
 from colornav.scenario import parse_scenario
-from colornav.world import World
+from colornav.world.arena import World
 
 
 def main() -> None:

@@ -22,8 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from colornav import runio
-from colornav.checkpoint import load_npz
+from colornav.run import rundir
+from colornav.store.npz import load_npz
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
@@ -148,9 +148,11 @@ def folder_bytes(folder: Path) -> dict[str, bytes]:
 
 def results(run: Path) -> dict[str, bytes]:
     """What must be identical to the uninterrupted run (meta.json and command.txt hold times)."""
-    out = {name: (run / name).read_bytes() for name in (runio.CONFIG, runio.METRICS, runio.EVENTS)}
-    out[runio.FINAL_CHECKPOINT] = (run / runio.FINAL_CHECKPOINT).read_bytes()
-    for sub in (runio.TRAJECTORIES, runio.CHECKPOINTS):
+    out = {
+        name: (run / name).read_bytes() for name in (rundir.CONFIG, rundir.METRICS, rundir.EVENTS)
+    }
+    out[rundir.FINAL_CHECKPOINT] = (run / rundir.FINAL_CHECKPOINT).read_bytes()
+    for sub in (rundir.TRAJECTORIES, rundir.CHECKPOINTS):
         for p in sorted((run / sub).iterdir()):
             out[f"{sub}/{p.name}"] = p.read_bytes()
     return out
@@ -161,8 +163,8 @@ def assert_same_results(run: Path, reference: Path) -> None:
     assert sorted(got) == sorted(want)
     for name in want:
         assert got[name] == want[name], f"{name} differs from the uninterrupted run"
-    a, b = load_npz(run / runio.FINAL_CHECKPOINT), load_npz(reference / runio.FINAL_CHECKPOINT)
+    a, b = load_npz(run / rundir.FINAL_CHECKPOINT), load_npz(reference / rundir.FINAL_CHECKPOINT)
     assert sorted(a) == sorted(b) and all(np.array_equal(a[k], b[k]) for k in a)
-    with open(run / runio.METRICS, encoding="utf-8", newline="") as f:
+    with open(run / rundir.METRICS, encoding="utf-8", newline="") as f:
         rows = [(r["kind"], r["stage"], r["pass"], r["iteration"]) for r in csv.DictReader(f)]
     assert len(rows) == len(set(rows)), "a metrics row is duplicated"

@@ -18,8 +18,8 @@ from pydantic import ValidationError
 from shapely.geometry import Point
 
 from colornav.brain import BrainParams
-from colornav.geometry import object_geometry
 from colornav.scenario import ObjectSpec, Scenario
+from colornav.world.geometry import object_geometry
 
 CHOICES: dict[str, list[Any]] = {
     "directions": ["even", "paper"],

@@ -14,19 +14,19 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from colornav import runio
 from colornav.baselines import ppo as ppo_mod
 from colornav.baselines.agents import PaperAgent, RandomAgent, make_agent
 from colornav.baselines.braitenberg import BraitenbergAgent, hue_codes
+from colornav.baselines.compare import run_agent, run_baselines, run_online
 from colornav.baselines.curves import CurveRecorder, Targets, final_rate, seed_summary
-from colornav.baselines.runner import run_agent, run_baselines, run_online
 from colornav.baselines.summary import CURVES, SUMMARY_CSV, SUMMARY_JSON, summarise
-from colornav.checkpoint import load_brain
-from colornav.cli import app
+from colornav.brain.checkpoint import load_brain
+from colornav.cli.main import app
+from colornav.conventions import NO_HUE
 from colornav.envs import ColorNavEnv
-from colornav.experiment import train
+from colornav.run import rundir
+from colornav.run.training import train
 from colornav.scenario import Scenario, parse_scenario
-from colornav.sensors import NO_HUE
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "scenarios" / "tiny.yaml"
@@ -101,14 +101,14 @@ def test_braitenberg_beats_random_and_paper_learns(ring: Scenario) -> None:
 
 def test_paper_agent_through_the_env_matches_train(ring: Scenario, tmp_path: Path) -> None:
     run = train(ring, seed=4, out_dir=tmp_path / "run", window=100, handle_signals=False)
-    rows = [r for r in runio.read_csv(run / runio.METRICS) if r["kind"] == "window"]
+    rows = [r for r in rundir.read_csv(run / rundir.METRICS) if r["kind"] == "window"]
     env = ColorNavEnv(ring)
     agent = PaperAgent(env, 4)
     curve = run_agent(env, agent, 4, 2000, 100)  # long enough for rounded turns to show
     assert [int(r["collisions"]) for r in rows] == [r["collisions"] for r in curve]
     assert sum(r["collisions"] for r in curve) > 0  # the comparison is not vacuous
     # Not just the same counts: bit for bit the same learned state as train's final brain.
-    trained = load_brain(run / runio.FINAL_CHECKPOINT)
+    trained = load_brain(run / rundir.FINAL_CHECKPOINT)
     mine, theirs = agent.brain.state_dict(), trained.state_dict()
     assert mine.keys() == theirs.keys()
     for k in mine:
@@ -184,16 +184,16 @@ def test_run_baselines_writes_a_complete_folder(ring: Scenario, tmp_path: Path) 
     assert path.parent == tmp_path and path.name.startswith("baseline_ring_random-braitenberg_")
     names = sorted(p.name for p in tmp_path.iterdir())
     assert names == [path.name]  # no temporary folder left behind
-    for f in (runio.CONFIG, runio.COMMAND, runio.META, CURVES, SUMMARY_CSV, SUMMARY_JSON):
+    for f in (rundir.CONFIG, rundir.COMMAND, rundir.META, CURVES, SUMMARY_CSV, SUMMARY_JSON):
         assert (path / f).is_file(), f
-    assert runio.is_complete(path)
-    curves = runio.read_csv(path / CURVES)
+    assert rundir.is_complete(path)
+    curves = rundir.read_csv(path / CURVES)
     assert len(curves) == 2 * 2 * 3  # agents x seeds x windows (100, 200, 250)
     assert {r["step"] for r in curves} == {"100", "200", "250"}
     summary = json.loads((path / SUMMARY_JSON).read_text())
     assert summary["agents"] == ["random", "braitenberg"] and summary["has_targets"] is False
     assert summary["by_agent"]["random"]["seeds"] == 2
-    rows = runio.read_csv(path / SUMMARY_CSV)
+    rows = rundir.read_csv(path / SUMMARY_CSV)
     assert [(r["agent"], r["seed"]) for r in rows] == [
         ("random", "0"),
         ("random", "1"),
@@ -201,7 +201,7 @@ def test_run_baselines_writes_a_complete_folder(ring: Scenario, tmp_path: Path) 
         ("braitenberg", "1"),
     ]
     assert all(r["steps_to_capture_target"] == "" for r in rows)  # no targets: nothing reached
-    meta = json.loads((path / runio.META).read_text())
+    meta = json.loads((path / rundir.META).read_text())
     assert meta["kind"] == "baseline" and meta["environment"]["gymnasium"]
     assert set(meta["seconds"]) == {"random", "braitenberg"}
     # Recomputed with a target every window meets: reached at the first window, by every seed.
@@ -214,7 +214,7 @@ def test_run_baselines_writes_a_complete_folder(ring: Scenario, tmp_path: Path) 
 def test_a_failed_run_leaves_no_folder(
     ring: Scenario, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import colornav.baselines.runner as runner
+    import colornav.baselines.compare as runner
 
     def boom(*args: object, **kwargs: object) -> list[dict[str, object]]:
         raise RuntimeError("boom")
@@ -234,13 +234,13 @@ def test_cli_baseline_and_plot(tmp_path: Path) -> None:
     assert r.exit_code == 0, r.output
     lines = r.stdout.strip().splitlines()
     run = Path(lines[-1])
-    assert runio.is_complete(run)
+    assert rundir.is_complete(run)
     assert lines[0].startswith("| agent |") and any(
         ln.startswith("| braitenberg |") for ln in lines
     )
     png = run / "plots" / "baselines.png"
     assert png.is_file() and png.stat().st_size > 10_000
-    assert (run / runio.COMMAND).read_text().startswith("colornav ")
+    assert (run / rundir.COMMAND).read_text().startswith("colornav ")
     r = CliRunner().invoke(app, ["baseline-summary", str(run), "--collision-target", "1000"])
     assert r.exit_code == 0, r.output
     assert "| braitenberg | 2 |" in r.stdout and "consecutive" in r.stdout

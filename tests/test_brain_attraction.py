@@ -7,7 +7,7 @@ import numpy as np
 
 from colornav.brain import Brain, BrainParams
 from colornav.brain.wiring import sensor_angles_deg
-from colornav.claims import seed_metrics
+from colornav.reproduce.claims import seed_metrics
 
 N = 67
 ANGLES = sensor_angles_deg(N, 180.0)

@@ -11,14 +11,8 @@ import numpy as np
 import pytest
 
 from colornav.brain import Brain, BrainParams, preset_params
-from colornav.checkpoint import (
-    CheckpointError,
-    load_brain,
-    load_checkpoint,
-    load_npz,
-    save_brain,
-    save_npz,
-)
+from colornav.brain.checkpoint import load_brain, load_checkpoint, save_brain
+from colornav.store.npz import CheckpointError, load_npz, save_npz
 
 N = 67
 

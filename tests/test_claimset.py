@@ -1,4 +1,4 @@
-"""Claim verdicts of issue 5 from hand-made per-seed metrics (colornav.claimset)."""
+"""Claim verdicts of issue 5 from hand-made per-seed metrics (colornav.reproduce.claimset)."""
 
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ from typing import Any
 
 import pytest
 
-from colornav.claims import discrimination_ratio
-from colornav.claimset import ablation_claims
+from colornav.reproduce.claims import discrimination_ratio
+from colornav.reproduce.claimset import ablation_claims
 
 
 def test_discrimination_ratio_by_hand() -> None:

@@ -24,9 +24,9 @@ from run_helpers import (
     write,
 )
 
-from colornav import runio
-from colornav.evaluate import KEYS
-from colornav.runstate import unpack_json
+from colornav.run import rundir
+from colornav.run.evaluate import KEYS
+from colornav.run.state import unpack_json
 
 # MULTI scaled x6: passes of 7800, 7800 and 10200 iterations (25800 in all), a checkpoint every
 # 4000: long enough that a run is caught between two checkpoints however fast its loop is.
@@ -68,7 +68,7 @@ def wait_for(path: Path, proc: subprocess.Popen[str], timeout: float = 60.0) -> 
 
 def events_recorded(run_dir: Path, global_iteration: int) -> int:
     """The byte size of events.csv that checkpoint `global_iteration` recorded."""
-    path = run_dir / runio.CHECKPOINTS / runio.checkpoint_name(global_iteration)
+    path = run_dir / rundir.CHECKPOINTS / rundir.checkpoint_name(global_iteration)
     with np.load(path, allow_pickle=False) as z:
         return int(unpack_json(z["run/state_json"])["logs"]["events"][0])
 
@@ -81,12 +81,12 @@ def wait_past_checkpoint(run_dir: Path, proc: subprocess.Popen[str], timeout: fl
     while True:
         assert proc.poll() is None, f"run ended before writing past a checkpoint: {proc.stderr}"
         assert time.monotonic() < end, "no rows past a checkpoint appeared"
-        ckpts = runio.list_checkpoints(run_dir)
+        ckpts = rundir.list_checkpoints(run_dir)
         if ckpts:
             g = ckpts[-1][0]
             if g not in recorded:
                 recorded[g] = events_recorded(run_dir, g)
-            if (run_dir / runio.EVENTS).stat().st_size > recorded[g]:
+            if (run_dir / rundir.EVENTS).stat().st_size > recorded[g]:
                 return g
         time.sleep(0.005)
 
@@ -105,7 +105,7 @@ def test_train_prints_the_folder_and_is_deterministic(tmp_path: Path) -> None:
     c = run_cli("train", tiny, "--results", tmp_path / "res")
     made = Path(c.stdout.strip())
     assert made.parent == tmp_path / "res" / "tiny" and made.name.endswith("_s1")
-    assert runio.is_complete(made)
+    assert rundir.is_complete(made)
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
@@ -114,15 +114,15 @@ def test_signal_then_resume_equals_uninterrupted(
 ) -> None:
     out = tmp_path / "run"
     proc = start_train(multi_yaml, out)
-    wait_for(out / "checkpoints" / runio.checkpoint_name(EVERY), proc)
+    wait_for(out / "checkpoints" / rundir.checkpoint_name(EVERY), proc)
     proc.send_signal(sig)
     stdout, stderr = proc.communicate(timeout=60)
     assert proc.returncode == 130, stderr
     assert stdout.splitlines()[-1] == str(out)
     assert "colornav resume" in stderr
-    assert not runio.is_complete(out)
+    assert not rundir.is_complete(out)
     assert json.loads((out / "meta.json").read_text())["status"] == "interrupted"
-    stopped_at = max(i for i, _ in runio.list_checkpoints(out))
+    stopped_at = max(i for i, _ in rundir.list_checkpoints(out))
     assert EVERY <= stopped_at < TOTAL
     # Unfinished: eval and plot say so.
     for cmd in (("eval", "--checkpoint", out), ("plot", out)):
@@ -143,16 +143,16 @@ def test_sigkill_then_resume_loses_and_duplicates_nothing(
     what the run has written, not how fast it runs."""
     out = tmp_path / "run"
     proc = start_train(multi_yaml, out)
-    wait_for(out / "checkpoints" / runio.checkpoint_name(EVERY), proc)
+    wait_for(out / "checkpoints" / rundir.checkpoint_name(EVERY), proc)
     newest = wait_past_checkpoint(out, proc)
     proc.kill()
     proc.communicate(timeout=60)
     assert proc.returncode == -signal.SIGKILL
-    assert not runio.is_complete(out)
+    assert not rundir.is_complete(out)
     # No checkpoint came between the trigger and the kill (the row buffer fills ~1,300
     # iterations after one, the next is 4000 later): the rows past it are still on disk.
-    assert runio.list_checkpoints(out)[-1][0] == newest < TOTAL
-    assert (out / runio.EVENTS).stat().st_size > events_recorded(out, newest)
+    assert rundir.list_checkpoints(out)[-1][0] == newest < TOTAL
+    assert (out / rundir.EVENTS).stat().st_size > events_recorded(out, newest)
     run_cli("resume", out)
     assert_same_run(out, reference)
 
@@ -183,7 +183,7 @@ def test_eval_json_schema_and_checkpoint_sources(tmp_path: Path, reference: Path
     )
     assert entry["captures"] == len(entry["capture_order"]) <= 1
     # A periodic checkpoint file works too, and gives the same keys.
-    ckpt = runio.list_checkpoints(reference)[0][1]
+    ckpt = rundir.list_checkpoints(reference)[0][1]
     r = run_cli("eval", "--checkpoint", ckpt, "--json", "--passes", "1", "--stage", "box")
     assert [(e["name"], e["pass"]) for e in json.loads(r.stdout)["stages"]] == [("box", 1)]
     # The table (default output).

@@ -11,9 +11,9 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import colornav.envs
+from colornav.conventions import NO_HUE
 from colornav.envs import ENV_ID, ColorNavEnv
 from colornav.scenario import parse_scenario
-from colornav.sensors import NO_HUE
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "scenarios" / "tiny.yaml"

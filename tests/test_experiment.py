@@ -16,11 +16,13 @@ from run_helpers import (
     assert_same_run,
 )
 
-from colornav import experiment, runio
-from colornav.checkpoint import CheckpointError, load_brain, load_npz
-from colornav.evaluate import KEYS, evaluate
-from colornav.runckpt import read_checkpoint
+from colornav.brain.checkpoint import load_brain
+from colornav.run import rundir, training
+from colornav.run.checkpoint import read_checkpoint
+from colornav.run.evaluate import KEYS, evaluate
 from colornav.scenario import Scenario, parse_scenario
+from colornav.store import npz
+from colornav.store.npz import CheckpointError, load_npz
 
 
 @pytest.fixture(scope="module")
@@ -31,7 +33,7 @@ def multi() -> Scenario:
 @pytest.fixture(scope="module")
 def run(tmp_path_factory: pytest.TempPathFactory, multi: Scenario) -> Path:
     out = tmp_path_factory.mktemp("runs") / "a"
-    return experiment.train(multi, None, out, checkpoint_every=1000, window=400)
+    return training.train(multi, None, out, checkpoint_every=1000, window=400)
 
 
 def test_folder_contents_and_meta(run: Path, multi: Scenario) -> None:
@@ -59,8 +61,8 @@ def test_folder_contents_and_meta(run: Path, multi: Scenario) -> None:
 
 
 def test_metrics_events_and_trajectories_agree(run: Path) -> None:
-    rows = runio.read_csv(run / runio.METRICS)
-    events = runio.read_csv(run / runio.EVENTS)
+    rows = rundir.read_csv(run / rundir.METRICS)
+    events = rundir.read_csv(run / rundir.EVENTS)
     passes = [r for r in rows if r["kind"] == "pass"]
     assert [(r["stage"], r["pass"], r["iterations"]) for r in passes] == [
         ("box", "1", "1300"),
@@ -98,7 +100,7 @@ def test_metrics_events_and_trajectories_agree(run: Path) -> None:
 def test_eval_with_learning_reproduces_training(run: Path, multi: Scenario) -> None:
     """The untrained brain of the same seed, learning through the same passes, is the training."""
     result = evaluate(multi, None, learn=True, seed=5)
-    passes = [r for r in runio.read_csv(run / runio.METRICS) if r["kind"] == "pass"]
+    passes = [r for r in rundir.read_csv(run / rundir.METRICS) if r["kind"] == "pass"]
     assert len(result["stages"]) == len(passes)
     for e, p in zip(result["stages"], passes, strict=True):
         assert set(e) == set(KEYS)
@@ -112,8 +114,8 @@ def test_eval_with_learning_reproduces_training(run: Path, multi: Scenario) -> N
         ):
             assert e[key] == int(p[key]), key
     # The final brain is the final checkpoint's.
-    final = load_brain(run / runio.FINAL_CHECKPOINT)
-    trained = read_checkpoint(run / runio.FINAL_CHECKPOINT).brain
+    final = load_brain(run / rundir.FINAL_CHECKPOINT)
+    trained = read_checkpoint(run / rundir.FINAL_CHECKPOINT).brain
     for k, v in final.state_dict().items():
         assert np.array_equal(v, trained.state_dict()[k])
 
@@ -121,9 +123,9 @@ def test_eval_with_learning_reproduces_training(run: Path, multi: Scenario) -> N
 def test_same_seed_same_bytes_other_seed_differs(
     tmp_path: Path, run: Path, multi: Scenario
 ) -> None:
-    again = experiment.train(multi, 5, tmp_path / "b", checkpoint_every=1000, window=400)
+    again = training.train(multi, 5, tmp_path / "b", checkpoint_every=1000, window=400)
     assert_same_run(run, again)
-    other = experiment.train(multi, 6, tmp_path / "c", checkpoint_every=1000, window=400)
+    other = training.train(multi, 6, tmp_path / "c", checkpoint_every=1000, window=400)
     assert (other / "metrics.csv").read_bytes() != (run / "metrics.csv").read_bytes()
     assert json.loads((other / "meta.json").read_text())["seed_source"] == "--seed"
 
@@ -140,30 +142,30 @@ def test_checkpoint_holds_the_exact_state(run: Path, multi: Scenario) -> None:
         3000,
     )
     size, rows = ck.state["logs"]["metrics"]
-    text = (run / runio.METRICS).read_bytes()[:size].decode()
+    text = (run / rundir.METRICS).read_bytes()[:size].decode()
     assert text.count("\n") == rows + 1 and text.endswith("\n")
     assert ck.state["trajectory_bytes"] == 401 * 3 * 4  # start pose + 400 poses, float32 x 3
     assert set(ck.arrays) >= {"world/pose", "world/alive", "run/state_json", "run/scenario_yaml"}
-    assert read_checkpoint(run / runio.FINAL_CHECKPOINT).finished
+    assert read_checkpoint(run / rundir.FINAL_CHECKPOINT).finished
 
 
 def test_resume_refuses_complete_and_changed_runs(
     tmp_path: Path, run: Path, multi: Scenario
 ) -> None:
-    with pytest.raises(runio.RunDirError, match="already complete"):
-        experiment.resume(run)
+    with pytest.raises(rundir.RunDirError, match="already complete"):
+        training.resume(run)
     partial = tmp_path / "p"
-    experiment.train(multi, 5, partial, checkpoint_every=1000)
-    (partial / runio.DONE).unlink()  # as if killed after the last checkpoint
-    (partial / runio.FINAL_CHECKPOINT).unlink()
-    cfg = partial / runio.CONFIG
+    training.train(multi, 5, partial, checkpoint_every=1000)
+    (partial / rundir.DONE).unlink()  # as if killed after the last checkpoint
+    (partial / rundir.FINAL_CHECKPOINT).unlink()
+    cfg = partial / rundir.CONFIG
     cfg.write_text(cfg.read_text().replace("iterations: 1700", "iterations: 1701"))
-    with pytest.raises(runio.RunDirError, match="scenario changed"):
-        experiment.resume(partial)
+    with pytest.raises(rundir.RunDirError, match="scenario changed"):
+        training.resume(partial)
 
 
 def test_iterations_scale_and_overrides_are_recorded(tmp_path: Path, multi: Scenario) -> None:
-    out = experiment.train(
+    out = training.train(
         multi,
         1,
         tmp_path / "s",
@@ -194,8 +196,8 @@ def test_hand_worked_corridor() -> None:
 
 def test_corridor_first_contact_in_events(tmp_path: Path) -> None:
     s = parse_scenario(CORRIDOR, "corridor.yaml")
-    out = experiment.train(s, 0, tmp_path / "c", checkpoint_every=0)
-    (event,) = runio.read_csv(out / runio.EVENTS)
+    out = training.train(s, 0, tmp_path / "c", checkpoint_every=0)
+    (event,) = rundir.read_csv(out / rundir.EVENTS)
     assert int(event["iteration"]) == CORRIDOR_FIRST_CONTACT
     assert (event["object"], event["behaviour"], event["collision"]) == ("<walls>", "-1", "1")
     assert float(event["x"]) == pytest.approx(29.5, abs=1e-6)
@@ -219,6 +221,6 @@ def test_tampered_run_state_is_refused(
     edit(state)  # type: ignore[operator]
     arrays["run/state_json"] = np.array(json.dumps(state))
     bad = tmp_path / "bad.npz"
-    runio.save_npz(bad, arrays)
+    npz.save_npz_reproducible(bad, arrays)
     with pytest.raises(CheckpointError, match=message):
         read_checkpoint(bad)

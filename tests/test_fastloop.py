@@ -1,4 +1,4 @@
-"""The compiled quiet spans of colornav.fastloop against the step-by-step loop and NumPy.
+"""The compiled quiet spans of colornav.run.fastloop against the step-by-step loop and NumPy.
 
 `run_pass` (colornav reproduce's loop) runs quiet iterations through `fastloop.run_quiet`; every
 pass here is run three ways: with the spans, step by step with the compiled kernels, and step by
@@ -15,12 +15,12 @@ from typing import Any
 import numpy as np
 import pytest
 
-from colornav import fastloop
 from colornav.jit import ENV_VAR, HAVE_NUMBA
-from colornav.repro_protocol import make_brain, run_pass
-from colornav.runstate import Tally, cell_of
+from colornav.reproduce.protocol import make_brain, run_pass
+from colornav.run import fastloop
+from colornav.run.state import Tally, cell_of
 from colornav.scenario import Scenario, StageSpec, load_scenario
-from colornav.world import World
+from colornav.world.arena import World
 
 pytestmark = pytest.mark.skipif(not HAVE_NUMBA, reason="numba not installed")
 

@@ -12,13 +12,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from colornav import fastpath
-from colornav.experiment import train
+from colornav.run.training import train
 from colornav.scenario import ClassSpec, RobotSpec, StageSpec, load_scenario
-from colornav.sensors import EdgeGrid, cast_rays, sensor_offsets
-from colornav.world import World
+from colornav.world import kernels
+from colornav.world.arena import World
+from colornav.world.sensors import EdgeGrid, cast_rays, sensor_offsets
 
-pytestmark = pytest.mark.skipif(not fastpath.HAVE_NUMBA, reason="numba not installed")
+pytestmark = pytest.mark.skipif(not kernels.HAVE_NUMBA, reason="numba not installed")
 
 ROOT = Path(__file__).resolve().parents[1]
 SEEDS = st.integers(min_value=0, max_value=2**32 - 1)
@@ -168,7 +168,7 @@ def test_fixed_seed_training_is_identical_in_both_kernels(
     sc = load_scenario(ROOT / "scenarios" / f"{scenario}.yaml")
     files = {}
     for kernel in ("numpy", "numba"):
-        monkeypatch.setenv(fastpath.ENV_VAR, kernel)
+        monkeypatch.setenv(kernels.ENV_VAR, kernel)
         run = train(
             sc, seed=3, out_dir=tmp_path / kernel, iterations_scale=scale, handle_signals=False
         )
@@ -181,14 +181,14 @@ def test_fixed_seed_training_is_identical_in_both_kernels(
 
 # -- selection ---------------------------------------------------------------------------------
 def test_kernel_selection(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv(fastpath.ENV_VAR, raising=False)
-    assert fastpath.resolve_kernel(None) == "numba"
-    assert fastpath.resolve_kernel("numpy") == "numpy"
-    monkeypatch.setenv(fastpath.ENV_VAR, "NumPy ")
-    assert fastpath.resolve_kernel(None) == "numpy"
-    assert fastpath.resolve_kernel("numba") == "numba"  # the argument wins
-    monkeypatch.setenv(fastpath.ENV_VAR, "cuda")
+    monkeypatch.delenv(kernels.ENV_VAR, raising=False)
+    assert kernels.resolve_kernel(None) == "numba"
+    assert kernels.resolve_kernel("numpy") == "numpy"
+    monkeypatch.setenv(kernels.ENV_VAR, "NumPy ")
+    assert kernels.resolve_kernel(None) == "numpy"
+    assert kernels.resolve_kernel("numba") == "numba"  # the argument wins
+    monkeypatch.setenv(kernels.ENV_VAR, "cuda")
     with pytest.raises(ValueError, match="COLORNAV_KERNEL: unknown kernel 'cuda'"):
-        fastpath.resolve_kernel(None)
+        kernels.resolve_kernel(None)
     with pytest.raises(ValueError, match="kernel: unknown kernel 'fast'"):
         EdgeGrid(np.zeros((0, 4)), 1.0, kernel="fast")

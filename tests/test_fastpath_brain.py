@@ -16,8 +16,8 @@ from colornav.brain import actuator as act
 from colornav.brain import compiled_learn as cl
 from colornav.brain import compiled_quiet as cq
 from colornav.brain import repertoires as rep
+from colornav.conventions import NO_HUE
 from colornav.jit import ENV_VAR, HAVE_NUMBA
-from colornav.sensors import NO_HUE
 
 pytestmark = pytest.mark.skipif(not HAVE_NUMBA, reason="numba not installed")
 

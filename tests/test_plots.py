@@ -11,9 +11,9 @@ import pytest
 from PIL import Image
 from run_helpers import MULTI
 
-from colornav import experiment, runio
 from colornav.plotting.animate import animate_pass, frame_rows
 from colornav.plotting.runs import PlotError, choose_passes, plot_run
+from colornav.run import rundir, training
 from colornav.scenario import parse_scenario
 
 
@@ -21,7 +21,7 @@ from colornav.scenario import parse_scenario
 def run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     s = parse_scenario(MULTI, "multi.yaml")
     out = tmp_path_factory.mktemp("plots") / "run"
-    return experiment.train(s, None, out, iterations_scale=0.3, checkpoint_every=0)
+    return training.train(s, None, out, iterations_scale=0.3, checkpoint_every=0)
 
 
 def test_plot_writes_every_figure(run: Path, tmp_path: Path) -> None:
@@ -77,18 +77,18 @@ def test_refusals(run: Path, tmp_path: Path) -> None:
         animate_pass(run, "open", 2)
     unfinished = tmp_path / "u"
     unfinished.mkdir()
-    for name in (runio.CONFIG, runio.META):
+    for name in (rundir.CONFIG, rundir.META):
         (unfinished / name).write_bytes((run / name).read_bytes())
-    with pytest.raises(runio.RunDirError, match="incomplete"):
+    with pytest.raises(rundir.RunDirError, match="incomplete"):
         plot_run(unfinished)
-    with pytest.raises(runio.RunDirError, match="incomplete"):
+    with pytest.raises(rundir.RunDirError, match="incomplete"):
         animate_pass(unfinished)
 
 
 def test_plot_and_animate_commands(run: Path, tmp_path: Path) -> None:
     from typer.testing import CliRunner
 
-    from colornav.cli import app
+    from colornav.cli.main import app
 
     r = CliRunner().invoke(app, ["plot", str(run), "--out", str(tmp_path), "--pass", "box:2"])
     assert r.exit_code == 0, r.output

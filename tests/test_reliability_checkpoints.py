@@ -23,11 +23,12 @@ import pytest
 from reliability_helpers import SCENARIOS, assert_clean_refusal, folder_bytes, record, size
 from typer.testing import CliRunner
 
-from colornav import checkpoint, experiment, runio
-from colornav.checkpoint import load_npz
-from colornav.cli import app
+from colornav.cli.main import app
+from colornav.run import rundir, training
 from colornav.scenario import parse_scenario
-from colornav.world import World
+from colornav.store import npz
+from colornav.store.npz import load_npz
+from colornav.world.arena import World
 
 TINY = (SCENARIOS / "tiny.yaml").read_text(encoding="utf-8")
 TWO_PASSES = TINY.replace("iterations: 200", "iterations: 120\n    repeat: 2")
@@ -38,7 +39,7 @@ def _train(out: Path, text: str = TWO_PASSES, stop_at: int | None = None) -> Pat
     """Train in-process; with `stop_at`, a SIGINT arrives during that iteration's world step."""
     scenario = parse_scenario(text, "tiny-test.yaml")
     if stop_at is None:
-        return experiment.train(scenario, 3, out, checkpoint_every=40, window=25)
+        return training.train(scenario, 3, out, checkpoint_every=40, window=25)
     original = World.step
     calls = {"n": 0}
 
@@ -50,8 +51,8 @@ def _train(out: Path, text: str = TWO_PASSES, stop_at: int | None = None) -> Pat
 
     World.step = step  # type: ignore[method-assign]
     try:
-        with pytest.raises(experiment.Interrupted):
-            experiment.train(scenario, 3, out, checkpoint_every=40, window=25)
+        with pytest.raises(training.Interrupted):
+            training.train(scenario, 3, out, checkpoint_every=40, window=25)
     finally:
         World.step = original  # type: ignore[method-assign]
     return out
@@ -76,7 +77,7 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
 def _rewrite(path: Path, change: Callable[[dict[str, np.ndarray]], None]) -> None:
     arrays = load_npz(path)
     change(arrays)
-    runio.save_npz(path, arrays)
+    npz.save_npz_reproducible(path, arrays)
 
 
 def _state(path: Path, change: Callable[[dict[str, Any]], None]) -> None:
@@ -128,8 +129,8 @@ BOMB_BYTES = size(80_000_000, 1_280_000_000)
 
 @pytest.fixture(autouse=True)
 def _bomb_limit(monkeypatch: pytest.MonkeyPatch) -> None:
-    if BOMB_BYTES < checkpoint.MAX_NPZ_BYTES:
-        monkeypatch.setattr(checkpoint, "MAX_NPZ_BYTES", 64 << 20)
+    if BOMB_BYTES < npz.MAX_NPZ_BYTES:
+        monkeypatch.setattr(npz, "MAX_NPZ_BYTES", 64 << 20)
 
 
 def _zip_bomb(path: Path) -> None:
@@ -164,7 +165,7 @@ def _flip_middle(path: Path) -> None:
 
 def _foreign(runs: dict[str, Path]) -> Callable[[Path], None]:
     def copy(path: Path) -> None:
-        other = runs["other-sensors"] / runio.FINAL_CHECKPOINT
+        other = runs["other-sensors"] / rundir.FINAL_CHECKPOINT
         path.write_bytes(other.read_bytes())
 
     return copy
@@ -231,13 +232,13 @@ def _prepare(runs: dict[str, Path], which: str, tmp: Path) -> tuple[Path, Path]:
     run = tmp / which
     shutil.copytree(runs[which], run)
     if which == "finished":
-        return run, run / runio.FINAL_CHECKPOINT
+        return run, run / rundir.FINAL_CHECKPOINT
     # As if killed a little after its checkpoint: rows past the recorded sizes, which a resume
     # would cut, so a refusal that comes after the cut shows up as changed bytes.
-    for log in (runio.METRICS, runio.EVENTS):
+    for log in (rundir.METRICS, rundir.EVENTS):
         with open(run / log, "a", encoding="utf-8") as f:
             f.write("window,corridor,0,1,7")
-    return run, runio.list_checkpoints(run)[-1][1]
+    return run, rundir.list_checkpoints(run)[-1][1]
 
 
 def _apply(name: str, path: Path, runs: dict[str, Path], marker: Path) -> None:
@@ -267,7 +268,7 @@ def test_eval_refuses_a_damaged_checkpoint_and_touches_nothing(
     before = folder_bytes(run)
     args = ["eval", "--checkpoint", str(ckpt), "--json"]
     if name == "foreign-brain":  # a 33-sensor brain evaluated in the 67-sensor scenario
-        args.insert(1, str(run / runio.CONFIG))
+        args.insert(1, str(run / rundir.CONFIG))
     result = CliRunner().invoke(app, args)
     assert result.exit_code == 2, (result.exit_code, result.output)
     assert result.exception is None or isinstance(result.exception, SystemExit), result.exception
@@ -319,7 +320,7 @@ def test_an_intact_checkpoint_still_works(runs: dict[str, Path], tmp_path: Path)
     run, _ = _prepare(runs, "interrupted", tmp_path / "i")
     result = CliRunner().invoke(app, ["resume", str(run), "-q"])
     assert result.exit_code == 0, result.output
-    assert runio.is_complete(run)
+    assert rundir.is_complete(run)
 
 
 @pytest.fixture(scope="module", autouse=True)

@@ -27,9 +27,9 @@ from reliability_helpers import (
 )
 from typer.testing import CliRunner
 
-from colornav import runio
-from colornav.checkpoint import load_npz
-from colornav.cli import app
+from colornav.cli.main import app
+from colornav.run import rundir
+from colornav.store.npz import load_npz
 
 SCENARIO = (
     (SCENARIOS / "tiny.yaml")
@@ -88,12 +88,12 @@ def scenario(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, int]
 
 def _check_after_failure(run: Path, reference: Path) -> None:
     """The folder holds no half file, every checkpoint in it loads, and resume finishes it."""
-    assert not runio.is_complete(run)
+    assert not rundir.is_complete(run)
     leftovers = [p for p in run.rglob("*.tmp")]
     assert not leftovers, leftovers
-    for _, ckpt in runio.list_checkpoints(run):
+    for _, ckpt in rundir.list_checkpoints(run):
         load_npz(ckpt)  # raises if damaged
-    if not (run / runio.META).is_file() or not (run / runio.CONFIG).is_file():
+    if not (run / rundir.META).is_file() or not (run / rundir.CONFIG).is_file():
         return  # failed while being set up: not a run folder, and resume says so
     result = CliRunner().invoke(app, ["resume", str(run), "-q"])
     assert result.exit_code == 0, result.output
@@ -151,7 +151,7 @@ def test_a_real_full_tmpfs(scenario: tuple[Path, Path, int], small_tmpfs: Path) 
     assert done.returncode == 2, done.stderr
     lines = assert_clean_refusal(done.stderr, [str(run)])
     assert len(lines) == 1 and "No space left on device" in lines[0], lines
-    ckpts = runio.list_checkpoints(run)
+    ckpts = rundir.list_checkpoints(run)
     assert ckpts, "the disk filled before the first checkpoint: make the tmpfs bigger"
     for _, ckpt in ckpts:
         load_npz(ckpt)

@@ -27,10 +27,10 @@ from hypothesis import strategies as st
 from reliability_helpers import SCENARIOS, assert_clean_refusal, record, run_colornav, size
 from typer.testing import CliRunner
 
-from colornav.cli import app
-from colornav.experiment import new_brain, new_world, seed_streams
+from colornav.cli.main import app
+from colornav.run.training import new_brain, new_world, seed_streams
 from colornav.scenario import ScenarioError, load_scenario
-from colornav.yamlsafe import MAX_BYTES, read_yaml
+from colornav.scenario.yamlsafe import MAX_BYTES, read_yaml
 
 SEED_FILES = sorted(SCENARIOS.glob("*.yaml"))
 SEED_TREES = [read_yaml(p.read_text(encoding="utf-8")).data for p in SEED_FILES]

@@ -23,9 +23,9 @@ from reliability_helpers import SCENARIOS, record, size
 from reliability_worlds import random_scenario
 from shapely.geometry import LineString, Point
 
-from colornav.contact import CONTACT_TOL
+from colornav.conventions import CONTACT_TOL
 from colornav.scenario import ClassSpec, RobotSpec, ScenarioError, StageSpec, parse_scenario
-from colornav.world import World
+from colornav.world.arena import World
 
 STEPS = size(300, 2000)
 WORLDS = size(60, 600)

@@ -31,9 +31,9 @@ from reliability_helpers import (
     size,
 )
 
-from colornav import runio
-from colornav.checkpoint import load_npz
+from colornav.run import rundir
 from colornav.scenario import load_scenario
+from colornav.store.npz import load_npz
 
 KILL_POINTS = size(12, 100)
 
@@ -94,9 +94,12 @@ def _wait_for(path: Path, proc: subprocess.Popen[bytes], limit: float = 30.0) ->
 def assert_no_half_files(run: Path) -> None:
     """Atomic writes: whatever moment the kill came, every file that exists under its own name is
     whole (temp files `.NAME.*.tmp` may be left; resume deletes them)."""
-    json.loads((run / runio.META).read_text(encoding="utf-8"))
-    load_scenario(run / runio.CONFIG)
-    for p in [*(run / runio.CHECKPOINTS).glob("*.npz"), *(run / runio.TRAJECTORIES).glob("*.npz")]:
+    json.loads((run / rundir.META).read_text(encoding="utf-8"))
+    load_scenario(run / rundir.CONFIG)
+    for p in [
+        *(run / rundir.CHECKPOINTS).glob("*.npz"),
+        *(run / rundir.TRAJECTORIES).glob("*.npz"),
+    ]:
         load_npz(p)
 
 
@@ -109,11 +112,11 @@ def reference(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, flo
     run = base / "reference"
     t0 = time.perf_counter()
     proc = _start_train(scenario, run)
-    _wait_for(run / runio.META, proc)
+    _wait_for(run / rundir.META, proc)
     t_meta = time.perf_counter() - t0
     assert proc.wait(timeout=120) == 0, proc.stderr.read() if proc.stderr else ""
     total = time.perf_counter() - t0
-    assert runio.is_complete(run)
+    assert rundir.is_complete(run)
     return scenario, run, t_meta, total
 
 
@@ -131,7 +134,7 @@ def test_sigkill_at_random_moments_then_resume_gives_identical_results(
         if rng.random() < 0.15:  # anywhere, start-up included
             killed = _kill_after(proc, float(rng.uniform(0.0, total)))
         else:  # while training: after the folder's set-up, anywhere in the loop
-            _wait_for(run / runio.META, proc)
+            _wait_for(run / rundir.META, proc)
             killed = _kill_after(proc, float(rng.uniform(0.0, 0.9 * max(total - t_meta, 0.05))))
         if not killed:
             tally["finished_first"] += 1
@@ -139,11 +142,11 @@ def test_sigkill_at_random_moments_then_resume_gives_identical_results(
             assert_same_results(run, ref)
             continue
         tally["killed"] += 1
-        if runio.is_complete(run):  # killed after its last write (DONE), while exiting
+        if rundir.is_complete(run):  # killed after its last write (DONE), while exiting
             tally["after_done"] += 1
             assert_same_results(run, ref)
             continue
-        if not (run / runio.META).is_file() or not (run / runio.CONFIG).is_file():
+        if not (run / rundir.META).is_file() or not (run / rundir.CONFIG).is_file():
             # Killed before the set-up was written: clearly not a run; resume says so.
             tally["before_setup"] += 1
             if run.exists():
@@ -158,12 +161,12 @@ def test_sigkill_at_random_moments_then_resume_gives_identical_results(
             again = _start_resume(run)
             if _kill_after(again, float(rng.uniform(0.0, total))):
                 tally["double_kill"] += 1  # complete only if killed after writing DONE
-        if not runio.is_complete(run):
+        if not rundir.is_complete(run):
             done = run_colornav(["resume", str(run), "-q"], timeout=120)
             assert done.returncode == 0, done.stderr
             assert done.stdout.strip().splitlines()[-1] == str(run)
         tally["resumed"] += 1
-        assert runio.is_complete(run)
+        assert rundir.is_complete(run)
         assert_same_results(run, ref)
     record("sigkill", points=KILL_POINTS, **tally)
     assert tally["killed"] >= KILL_POINTS // 2, tally  # the loop did test killed runs
@@ -183,5 +186,5 @@ def test_same_seed_same_bytes_in_separate_processes(
     other = tmp_path / "other"
     args = ["train", str(scenario), "--out", str(other), *TRAIN_ARGS[2:], "--seed", "6"]
     assert run_colornav(args, timeout=120).returncode == 0
-    final = runio.FINAL_CHECKPOINT
+    final = rundir.FINAL_CHECKPOINT
     assert (other / final).read_bytes() != (ref / final).read_bytes()

@@ -23,9 +23,9 @@ from reliability_worlds import random_scenario
 from colornav.brain import Brain, BrainParams
 from colornav.brain import actuator as act
 from colornav.brain import repertoires as rep
-from colornav.experiment import new_brain, new_world, seed_streams
+from colornav.conventions import NO_HUE
+from colornav.run.training import new_brain, new_world, seed_streams
 from colornav.scenario import Scenario
-from colornav.sensors import NO_HUE
 
 EPISODES = size(25, 400)
 ITERATIONS = size(400, 3000)

@@ -16,8 +16,8 @@ import pytest
 from shapely.geometry import Point
 from typer.testing import CliRunner
 
-from colornav.claims import bootstrap, contacts_before_seeking, reactive_capture
-from colornav.cli import app
+from colornav.cli.main import app
+from colornav.reproduce.claims import bootstrap, contacts_before_seeking, reactive_capture
 
 KEYS = ["ci_high", "ci_low", "id", "metric", "passed", "statement", "threshold", "value"]
 

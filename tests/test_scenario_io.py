@@ -10,7 +10,7 @@ import pytest
 from scenario_helpers import BASE, edit, parse
 from typer.testing import CliRunner
 
-from colornav.cli import app
+from colornav.cli.main import app
 from colornav.scenario import (
     ScenarioError,
     apply_overrides,

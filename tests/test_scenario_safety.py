@@ -9,7 +9,7 @@ import pytest
 from scenario_helpers import BASE, edit, one_problem, problems
 
 from colornav.scenario import ScenarioError, load_scenario
-from colornav.yamlsafe import MAX_BYTES, MAX_NODES, read_yaml
+from colornav.scenario.yamlsafe import MAX_BYTES, MAX_NODES, read_yaml
 
 
 @pytest.mark.parametrize("text", ["", "\n\n", "# only a comment\n", "---\n"])

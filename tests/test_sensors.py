@@ -1,4 +1,4 @@
-"""The ray kernel, the grid pre-filter and sensor indexing (colornav.sensors)."""
+"""The ray kernel, the grid pre-filter and sensor indexing (colornav.world.sensors)."""
 
 from __future__ import annotations
 
@@ -9,14 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from colornav.sensors import (
-    ENDPOINT_TOL,
-    NO_HUE,
-    EdgeGrid,
-    cast_rays,
-    nearest_sensor,
-    sensor_offsets,
-)
+from colornav.conventions import NO_HUE
+from colornav.world.sensors import ENDPOINT_TOL, EdgeGrid, cast_rays, nearest_sensor, sensor_offsets
 
 SEEDS = st.integers(min_value=0, max_value=2**32 - 1)
 

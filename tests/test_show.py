@@ -10,10 +10,10 @@ from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 from typer.testing import CliRunner
 
-from colornav.cli import app
+from colornav.cli.main import app
 from colornav.plotting.scene import draw_scene, edge_colour, fill_colour, render_scene
 from colornav.scenario import load_scenario
-from colornav.world import World
+from colornav.world.arena import World
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 

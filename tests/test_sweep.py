@@ -18,9 +18,10 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from colornav import runio, sweep
-from colornav.cli import app
+from colornav import sweep
+from colornav.cli.main import app
 from colornav.plotting.sweep import median_ci, plot_sweep
+from colornav.run import rundir
 from colornav.sweep import FAULT_ENV, SweepError, build_jobs, parse_seeds, parse_set, run_jobs
 
 pytest.importorskip("distributed")
@@ -200,7 +201,7 @@ def test_sweep_writes_every_run_folder_and_the_summary(swept) -> None:
     for job in jobs:
         run = job.run_dir
         assert run.parent == base / "out" / "runs" and run.name == job.job_id
-        assert runio.is_complete(run) and (run / "checkpoint.npz").is_file()
+        assert rundir.is_complete(run) and (run / "checkpoint.npz").is_file()
         stored = json.loads((run / "job.json").read_text())
         assert stored["status"] == "ok" and stored["attempts"] == 1
         assert stored["job"]["seed"] == job.seed
@@ -210,7 +211,7 @@ def test_sweep_writes_every_run_folder_and_the_summary(swept) -> None:
         # The overrides reached the training (config.yaml is what was run).
         assert f"eta: {dict(job.overrides)['brain.eta']}" in (run / "config.yaml").read_text()
     assert not any((base / "out" / "runs").glob(".tmp/*"))
-    rows = runio.read_csv(base / "out" / "summary.csv")
+    rows = rundir.read_csv(base / "out" / "summary.csv")
     assert [r["job_id"] for r in rows] == [j.job_id for j in jobs]
     assert {r["brain.eta"] for r in rows} == {"0.2", "0.4"}
     assert all(r["status"] == "ok" and r["error"] == "" for r in rows)
@@ -220,7 +221,7 @@ def test_sweep_writes_every_run_folder_and_the_summary(swept) -> None:
         assert (base / "out" / r["run_dir"] / "job.json").is_file()
     # A metric traced back to the run folder: the last training pass of metrics.csv.
     run = base / "out" / rows[0]["run_dir"]
-    last = [m for m in runio.read_csv(run / "metrics.csv") if m["kind"] == "pass"][-1]
+    last = [m for m in rundir.read_csv(run / "metrics.csv") if m["kind"] == "pass"][-1]
     expect = 1000 * int(last["collisions"]) / int(last["iterations"])
     assert float(rows[0]["train_last_collisions_per_1000"]) == pytest.approx(expect)
 
@@ -249,8 +250,8 @@ def test_plot_sweep(swept, tmp_path: Path) -> None:
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
     lines = [ln for ln in md.read_text().splitlines() if ln.startswith("| swp |")]
     assert len(lines) == 2 and "| 0.2 | 3 | 0 |" in lines[0]
-    rows = runio.read_csv(table)
-    summary = runio.read_csv(base / "out" / "summary.csv")
+    rows = rundir.read_csv(table)
+    summary = rundir.read_csv(base / "out" / "summary.csv")
     for row in rows:
         seeds = [
             float(s["eval_trained_collisions_per_1000"])
@@ -274,9 +275,9 @@ def test_failing_job_is_retried_then_reported(tmp_path: Path, monkeypatch) -> No
     assert bad["error"].startswith("RuntimeError: injected test fault")
     assert "\n" not in bad["error"] and "_inject_fault" in bad["traceback"]
     stored = json.loads((jobs[1].run_dir / "job.json").read_text())
-    assert stored["status"] == "failed" and not runio.is_complete(jobs[1].run_dir)
+    assert stored["status"] == "failed" and not rundir.is_complete(jobs[1].run_dir)
     sweep.write_summary(tmp_path / "out", jobs, records)
-    rows = runio.read_csv(tmp_path / "out" / "summary.csv")
+    rows = rundir.read_csv(tmp_path / "out" / "summary.csv")
     assert [(r["status"], r["attempts"]) for r in rows] == [
         ("ok", "1"),
         ("failed", "3"),
@@ -300,7 +301,7 @@ def test_worker_killed_mid_job_does_not_lose_it(tmp_path: Path, monkeypatch) -> 
     records = run_jobs(jobs, workers=2, retries=0, progress=False, quiet=True)
     assert [r["status"] for r in records] == ["ok"] * 4
     assert records[1]["attempts"] == 2
-    assert all(runio.is_complete(j.run_dir) for j in jobs)
+    assert all(rundir.is_complete(j.run_dir) for j in jobs)
 
 
 def test_eval_scenario_and_re_evaluation_without_retraining(tmp_path: Path) -> None:
@@ -330,7 +331,7 @@ def test_eval_scenario_and_re_evaluation_without_retraining(tmp_path: Path) -> N
     assert rec["job"]["eval_hash"] == jobs2[0].eval_hash is not None
     # The agent overrides (robot.*) reached the eval world, the curriculum one did not: the
     # control evaluated here equals a control run by hand on the overridden eval scenario.
-    from colornav.evaluate import evaluate
+    from colornav.run.evaluate import evaluate
     from colornav.scenario import apply_overrides, load_scenario
 
     target = apply_overrides(load_scenario(other), {"robot.sensors.range": 6})
@@ -392,7 +393,7 @@ def test_killed_client_then_rerun_resumes(tmp_path: Path) -> None:
     r = subprocess.run(cmd, env=env, cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip().splitlines()[-1] == str(out / "summary.csv")
-    rows = runio.read_csv(out / "summary.csv")
+    rows = rundir.read_csv(out / "summary.csv")
     assert len(rows) == 5 and all(row["status"] == "ok" for row in rows)
     for run, stamp in done.items():  # finished before the kill: not computed again
         assert mtimes(run) == stamp
@@ -484,7 +485,7 @@ def test_external_scheduler_and_worker(dask_cluster: str, tmp_path: Path) -> Non
         ],
     )
     assert r.exit_code == 0, r.output
-    rows = runio.read_csv(out / "summary.csv")
+    rows = rundir.read_csv(out / "summary.csv")
     assert len(rows) == 4 and all(row["status"] == "ok" for row in rows)
-    meta = runio.read_meta(out / rows[0]["run_dir"])
+    meta = rundir.read_meta(out / rows[0]["run_dir"])
     assert meta["overrides"] == {"brain.eta": 0.2} and meta["seed"] == 0

@@ -1,4 +1,4 @@
-"""`train` with quiet iterations in compiled spans (colornav.fastloop) against the same run step
+"""`train` with quiet iterations in compiled spans (colornav.run.fastloop) against the same run step
 by step: every file of the run folder byte for byte, the progress bar's updates, and a stop
 asked for during a span (checkpoint at the span's end, then resume to the run left alone)."""
 
@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 from run_helpers import ROOT, assert_same_run
 
-from colornav import experiment, fastloop, runio
 from colornav.jit import HAVE_NUMBA
+from colornav.run import fastloop, rundir, training
 from colornav.scenario import load_scenario
 
 pytestmark = pytest.mark.skipif(not HAVE_NUMBA, reason="numba not installed")
@@ -60,11 +60,11 @@ def _train(
 
     with mp.context() as m:
         m.setattr(fastloop, "run_quiet", counting)
-        m.setattr(experiment, "progress_bar", progress_bar)
+        m.setattr(training, "progress_bar", progress_bar)
         if not spans:
             m.setattr(fastloop, "available", lambda brain, world: False)
         sc = load_scenario(ROOT / "scenarios" / f"{name}.yaml")
-        experiment.train(
+        training.train(
             sc, seed, out, iterations_scale=scale, progress=True, handle_signals=False, **OPTS
         )
     return taken, bar.calls
@@ -79,19 +79,19 @@ def test_spans_give_the_step_by_step_run_folder(
     assert slow == []
     assert_same_run(tmp_path / "spans", tmp_path / "steps")
     assert fast_bar == slow_bar and any(c[0] == "update" for c in fast_bar)
-    total = experiment.scale_iterations(
+    total = training.scale_iterations(
         load_scenario(ROOT / "scenarios" / f"{name}.yaml"), scale
     ).total_iterations
     covered = sum(end for _, end, _ in fast)
     assert covered > total / 2  # most iterations ran in spans
     assert any(status == fastloop.TOUCH for *_, status in fast)
-    assert max(end for _, end, _ in fast) <= experiment.PROGRESS_TICK
+    assert max(end for _, end, _ in fast) <= training.PROGRESS_TICK
     run = tmp_path / "spans"
-    rows = runio.read_csv(run / runio.METRICS)
+    rows = rundir.read_csv(run / rundir.METRICS)
     assert {r["kind"] for r in rows} == {"window", "pass"}
-    assert len(runio.list_checkpoints(run)) > 0
+    assert len(rundir.list_checkpoints(run)) > 0
     if name == "targets":
-        events = runio.read_csv(run / runio.EVENTS)
+        events = rundir.read_csv(run / rundir.EVENTS)
         assert sum(e["captured"] == "1" for e in events) >= 5  # spans ended at captures
 
 
@@ -101,9 +101,9 @@ def test_a_stop_during_a_span_checkpoints_its_end_and_resumes_exactly(
     """SIGINT raised while the 20th span runs: the loop sees it when the span returns, saves a
     checkpoint at that iteration and stops; resuming gives the run never interrupted."""
     name, scale, seed = CASES[0]
-    sc = experiment.scale_iterations(load_scenario(ROOT / "scenarios" / f"{name}.yaml"), scale)
+    sc = training.scale_iterations(load_scenario(ROOT / "scenarios" / f"{name}.yaml"), scale)
     ref = tmp_path / "ref"
-    experiment.train(sc, seed, ref, handle_signals=False, **OPTS)
+    training.train(sc, seed, ref, handle_signals=False, **OPTS)
     real = fastloop.run_quiet
     ends: list[int] = []
 
@@ -117,13 +117,13 @@ def test_a_stop_during_a_span_checkpoints_its_end_and_resumes_exactly(
     out = tmp_path / "run"
     with monkeypatch.context() as m:
         m.setattr(fastloop, "run_quiet", interrupting)
-        with pytest.raises(experiment.Interrupted) as info:
-            experiment.train(sc, seed, out, handle_signals=True, **OPTS)
+        with pytest.raises(training.Interrupted) as info:
+            training.train(sc, seed, out, handle_signals=True, **OPTS)
     stopped = info.value.global_iteration
     assert 0 < stopped < sc.total_iterations and stopped % OPTS["checkpoint_every"] != 0
-    assert (out / runio.CHECKPOINTS / runio.checkpoint_name(stopped)).is_file()
+    assert (out / rundir.CHECKPOINTS / rundir.checkpoint_name(stopped)).is_file()
     assert len(ends) == 20  # no span ran after the one that saw the signal
-    experiment.resume(out, handle_signals=False)
+    training.resume(out, handle_signals=False)
     assert_same_run(out, ref)
 
 
@@ -131,7 +131,7 @@ def test_an_overridden_world_runs_every_iteration_through_its_methods(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """A patched World.step (instrumentation) must see every iteration: no span is taken."""
-    from colornav.world import World
+    from colornav.world.arena import World
 
     calls: list[float] = []
     real = World.step
@@ -141,7 +141,7 @@ def test_an_overridden_world_runs_every_iteration_through_its_methods(
         return real(self, turn)
 
     monkeypatch.setattr(World, "step", counting)
-    sc = experiment.scale_iterations(load_scenario(ROOT / "scenarios" / "targets.yaml"), 0.05)
-    run = experiment.train(sc, 1, tmp_path / "run", handle_signals=False)
+    sc = training.scale_iterations(load_scenario(ROOT / "scenarios" / "targets.yaml"), 0.05)
+    run = training.train(sc, 1, tmp_path / "run", handle_signals=False)
     assert len(calls) == sc.total_iterations
-    assert np.isfinite(calls).all() and runio.is_complete(run)
+    assert np.isfinite(calls).all() and rundir.is_complete(run)

@@ -1,4 +1,4 @@
-"""colornav.world: sensing against the shapely oracle, motion, contacts, captures, state."""
+"""colornav.world.arena: sensing against the shapely oracle, motion, contacts, captures, state."""
 
 from __future__ import annotations
 
@@ -12,11 +12,10 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Point
 
-from colornav.contact import CONTACT_EPS, CONTACT_TOL
-from colornav.geometry import WALLS_ID, object_geometry
+from colornav.conventions import CONTACT_EPS, CONTACT_TOL, NO_HUE
 from colornav.scenario import ClassSpec, ObjectSpec, RobotSpec, StageSpec
-from colornav.sensors import NO_HUE
-from colornav.world import World, wrap_deg
+from colornav.world.arena import World, wrap_deg
+from colornav.world.geometry import WALLS_ID, object_geometry
 
 CLASSES = {
     "wall": ClassSpec(hue=0.667, behaviour="repulsive"),

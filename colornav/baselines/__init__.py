@@ -2,7 +2,7 @@
 in `colornav train`), `random`, `braitenberg` (hand-wired, told the hue meanings) and `ppo`
 (Stable-Baselines3 through `colornav.envs.ColorNavEnv`, the optional `rl` extra).
 
-`run_baselines(...)` (colornav.baselines.runner) writes one comparison folder; `colornav
+`run_baselines(...)` (colornav.baselines.compare) writes one comparison folder; `colornav
 baseline` is its command. Submodules are imported on first use, so `colornav --help` stays fast.
 """
 
@@ -17,8 +17,8 @@ _EXPORTS = {
     "BraitenbergAgent": "colornav.baselines.braitenberg",
     "CurveRecorder": "colornav.baselines.curves",
     "Targets": "colornav.baselines.curves",
-    "run_online": "colornav.baselines.runner",
-    "run_baselines": "colornav.baselines.runner",
+    "run_online": "colornav.baselines.compare",
+    "run_baselines": "colornav.baselines.compare",
     "run_ppo": "colornav.baselines.ppo",
     "format_table": "colornav.baselines.table",
     "summarise": "colornav.baselines.summary",

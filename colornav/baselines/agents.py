@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 
 from colornav.baselines.braitenberg import BraitenbergAgent
 from colornav.envs.colornav_env import ColorNavEnv
-from colornav.experiment import new_brain, seed_streams
+from colornav.run.training import new_brain, seed_streams
 
 AGENTS = ("paper", "random", "braitenberg", "ppo")
 STEPPED = ("paper", "random", "braitenberg")  # driven by `run_online`; ppo drives itself

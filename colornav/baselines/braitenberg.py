@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from colornav.scenario import ClassSpec, RobotSpec
-from colornav.sensors import sensor_offsets
+from colornav.world.sensors import sensor_offsets
 
 
 @dataclass(frozen=True)

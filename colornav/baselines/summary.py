@@ -15,8 +15,9 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from colornav import runio
 from colornav.baselines.curves import Targets, seed_summary
+from colornav.run import rundir
+from colornav.store import atomic
 
 CURVES = "curves.csv"
 SUMMARY_CSV = "summary.csv"
@@ -86,11 +87,11 @@ def summarise(run_dir: Path, targets: Targets | None = None) -> dict[str, Any]:
     that is not a baseline folder or lacks its curves.
     """
     run_dir = Path(run_dir)
-    meta = runio.read_json(run_dir / runio.META)
+    meta = rundir.read_json(run_dir / rundir.META)
     if meta.get("kind") != "baseline":
-        raise runio.RunDirError(f"{run_dir}: not a baseline folder (meta.json kind)")
+        raise rundir.RunDirError(f"{run_dir}: not a baseline folder (meta.json kind)")
     targets = targets or _targets_of(meta["targets"])
-    curves = runio.read_csv(run_dir / CURVES)
+    curves = rundir.read_csv(run_dir / CURVES)
     by_run: dict[tuple[str, int], list[dict[str, Any]]] = {}
     for r in curves:
         row: dict[str, Any] = dict(r)
@@ -103,7 +104,7 @@ def summarise(run_dir: Path, targets: Targets | None = None) -> dict[str, Any]:
         for seed in meta["seeds"]:
             curve = by_run.get((agent, int(seed)))
             if not curve:
-                raise runio.RunDirError(f"{run_dir / CURVES}: no rows for {agent} seed {seed}")
+                raise rundir.RunDirError(f"{run_dir / CURVES}: no rows for {agent} seed {seed}")
             s = seed_summary(curve, targets, bool(meta["has_targets"]))
             took = seconds.get(agent, {}).get(str(seed))
             rows.append({"agent": agent, "seed": int(seed), **s, "seconds": took})
@@ -119,14 +120,14 @@ def summarise(run_dir: Path, targets: Targets | None = None) -> dict[str, Any]:
         "targets": targets_dict(targets),
         "by_agent": {a: aggregate([r for r in rows if r["agent"] == a]) for a in meta["agents"]},
     }
-    runio.atomic_write_json(run_dir / SUMMARY_JSON, summary)
+    atomic.atomic_write_json(run_dir / SUMMARY_JSON, summary)
     return summary
 
 
 def _cell(value: Any) -> str:
     if value is None:
         return ""  # a target never reached, a rate over no iterations
-    return runio.format_cell(value)
+    return rundir.format_cell(value)
 
 
 def write_csv(path: Path, columns: Sequence[str], rows: Sequence[Mapping[str, Any]]) -> None:
@@ -134,4 +135,4 @@ def write_csv(path: Path, columns: Sequence[str], rows: Sequence[Mapping[str, An
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(columns)
     w.writerows([_cell(r[c]) for c in columns] for r in rows)
-    runio.atomic_write_text(path, buf.getvalue())
+    atomic.atomic_write_text(path, buf.getvalue())

@@ -38,8 +38,8 @@ from colornav.brain.wiring import (
 from colornav.jit import resolve_kernel
 
 try:  # the sensor module owns the constant; the brain must not depend on it existing
-    from colornav.sensors import NO_HUE
-except ImportError:  # pragma: no cover - only before colornav.sensors exists
+    from colornav.conventions import NO_HUE
+except ImportError:  # pragma: no cover - only before colornav.world.sensors exists
     NO_HUE = -1.0
 
 FloatArray = NDArray[np.float64]

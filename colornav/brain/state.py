@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from colornav.brain.params import BrainParams
-from colornav.checkpoint import CheckpointError
+from colornav.store.npz import CheckpointError
 
 State = dict[str, NDArray[np.generic]]
 

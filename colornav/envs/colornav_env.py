@@ -16,9 +16,9 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
+from colornav.conventions import NO_HUE
 from colornav.scenario import Scenario, StageSpec, load_scenario
-from colornav.sensors import NO_HUE
-from colornav.world import Observation, StepResult, World
+from colornav.world.arena import Observation, StepResult, World
 
 DEFAULT_REWARD: dict[str, float] = {"capture": 1.0, "collision": -1.0, "step": 0.0}
 RENDER_WIDTH_IN = 6.0
@@ -244,6 +244,7 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 
+        # lazy: matplotlib: ~0.7 s of start-up
         from colornav.plotting.scene import draw_scene
 
         w, h = self.world.size

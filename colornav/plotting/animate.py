@@ -26,7 +26,6 @@ from matplotlib.patches import Circle, Wedge
 from matplotlib.patches import Polygon as PolygonPatch
 from shapely.geometry import Polygon
 
-from colornav import runio
 from colornav.plotting.runs import (
     PlotError,
     legend_handles,
@@ -36,8 +35,10 @@ from colornav.plotting.runs import (
     read_trajectory,
 )
 from colornav.plotting.scene import NOTHING_GREY, ROBOT_COLOUR, edge_colour, fill_colour
+from colornav.run import rundir
 from colornav.scenario import Scenario, StageSpec
-from colornav.world import World
+from colornav.store import atomic
+from colornav.world.arena import World
 
 FRAME_DPI = 72
 FRAME_WIDTH_IN = 5.5
@@ -208,7 +209,9 @@ def animate_pass(
     if fps < 1 or max_frames < 2:
         raise PlotError("--fps must be >= 1 and --frames >= 2")
     out = (
-        Path(out) if out is not None else run_dir / "plots" / f"{runio.safe_name(st.name)}_p{k}.gif"
+        Path(out)
+        if out is not None
+        else run_dir / "plots" / f"{rundir.safe_name(st.name)}_p{k}.gif"
     )
     suffix = _check_format(out)
     traj = read_trajectory(run_dir, st.name, k)
@@ -242,7 +245,7 @@ def animate_pass(
     os.close(fd)
     try:
         (write_mp4 if suffix == ".mp4" else write_gif)(Path(tmp), frames(), fps)
-        runio.make_readable(Path(tmp))
+        atomic.make_readable(Path(tmp))
         os.replace(tmp, out)
     finally:
         Path(tmp).unlink(missing_ok=True)

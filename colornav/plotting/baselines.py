@@ -18,7 +18,8 @@ import numpy as np
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
-from colornav import runio
+from colornav.run import rundir
+from colornav.store import atomic
 
 FIGURE = "baselines.png"
 COLOURS = {"paper": "tab:blue", "random": "0.45", "braitenberg": "tab:orange", "ppo": "tab:green"}
@@ -36,13 +37,13 @@ def read_curves(run_dir: Path) -> tuple[dict[str, Any], list[dict[str, str]]]:
     run_dir = Path(run_dir)
     if not run_dir.is_dir():
         raise BaselinePlotError(f"{run_dir}: no such folder")
-    if not runio.is_complete(run_dir):
-        raise BaselinePlotError(f"{run_dir}: not a complete baseline folder (no {runio.DONE})")
+    if not rundir.is_complete(run_dir):
+        raise BaselinePlotError(f"{run_dir}: not a complete baseline folder (no {rundir.DONE})")
     try:
-        meta = runio.read_json(run_dir / runio.META)
-        summary = runio.read_json(run_dir / "summary.json")
-        rows = runio.read_csv(run_dir / "curves.csv")
-    except runio.RunDirError as exc:
+        meta = rundir.read_json(run_dir / rundir.META)
+        summary = rundir.read_json(run_dir / "summary.json")
+        rows = rundir.read_csv(run_dir / "curves.csv")
+    except rundir.RunDirError as exc:
         raise BaselinePlotError(str(exc)) from None
     if meta.get("kind") != "baseline":
         raise BaselinePlotError(
@@ -117,5 +118,5 @@ def plot_baselines(run_dir: Path, out_dir: Path | None = None) -> Path:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=DPI)
     path = out / FIGURE
-    runio.atomic_write_bytes(path, buf.getvalue())
+    atomic.atomic_write_bytes(path, buf.getvalue())
     return path

@@ -27,11 +27,13 @@ from matplotlib.patches import Patch, Wedge
 from matplotlib.patches import Polygon as PolygonPatch
 from shapely.geometry import Polygon
 
-from colornav import runio
-from colornav.checkpoint import load_npz
 from colornav.plotting.scene import ROBOT_COLOUR, draw_scene, edge_colour, fill_colour
+from colornav.run import rundir
+from colornav.run.checkpoint import read_checkpoint
 from colornav.scenario import Scenario, StageSpec, load_scenario
-from colornav.world import World
+from colornav.store import atomic
+from colornav.store.npz import load_npz
+from colornav.world.arena import World
 
 DPI = 150
 PassChoice = tuple[str | None, int]  # (stage or None = every stage, 1-based pass)
@@ -46,12 +48,12 @@ class PlotError(Exception):
 
 def open_run(run_dir: Path) -> Scenario:
     """The scenario of a finished run folder (RunDirError if it is not one, or is incomplete)."""
-    run_dir = runio.require_complete(Path(run_dir))
-    return load_scenario(run_dir / runio.CONFIG)
+    run_dir = rundir.require_complete(Path(run_dir))
+    return load_scenario(run_dir / rundir.CONFIG)
 
 
 def read_trajectory(run_dir: Path, stage: str, pass_no: int) -> dict[str, np.ndarray]:
-    path = Path(run_dir) / runio.TRAJECTORIES / runio.trajectory_name(stage, pass_no)
+    path = Path(run_dir) / rundir.TRAJECTORIES / rundir.trajectory_name(stage, pass_no)
     if not path.is_file():
         raise PlotError(f"{path}: missing trajectory (stage {stage}, pass {pass_no})")
     return load_npz(path)
@@ -77,7 +79,7 @@ def save_figure(fig: Figure, path: Path) -> Path:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=DPI)
     path.parent.mkdir(parents=True, exist_ok=True)
-    runio.atomic_write_bytes(path, buf.getvalue())
+    atomic.atomic_write_bytes(path, buf.getvalue())
     return path
 
 
@@ -225,10 +227,10 @@ def choose_passes(scenario: Scenario, choices: Sequence[PassChoice]) -> dict[str
 
 
 def plot_learning_curves(run_dir: Path, scenario: Scenario, out: Path) -> Path:
-    rows = runio.read_csv(Path(run_dir) / runio.METRICS)
+    rows = rundir.read_csv(Path(run_dir) / rundir.METRICS)
     windows = [r for r in rows if r["kind"] == "window"]
     if not windows:
-        raise PlotError(f"{Path(run_dir) / runio.METRICS}: no window rows")
+        raise PlotError(f"{Path(run_dir) / rundir.METRICS}: no window rows")
     end = np.array([int(r["global_iteration"]) for r in windows])
     n = np.array([int(r["iterations"]) for r in windows])
     mid = end - n / 2.0  # plot each window's rate at its centre
@@ -274,7 +276,7 @@ def plot_learning_curves(run_dir: Path, scenario: Scenario, out: Path) -> Path:
         loc="upper right",
     )
     fig.suptitle(
-        f"{scenario.name}: learning curves (seed {runio.read_meta(run_dir)['seed']})", fontsize=11
+        f"{scenario.name}: learning curves (seed {rundir.read_meta(run_dir)['seed']})", fontsize=11
     )
     return save_figure(fig, out)
 
@@ -283,9 +285,8 @@ def plot_learning_curves(run_dir: Path, scenario: Scenario, out: Path) -> Path:
 
 
 def plot_brain(run_dir: Path, scenario: Scenario, out: Path) -> Path:
-    from colornav.runckpt import read_checkpoint
 
-    ck = read_checkpoint(Path(run_dir) / runio.FINAL_CHECKPOINT)
+    ck = read_checkpoint(Path(run_dir) / rundir.FINAL_CHECKPOINT)
     b = ck.brain
     angles = b.column_angles
     q = len(angles)
@@ -330,7 +331,7 @@ def plot_brain(run_dir: Path, scenario: Scenario, out: Path) -> Path:
     ax.set_ylabel("actuator neuron: turn (deg, + = left)")
     ax.set_title("actuator weights (eq. 6)", fontsize=10)
     fig.colorbar(im, ax=ax, label="weight")
-    meta = runio.read_meta(run_dir)
+    meta = rundir.read_meta(run_dir)
     fig.suptitle(
         f"{scenario.name}: learned brain after {meta.get('iterations_done', '?')} iterations "
         f"(seed {meta['seed']})",
@@ -352,7 +353,7 @@ def plot_run(
     written = []
     for name, ks in choose_passes(scenario, passes).items():
         stage = scenario.stage(name)
-        dest = out_dir / f"trajectories_{runio.safe_name(name)}.png"
+        dest = out_dir / f"trajectories_{rundir.safe_name(name)}.png"
         written.append(plot_trajectories(run_dir, scenario, stage, ks, dest))
     written.append(plot_learning_curves(run_dir, scenario, out_dir / "learning_curves.png"))
     written.append(plot_brain(run_dir, scenario, out_dir / "brain.png"))

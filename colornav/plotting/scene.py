@@ -26,8 +26,9 @@ from matplotlib.patches import Polygon as PolygonPatch
 from numpy.typing import NDArray
 from shapely.geometry import Polygon
 
-from colornav import runio
-from colornav.world import World
+from colornav.run import rundir
+from colornav.store import atomic
+from colornav.world.arena import World
 
 if TYPE_CHECKING:
     from colornav.scenario import ClassSpec, Scenario
@@ -188,8 +189,8 @@ class _Cls:
 
 def default_out(scenario: Scenario, stage_name: str | None) -> Path:
     """results/<scenario>/show.png (all stages) or results/<scenario>/show_<stage>.png."""
-    base = Path("results") / runio.safe_name(scenario.name)
-    return base / ("show.png" if stage_name is None else f"show_{runio.safe_name(stage_name)}.png")
+    base = Path("results") / rundir.safe_name(scenario.name)
+    return base / ("show.png" if stage_name is None else f"show_{rundir.safe_name(stage_name)}.png")
 
 
 def render_scene(
@@ -237,5 +238,5 @@ def render_scene(
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=DPI)
     out.parent.mkdir(parents=True, exist_ok=True)
-    runio.atomic_write_bytes(out, buf.getvalue())
+    atomic.atomic_write_bytes(out, buf.getvalue())
     return out

@@ -26,7 +26,8 @@ import numpy as np
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
-from colornav import runio
+from colornav.run import rundir
+from colornav.store import atomic
 from colornav.sweep import METRIC_COLUMNS, SUMMARY
 
 BANDS = ("bootstrap", "percentile")
@@ -115,8 +116,8 @@ def curves(out_dir: Path, setting: Setting, what: str) -> tuple[NDArray[np.float
     xs, ys = [], []
     for r in setting.rows:
         try:
-            rows = runio.read_csv(Path(out_dir) / r["run_dir"] / runio.METRICS)
-        except runio.RunDirError as exc:
+            rows = rundir.read_csv(Path(out_dir) / r["run_dir"] / rundir.METRICS)
+        except rundir.RunDirError as exc:
             raise SweepPlotError(str(exc)) from None
         windows = [w for w in rows if w["kind"] == "window"]
         xs.append(np.array([int(w["global_iteration"]) for w in windows]))
@@ -132,8 +133,8 @@ def curves(out_dir: Path, setting: Setting, what: str) -> tuple[NDArray[np.float
 def stage_starts(run_dir: Path) -> list[tuple[int, str]]:
     """(global iteration where the stage's first pass begins, stage name) of a run."""
     try:
-        rows = [r for r in runio.read_csv(run_dir / runio.METRICS) if r["kind"] == "pass"]
-    except runio.RunDirError as exc:
+        rows = [r for r in rundir.read_csv(run_dir / rundir.METRICS) if r["kind"] == "pass"]
+    except rundir.RunDirError as exc:
         raise SweepPlotError(str(exc)) from None
     out, seen = [], set()
     for r in rows:
@@ -187,7 +188,7 @@ def plot_curves(
     path = dest / "curves.png"
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=120)
-    runio.atomic_write_bytes(path, buf.getvalue())
+    atomic.atomic_write_bytes(path, buf.getvalue())
     return path
 
 
@@ -195,7 +196,7 @@ def final_table(params: list[str], settings: list[Setting]) -> tuple[str, str]:
     """(markdown, CSV) of median [95% bootstrap interval] of every final metric per setting."""
     head = ["scenario", *params, "seeds", "failed"]
     csv_lines = [
-        runio.csv_line(
+        rundir.csv_line(
             head + [f"{m}_{k}" for m in METRIC_COLUMNS for k in ("median", "ci_low", "ci_high")]
         )
     ]
@@ -217,7 +218,7 @@ def final_table(params: list[str], settings: list[Setting]) -> tuple[str, str]:
         for m in METRIC_COLUMNS:
             st = stats[m]
             cells += list(st) if st else ["", "", ""]
-        csv_lines.append(runio.csv_line(cells))
+        csv_lines.append(rundir.csv_line(cells))
         shown = [
             f"{st[0]:.3g} [{st[1]:.3g}, {st[2]:.3g}]" if (st := stats[m]) else "n/a"
             for m in TABLE_METRICS
@@ -245,6 +246,6 @@ def plot_sweep(
     target.mkdir(parents=True, exist_ok=True)
     png = plot_curves(out_dir, target, params, settings, band)
     md, table = final_table(params, settings)
-    runio.atomic_write_text(target / "final_metrics.md", md)
-    runio.atomic_write_text(target / "final_metrics.csv", table)
+    atomic.atomic_write_text(target / "final_metrics.md", md)
+    atomic.atomic_write_text(target / "final_metrics.csv", table)
     return [png, target / "final_metrics.md", target / "final_metrics.csv"]

@@ -1,0 +1,205 @@
+"""`colornav baseline`, `baseline-summary` and `plot-baselines` (registered by colornav.cli).
+
+Thin wrappers: parse options, call colornav.baselines.compare / colornav.plotting.baselines, and
+turn expected failures into one line on stderr and exit 2. Heavy imports (gymnasium, the world,
+Stable-Baselines3) happen only when a command runs.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, NoReturn
+
+import typer
+
+from colornav.baselines.curves import Targets
+from colornav.baselines.summary import SUMMARY_JSON, summarise
+from colornav.baselines.table import format_table
+from colornav.run.rundir import RunDirError, is_complete, read_json
+from colornav.run.training import command_line
+from colornav.scenario import ScenarioError, load_scenario
+
+EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
+DEFAULT_AGENTS = ("paper", "random", "braitenberg")
+
+
+def _fail(message: str) -> NoReturn:
+    typer.echo(message, err=True)
+    raise typer.Exit(EXIT_BAD_INPUT)
+
+
+def _pairs(items: list[str], option: str) -> dict[str, Any]:
+    """KEY=VALUE items, values read as YAML scalars (safe loader): 0.01, 1024, true, text."""
+    import yaml
+
+    out: dict[str, Any] = {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        if not sep or not key.strip():
+            _fail(f"{option} {item}: expected KEY=VALUE")
+        try:
+            out[key.strip()] = yaml.safe_load(text)
+        except yaml.YAMLError:
+            _fail(f"{option} {item}: cannot read the value {text!r}")
+    return out
+
+
+def baseline(
+    scenario: Path = typer.Argument(..., help="Scenario YAML file."),
+    agents: list[str] = typer.Option(
+        [],
+        "--agent",
+        "-a",
+        help="paper, random, braitenberg or ppo (repeatable) [default: paper random braitenberg].",
+    ),
+    seeds: int = typer.Option(3, "--seeds", help="Seeds 0..N-1 for every agent."),
+    steps: int = typer.Option(20_000, "--steps", help="Steps of experience per agent and seed."),
+    window: int = typer.Option(1000, "--window", help="Steps per learning-curve window."),
+    out: Path = typer.Option(
+        Path("results/baselines"), "--out", help="Where the run folder is created."
+    ),
+    stage: str | None = typer.Option(
+        None, "--stage", help="Play only this stage [default: walk the curriculum]."
+    ),
+    reward: list[str] = typer.Option(
+        [], "--reward", help="Reward weight, e.g. --reward collision=-2 (capture, collision, step)."
+    ),
+    collision_target: float = typer.Option(
+        5.0, "--collision-target", help="Collisions / 1000 it. counted as 'reached' (<=)."
+    ),
+    capture_target: float = typer.Option(
+        5.0, "--capture-target", help="Captures / 1000 it. counted as 'reached' (>=)."
+    ),
+    target_windows: int = typer.Option(
+        5, "--target-windows", help="Consecutive windows the target rates are measured over."
+    ),
+    ppo: list[str] = typer.Option(
+        [], "--ppo", help="A Stable-Baselines3 PPO argument, e.g. --ppo ent_coef=0.01 (repeatable)."
+    ),
+    plot: bool = typer.Option(True, "--plot/--no-plot", help="Also draw RUN/plots/baselines.png."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress lines on stderr."),
+) -> None:
+    """Compare agents on SCENARIO: learning curves and a summary table in one run folder.
+
+    Prints the table, then the run folder's path as the last line.
+    """
+    # lazy: gymnasium (and torch for ppo): ~0.2 s of start-up
+    from colornav.baselines.agents import AGENTS
+
+    chosen = list(agents) or list(DEFAULT_AGENTS)
+    bad = [a for a in chosen if a not in AGENTS]
+    if bad:
+        _fail(f"--agent {bad[0]}: unknown agent; choose from {', '.join(AGENTS)}")
+    if seeds < 1 or steps < 1 or window < 1 or target_windows < 1:
+        _fail("--seeds, --steps, --window and --target-windows must be >= 1")
+    if "ppo" in chosen:
+        # lazy: torch (the optional rl extra): seconds of start-up
+        from colornav.baselines.ppo import (
+            MissingExtra,
+            require_sb3,
+        )
+
+        try:
+            require_sb3()
+        except MissingExtra as exc:
+            _fail(str(exc))
+    if steps < window * target_windows and not quiet:
+        typer.echo(
+            f"note: --steps {steps} gives fewer than --target-windows {target_windows} windows "
+            f"of {window}: no agent can reach a target rate",
+            err=True,
+        )
+    rewards = _pairs(reward, "--reward")
+    ppo_kwargs = _pairs(ppo, "--ppo")
+
+    # lazy: gymnasium (and torch for ppo): ~0.2 s of start-up
+    from colornav.baselines.compare import run_baselines
+
+    try:
+        sc = load_scenario(scenario)
+        path = run_baselines(
+            sc,
+            chosen,
+            list(range(seeds)),
+            steps,
+            window,
+            out,
+            stage=stage,
+            reward=rewards,
+            targets=Targets(collision_target, capture_target, target_windows),
+            ppo_kwargs=ppo_kwargs,
+            command=command_line(),
+            log=None if quiet else (lambda line: typer.echo(line, err=True)),
+        )
+    except ScenarioError as exc:
+        for line in exc.problems:
+            typer.echo(line, err=True)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    except (ValueError, RunDirError) as exc:
+        _fail(str(exc))
+    except KeyboardInterrupt:
+        typer.echo("baseline: interrupted; no run folder written", err=True)
+        raise typer.Exit(EXIT_INTERRUPTED) from None
+    typer.echo(format_table(read_json(path / SUMMARY_JSON)))
+    if plot:
+        # lazy: matplotlib: ~0.7 s of start-up
+        from colornav.plotting.baselines import plot_baselines
+
+        typer.echo(str(plot_baselines(path)))
+    typer.echo(str(path))
+
+
+def baseline_summary(
+    run_dir: Path = typer.Argument(..., help="A folder written by `colornav baseline`."),
+    collision_target: float | None = typer.Option(
+        None, "--collision-target", help="Collisions / 1000 it. [default: the run's]."
+    ),
+    capture_target: float | None = typer.Option(
+        None, "--capture-target", help="Captures / 1000 it. [default: the run's]."
+    ),
+    target_windows: int | None = typer.Option(
+        None, "--target-windows", help="Consecutive windows [default: the run's]."
+    ),
+) -> None:
+    """Recompute summary.csv / summary.json of a baseline folder (e.g. other target rates) and
+    print the table; nothing is run again."""
+
+    try:
+        if not is_complete(run_dir):
+            _fail(f"{run_dir}: not a complete baseline folder")
+        old = read_json(run_dir / "summary.json")["targets"]
+        targets = Targets(
+            old["collisions_per_1000"] if collision_target is None else collision_target,
+            old["captures_per_1000"] if capture_target is None else capture_target,
+            int(old.get("windows", 1)) if target_windows is None else target_windows,
+        )
+        if targets.windows < 1:
+            _fail("--target-windows must be >= 1")
+        typer.echo(format_table(summarise(run_dir, targets)))
+    except (RunDirError, KeyError) as exc:
+        _fail(f"{run_dir}: {exc}")
+
+
+def plot_baselines_cmd(
+    run_dir: Path = typer.Argument(..., help="A folder written by `colornav baseline`."),
+    out: Path | None = typer.Option(None, "--out", help="Where to write [default: RUN/plots]."),
+) -> None:
+    """Learning curves of every agent (median and range over seeds) as RUN/plots/baselines.png."""
+    # lazy: matplotlib: ~0.7 s of start-up
+    from colornav.plotting.baselines import (
+        BaselinePlotError,
+        plot_baselines,
+    )
+
+    try:
+        typer.echo(str(plot_baselines(run_dir, out)))
+    except BaselinePlotError as exc:
+        _fail(str(exc))
+
+
+def register(app: typer.Typer) -> None:
+    """Add `baseline`, `baseline-summary` and `plot-baselines` to the `colornav` app."""
+    app.command("baseline")(baseline)
+    app.command("baseline-summary")(baseline_summary)
+    app.command("plot-baselines")(plot_baselines_cmd)

@@ -1,0 +1,168 @@
+"""The `colornav` command line: thin wrappers that parse options and call the library.
+
+Every command turns expected failures (bad scenario, bad checkpoint, missing file) into one line on
+stderr and exit code 2, without a traceback.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from colornav.brain.params import preset_params
+from colornav.cli import baselines, runs
+from colornav.cli.sweeps import run_plot_sweep, run_sweep
+from colornav.run.training import command_line
+from colornav.scenario import ScenarioError, load_scenario
+
+app = typer.Typer(
+    name="colornav",
+    help="Train, evaluate and inspect the paper's contact-driven navigation network.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+runs.register(app)  # train, resume, eval, plot, animate
+baselines.register(app)  # baseline, plot-baselines (issue 8)
+
+
+def fail(message: str, code: int = 2) -> None:
+    """Print one line to stderr and exit with `code` (2: bad input)."""
+    typer.echo(message, err=True)
+    raise typer.Exit(code)
+
+
+@app.command()
+def validate(
+    files: list[Path] = typer.Argument(..., help="Scenario YAML files to check."),
+) -> None:
+    """Check scenario files: one line per problem (FILE:LINE: field: message), exit 2 if any."""
+    bad = False
+    for f in files:
+        try:
+            s = load_scenario(f)
+        except ScenarioError as exc:
+            bad = True
+            for line in exc.problems:
+                typer.echo(line, err=True)
+            continue
+        stages = ", ".join(st.name for st in s.curriculum)
+        typer.echo(f"{f}: ok ({s.name}: {len(s.curriculum)} stage(s): {stages})")
+    if bad:
+        raise typer.Exit(2)
+
+
+@app.command()
+def show(
+    scenario: Path = typer.Argument(..., help="Scenario YAML file."),
+    stage: str | None = typer.Option(
+        None, "--stage", help="Draw only this stage (default: every stage, one panel each)."
+    ),
+    out: Path | None = typer.Option(
+        None,
+        "--out",
+        help="PNG to write (default: results/<name>/show.png; show_<stage>.png with --stage).",
+    ),
+) -> None:
+    """Draw the arena, the objects in their class hues, the robot at its start pose and its sensor
+    rays (coloured by what they hit, grey when nothing is in range) as a PNG; print its path."""
+    try:
+        s = load_scenario(scenario)
+        if stage is not None:
+            s.stage(stage)  # an unknown name: one line listing the valid stages
+    except ScenarioError as exc:
+        for line in exc.problems:
+            typer.echo(line, err=True)
+        raise typer.Exit(2) from None
+    # lazy: matplotlib: ~0.7 s of start-up
+    from colornav.plotting.scene import render_scene
+
+    try:
+        path = render_scene(s, stage, out)
+    except OSError as exc:
+        fail(f"{out or 'results'}: cannot write the picture: {exc.strerror or exc}")
+    typer.echo(str(path))
+
+
+# --------------------------------------------------------------------------- sweeps (issue 7)
+
+
+@app.command()
+def sweep(
+    scenarios: list[Path] = typer.Argument(..., help="Scenario YAML files (one grid axis)."),
+    seeds: str = typer.Option("0:30", help="N (0..N-1), A:B (A..B-1) or a list: 0:5,9."),
+    sets: list[str] = typer.Option(
+        [], "--set", help="PATH=V1,V2,... a grid axis over a scenario field (repeatable)."
+    ),
+    workers: int | None = typer.Option(None, help="Local worker processes [default: cores]."),
+    scheduler: str | None = typer.Option(
+        None, help="Use a running Dask cluster instead, e.g. tcp://HOST:8786."
+    ),
+    out: Path | None = typer.Option(None, help="Sweep folder [default: results/sweeps/<name>]."),
+    retries: int = typer.Option(2, help="Extra attempts for a job that fails."),
+    eval_scenario: Path | None = typer.Option(
+        None, "--eval", help="Evaluate on this scenario's stages [default: the training one]."
+    ),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, no tally."),
+) -> None:
+    """Train + evaluate every scenario x seed x --set combination on Dask; write summary.csv.
+
+    Finished jobs are kept: rerunning the same command resumes an interrupted sweep.
+    """
+
+    args = (scenarios, seeds, sets, workers, scheduler, out, retries, eval_scenario, quiet)
+    raise typer.Exit(run_sweep(*args, command=command_line()))
+
+
+@app.command("plot-sweep")
+def plot_sweep(
+    sweep_dir: Path = typer.Argument(..., help="A folder written by `colornav sweep`."),
+    out: Path | None = typer.Option(None, help="Where to write [default: SWEEP_DIR/plots]."),
+    band: str = typer.Option("bootstrap", help="95% band: bootstrap (median) or percentile."),
+) -> None:
+    """Learning curves (median over seeds, 95% band) per setting and a table of final metrics."""
+
+    raise typer.Exit(run_plot_sweep(sweep_dir, out, band))
+
+
+# --------------------------------------------------------------------------- reproduce (issue 5)
+
+
+@app.command()
+def reproduce(
+    seeds: int = typer.Option(20, help="Seeds per variant (0..N-1)."),
+    out: Path = typer.Option(Path("results/reproduce"), help="Output folder (resumable)."),
+    quick: bool = typer.Option(False, help="Every stage at a tenth of its length (smoke test)."),
+    preset: str = typer.Option("default", help="Brain preset of the main variant."),
+    workers: int | None = typer.Option(None, help="Local worker processes [default: cores]."),
+    scheduler: str | None = typer.Option(None, help="A running Dask cluster, tcp://HOST:8786."),
+    sets: list[str] = typer.Option(
+        [], "--set", help="brain.FIELD=VALUE: change the main brain (repeatable)."
+    ),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+) -> None:
+    """Run every claim of the paper over SEEDS seeds against the untrained control, with
+    ablations and the literal preset; write OUT/report.md, OUT/claims.json and figures."""
+    import yaml
+
+    # lazy: its figures import matplotlib: ~0.7 s of start-up
+    from colornav.reproduce.study import reproduce as run
+
+    if preset not in ("default", "literal"):
+        fail(f"--preset {preset}: unknown preset (default, literal)")
+    brain: dict[str, object] = {}
+    for item in sets:
+        key, eq, value = item.partition("=")
+        if not eq or not key.startswith("brain.") or len(key) <= 6:
+            fail(f"--set {item}: expected brain.FIELD=VALUE")
+        brain[key[6:]] = yaml.safe_load(value)
+    try:
+        preset_params(preset, **brain)
+    except Exception as exc:  # pydantic's message names the field
+        fail(f"--set: {str(exc).splitlines()[0]}: {' '.join(sets)}")
+    try:
+        path = run(seeds, out, quick, workers, preset, scheduler, not quiet, brain)
+    except ValueError as exc:
+        fail(f"reproduce: {exc}")
+    typer.echo(str(path))

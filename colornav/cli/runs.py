@@ -1,0 +1,279 @@
+"""The run commands of the CLI: train, resume, eval, plot, animate (registered by colornav.cli).
+
+Thin wrappers: parse options, call colornav.run.training / evaluate / plotting, turn expected
+failures into one line on stderr and exit 2. `train` and `resume` print nothing on stdout but the
+run folder's path, as the last line; a stop by SIGINT/SIGTERM exits 130 after a checkpoint.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any, NoReturn
+
+import typer
+
+from colornav.run import rundir, training
+from colornav.run.checkpoint import read_checkpoint
+from colornav.run.evaluate import evaluate, render_table
+from colornav.run.rundir import RunDirError
+from colornav.run.training import (
+    EXIT_INTERRUPTED,
+    Interrupted,
+    resolve_seed,
+    seed_streams,
+    untrained_brain,
+)
+from colornav.scenario import ScenarioError, load_scenario, parse_override
+from colornav.store.npz import CheckpointError
+
+EXIT_BAD_INPUT = 2
+MAX_SEED = 2**64 - 1  # the scenario's bound (numpy's SeedSequence refuses negative seeds)
+
+
+@contextmanager
+def _expected_errors() -> Iterator[None]:
+    """Bad scenario / checkpoint / run folder: its message on stderr, exit 2, no traceback."""
+
+    try:
+        yield
+    except ScenarioError as exc:
+        for line in exc.problems:
+            typer.echo(line, err=True)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    except (CheckpointError, RunDirError) as exc:
+        typer.echo(str(exc), err=True)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    except OSError as exc:  # disk full, no permission: the run folder keeps its last checkpoint
+        where = exc.filename if exc.filename is not None else "colornav"
+        typer.echo(f"{where}: cannot write: {exc.strerror or exc}", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+
+
+def _fail(message: str) -> NoReturn:
+    typer.echo(message, err=True)
+    raise typer.Exit(EXIT_BAD_INPUT)
+
+
+def _show_progress(quiet: bool) -> bool:
+    # The bar goes to stderr; only when a person is watching both streams (stdout stays clean).
+    return not quiet and sys.stdout.isatty() and sys.stderr.isatty()
+
+
+def _finish_run(run: Callable[[], Path]) -> None:
+
+    try:
+        path = run()
+    except Interrupted as exc:
+        typer.echo(
+            f"interrupted at iteration {exc.global_iteration}; checkpoint saved. "
+            f"Continue with: colornav resume {exc.run_dir}",
+            err=True,
+        )
+        typer.echo(str(exc.run_dir))
+        raise typer.Exit(EXIT_INTERRUPTED) from None
+    typer.echo(str(path))
+
+
+def train(
+    scenario: Path = typer.Argument(..., help="Scenario YAML file."),
+    seed: int | None = typer.Option(
+        None,
+        "--seed",
+        min=0,
+        max=MAX_SEED,
+        help="Seed of everything random (default: the scenario's, else 0).",
+    ),
+    out: Path | None = typer.Option(
+        None, "--out", help="Run folder to create (default: RESULTS/<scenario>/<time>_s<seed>/)."
+    ),
+    results: Path = typer.Option(
+        Path("results"), "--results", help="Where default run folders go."
+    ),
+    sets: list[str] = typer.Option(
+        [], "--set", help="Override a scenario value, e.g. --set brain.eta=0.2 (repeatable)."
+    ),
+    iterations_scale: float = typer.Option(
+        1.0, "--iterations-scale", help="Multiply every stage's iterations (e.g. 0.1: quick run)."
+    ),
+    checkpoint_every: int = typer.Option(
+        5000, "--checkpoint-every", help="Iterations between checkpoints (0: only on a signal)."
+    ),
+    window: int = typer.Option(500, "--window", help="Iterations per metrics.csv window row."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+) -> None:
+    """Train a fresh brain on SCENARIO's curriculum; print the run folder's path."""
+
+    with _expected_errors():
+        s = load_scenario(scenario)
+        overrides = dict(parse_override(item) for item in sets)
+        if not 0 < iterations_scale < math.inf:  # also refuses nan
+            _fail(f"--iterations-scale: must be a finite number > 0 (got {iterations_scale})")
+        if checkpoint_every < 0 or window < 1:
+            _fail("--checkpoint-every must be >= 0 and --window >= 1")
+        _finish_run(
+            lambda: training.train(
+                s,
+                seed,
+                out,
+                results_dir=results,
+                overrides=overrides,
+                iterations_scale=iterations_scale,
+                checkpoint_every=checkpoint_every,
+                window=window,
+                progress=_show_progress(quiet),
+                command=training.command_line(),
+            )
+        )
+
+
+def resume(
+    run_dir: Path = typer.Argument(..., help="Run folder of an interrupted train."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+) -> None:
+    """Continue an interrupted run from its last checkpoint; print the run folder's path."""
+
+    with _expected_errors():
+        _finish_run(
+            lambda: training.resume(
+                run_dir, progress=_show_progress(quiet), command=training.command_line()
+            )
+        )
+
+
+def _checkpoint_file(path: Path) -> Path:
+    """CKPT as given: a run folder (its final checkpoint) or a file; refuse unfinished runs."""
+
+    if path.is_dir():
+        return rundir.require_complete(path) / rundir.FINAL_CHECKPOINT
+    folder = path.parent
+    if (
+        path.name == rundir.FINAL_CHECKPOINT
+        and (folder / rundir.CONFIG).is_file()
+        and not rundir.is_complete(folder)
+    ):
+        rundir.require_complete(folder)  # raises: the run folder is incomplete
+    return path
+
+
+def eval_cmd(
+    scenario: Path | None = typer.Argument(
+        None, help="Scenario to run in (default: the checkpoint's own)."
+    ),
+    checkpoint: Path | None = typer.Option(
+        None, "--checkpoint", "-c", help="Checkpoint file, or a finished run folder."
+    ),
+    untrained: bool = typer.Option(
+        False, "--untrained", help="Evaluate a fresh brain (the innate-only control)."
+    ),
+    stages: list[str] = typer.Option([], "--stage", help="Only this stage (repeatable)."),
+    seed: int | None = typer.Option(
+        None, "--seed", min=0, max=MAX_SEED, help="Seed (default: the run's / scenario's, else 0)."
+    ),
+    learn: bool = typer.Option(False, "--learn/--no-learn", help="Let the brain learn."),
+    passes: int | None = typer.Option(
+        None, "--passes", min=1, help="Passes per stage (default: the stage's repeat)."
+    ),
+    as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+) -> None:
+    """Run each stage (learning off unless --learn) and report collisions, captures, coverage."""
+
+    if (checkpoint is None) == (not untrained):
+        _fail("eval: give exactly one of --checkpoint CKPT or --untrained")
+    with _expected_errors():
+        target = load_scenario(scenario) if scenario is not None else None
+        if checkpoint is None:
+            if target is None:
+                _fail("eval --untrained: give the SCENARIO to evaluate in")
+            run_seed, _ = resolve_seed(seed, target)
+            sc, brain = target, untrained_brain(target, run_seed)
+            what = f"untrained control, seed {run_seed}"
+        else:
+            path = _checkpoint_file(checkpoint)
+            # A loaded brain draws nothing after its construction; the seed is recorded only.
+            ck = read_checkpoint(path, target, rng=seed_streams(seed or 0)[0])
+            run_seed = seed if seed is not None else int(ck.state["seed"] if ck.state else 0)
+            inner = target if target is not None else ck.scenario
+            if inner is None:  # read_checkpoint refuses this case; keeps the types honest
+                _fail(f"{path}: no scenario to evaluate in")
+            sc, brain, what = inner, ck.brain, str(path)
+        result = evaluate(sc, brain, stages or None, learn=learn, seed=run_seed, passes=passes)
+    if as_json:
+        typer.echo(json.dumps(result))
+        return
+    from rich.console import Console
+
+    mode = "learning on" if learn else "learning off"
+    console = Console() if sys.stdout.isatty() else Console(width=160)
+    console.print(render_table(result, f"{sc.name}: {what} ({mode})"))
+
+
+def _parse_pass(items: list[str]) -> list[tuple[str | None, int]]:
+    out: list[tuple[str | None, int]] = []
+    for item in items:
+        stage, sep, k = item.rpartition(":")
+        try:
+            out.append((stage if sep else None, int(k)))
+        except ValueError:
+            _fail(f"--pass {item}: expected K or STAGE:K (K a pass number, from 1)")
+    return out
+
+
+def plot(
+    run_dir: Path = typer.Argument(..., help="A finished run folder."),
+    out: Path | None = typer.Option(None, "--out", help="Folder for the PNGs (default RUN/plots)."),
+    passes: list[str] = typer.Option(
+        [], "--pass", help="Trajectory to draw: K or STAGE:K (repeatable; default first and last)."
+    ),
+) -> None:
+    """Trajectories (paper Fig. 6/7 style), learning curves and the learned brain, as PNGs."""
+    # lazy: matplotlib: ~0.7 s of start-up
+    from colornav.plotting.runs import PlotError, plot_run
+
+    with _expected_errors():
+        try:
+            paths = plot_run(run_dir, out, _parse_pass(passes))
+        except PlotError as exc:
+            _fail(str(exc))
+    for p in paths:
+        typer.echo(str(p))
+
+
+def animate(
+    run_dir: Path = typer.Argument(..., help="A finished run folder."),
+    stage: str | None = typer.Option(None, "--stage", help="Stage (default: the last)."),
+    pass_no: int | None = typer.Option(None, "--pass", help="Pass, from 1 (default: the last)."),
+    out: Path | None = typer.Option(None, "--out", help="FILE.gif, or FILE.mp4 (needs ffmpeg)."),
+    fps: int = typer.Option(20, "--fps", help="Frames per second."),
+    frames: int = typer.Option(120, "--frames", help="At most this many frames (subsampled)."),
+) -> None:
+    """Animate one pass of a run (GIF; MP4 when ffmpeg is on PATH and FILE ends in .mp4)."""
+    # lazy: matplotlib: ~0.7 s of start-up
+    from colornav.plotting.animate import animate_pass
+
+    # lazy: matplotlib: ~0.7 s of start-up
+    from colornav.plotting.runs import PlotError
+
+    with _expected_errors():
+        try:
+            path = animate_pass(run_dir, stage, pass_no, out, fps=fps, max_frames=frames)
+        except PlotError as exc:
+            _fail(str(exc))
+    typer.echo(str(path))
+
+
+def register(app: typer.Typer) -> None:
+    """Add the run commands to the `colornav` app."""
+    commands: list[tuple[str, Callable[..., Any]]] = [
+        ("train", train),
+        ("resume", resume),
+        ("eval", eval_cmd),
+        ("plot", plot),
+        ("animate", animate),
+    ]
+    for name, fn in commands:
+        app.command(name)(fn)

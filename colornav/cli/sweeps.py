@@ -1,0 +1,132 @@
+"""The bodies of `colornav sweep` and `colornav plot-sweep` (the typer signatures are in cli.py).
+
+Both return the exit status: 0 done; 1 some jobs failed (the sweep still finished the others);
+2 bad input, Dask missing or scheduler unreachable; 130 interrupted (rerun to resume).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import signal
+from collections.abc import Sequence
+from pathlib import Path
+from types import FrameType
+
+import typer
+
+from colornav.run import rundir
+from colornav.store import atomic
+from colornav.sweep import (
+    SWEEP_JSON,
+    SweepError,
+    build_jobs,
+    parameters,
+    parse_seeds,
+    parse_set,
+    run_jobs,
+    write_summary,
+)
+
+INSTALL_HINT = "colornav sweep needs Dask distributed: pip install 'colornav[sweep]'"
+
+
+def _err(message: str) -> None:
+    typer.echo(message, err=True)
+
+
+def _interrupt(signum: int, frame: FrameType | None) -> None:
+    raise KeyboardInterrupt  # SIGTERM like Ctrl-C: stop, write the summary, exit 130
+
+
+def run_sweep(
+    scenarios: Sequence[Path],
+    seeds: str,
+    sets: Sequence[str],
+    workers: int | None,
+    scheduler: str | None,
+    out: Path | None,
+    retries: int,
+    eval_scenario: Path | None,
+    quiet: bool,
+    command: str,
+) -> int:
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        _err(INSTALL_HINT)
+        return 2
+
+    if workers is not None and workers < 1:
+        _err(f"--workers {workers}: must be at least 1")
+        return 2
+    if retries < 0:
+        _err(f"--retries {retries}: must be at least 0")
+        return 2
+    try:
+        seed_list = parse_seeds(seeds)
+        grid = [parse_set(text) for text in sets]
+        jobs = build_jobs(scenarios, seed_list, grid, out or ".", eval_scenario)
+    except SweepError as exc:
+        _err(str(exc))
+        return 2
+    if out is None:  # stable by default, so the same command finds its sweep again
+        names = "+".join(rundir.safe_name(n) for n in dict.fromkeys(j.scenario_name for j in jobs))
+        out = Path("results/sweeps") / names
+        where = str(out.resolve())
+        jobs = [dataclasses.replace(j, out_dir=where) for j in jobs]
+    out.mkdir(parents=True, exist_ok=True)
+    atomic.atomic_write_json(
+        out / SWEEP_JSON,
+        {
+            "command": command,
+            "scenarios": [str(s) for s in scenarios],
+            "seeds": seed_list,
+            "parameters": {p: v for p, v in grid},
+            "eval_scenario": None if eval_scenario is None else str(eval_scenario),
+            "jobs": [j.job_id for j in jobs],
+            "started": rundir.timestamp(),
+        },
+    )
+    old = signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        records = run_jobs(jobs, workers, scheduler, retries, progress=not quiet, quiet=quiet)
+    except KeyboardInterrupt:
+        path = write_summary(out, jobs)  # from the job folders: finished ones are kept
+        _err(f"interrupted; finished jobs are kept, rerun the same command to resume ({path})")
+        return 130
+    except OSError as exc:  # the scheduler cannot be reached (timeout, refused)
+        msg = (str(exc).splitlines() or [type(exc).__name__])[0].strip("'\"")
+        _err(f"--scheduler {scheduler}: cannot connect ({msg})")
+        return 2
+    finally:
+        signal.signal(signal.SIGTERM, old)
+    path = write_summary(out, jobs, records)
+    failed = [r for r in records if r["status"] != "ok"]
+    for r in failed:
+        _err(f"failed: {out / r['run_dir']}: {r['error']} (after {r['attempts']} attempt(s))")
+    if not quiet:
+        reused = sum(bool(r.get("reused")) for r in records)
+        params = ", ".join(parameters(jobs)) or "none"
+        _err(
+            f"{len(records)} job(s) (parameters: {params}): {len(records) - len(failed)} ok "
+            f"({reused} already done), {len(failed)} failed"
+        )
+    typer.echo(str(path))
+    return 1 if failed else 0
+
+
+def run_plot_sweep(out_dir: Path, dest: Path | None, band: str) -> int:
+    # lazy: matplotlib: ~0.7 s of start-up
+    from colornav.plotting.sweep import (
+        SweepPlotError,
+        plot_sweep,
+    )
+
+    try:
+        paths = plot_sweep(out_dir, dest, band)
+    except SweepPlotError as exc:
+        _err(str(exc))
+        return 2
+    for p in paths:
+        typer.echo(str(p))
+    return 0

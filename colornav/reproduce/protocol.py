@@ -1,0 +1,227 @@
+"""One seed of `colornav reproduce`: train a brain through a curriculum, test it and its control.
+
+A job (`run_protocol`) does, for one variant (brain configuration) and one seed:
+
+1. builds the brain exactly as `colornav train` would for that seed, and keeps a copy of it
+   before any learning: the **control** (the same random initial weights, run with learning off,
+   so only the innate reflexes act);
+2. runs every pass of every stage of the training scenarios in order with learning on (the
+   paper's online learning), recording per pass the counts of `colornav.run.state.Tally`, the free
+   area, and for every capture whether it was *reactive*
+   (`colornav.reproduce.claims.reactive_capture`);
+3. evaluates the trained brain and the control with learning off on each test scenario (one pass
+   per stage: with learning off a pass is deterministic, repeats add nothing).
+
+Everything a claim needs is returned as plain JSON data; trajectories of the passes the report
+draws are written as `.npz` (float32, no pickles) into the job's folder.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from shapely import contains_xy
+from shapely.geometry import Point, Polygon, box
+
+from colornav.brain import Brain
+from colornav.brain.params import preset_params
+from colornav.reproduce.claims import reactive_capture
+from colornav.run import fastloop, rundir
+from colornav.run.state import Tally
+from colornav.run.training import seed_streams
+from colornav.scenario import Scenario, StageSpec
+from colornav.store import npz
+from colornav.world.arena import StepResult, World
+
+TRAJ = "traj"
+
+
+def free_cells(world: World) -> int:
+    """Cells (one robot diameter wide) whose centre the robot's centre can occupy at rest."""
+    r = world.radius
+    w, h = world.size
+    free = box(r, r, w - r, h - r)
+    for geom in world.objects.geoms:
+        if isinstance(geom, Polygon):
+            free = free.difference(geom.buffer(r))
+    size = 2.0 * r
+    xs = (np.arange(math.ceil(w / size)) + 0.5) * size
+    ys = (np.arange(math.ceil(h / size)) + 0.5) * size
+    gx, gy = np.meshgrid(xs, ys)
+    return int(np.count_nonzero(contains_xy(free, gx.ravel(), gy.ravel())))
+
+
+def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[str, Any]:
+    """One pass from the stage's start: the paper's loop, with everything the claims need.
+
+    Quiet iterations (no contact pending) run in compiled spans (`colornav.run.fastloop`) when the
+    brain and the world have the compiled path; contact iterations, and every iteration of any
+    other configuration, run step by step. Both give the same bits (tests/test_fastloop.py).
+    """
+    world.reset()
+    poses = np.empty((iterations + 1, 3), dtype=np.float64)
+    poses[0] = world.pose
+    turns = np.empty(iterations, dtype=np.float64)
+    moved = np.empty(iterations, dtype=np.float64)
+    contact = np.zeros(iterations, dtype=np.int8)  # behaviour at the end of each step
+    attract = np.zeros(iterations, dtype=np.int64)  # bit k: AR neuron k active in the step
+    bits = np.left_shift(np.int64(1), np.arange(brain.params.columns, dtype=np.int64))
+    collisions: list[int] = []
+    captures: list[tuple[int, int]] = []
+    fast = fastloop.available(brain, world)
+
+    def record(t: int, step: StepResult) -> int:
+        contact[t] = step.behaviour
+        if step.collision:
+            collisions.append(t)
+        if step.captured >= 0:
+            captures.append((t, int(step.captured)))
+        return int(step.behaviour)
+
+    innate = 0
+    t = 0
+    while t < iterations:
+        if fast and innate == 0 and world.quiet:
+            span = fastloop.run_quiet(
+                brain, world, learn, t, iterations, poses, turns, moved, attract, bits
+            )
+            t = span.t
+            if span.step is not None:
+                innate = record(t - 1, span.step)
+            if span.status != fastloop.BRAIN or t >= iterations:
+                continue
+        # One iteration step by step (a contact, a near-tie, or no compiled path).
+        obs = world.sense()
+        turn = brain.step(obs.distance, obs.hue, obs.contact, innate, learn=learn)
+        ar = brain.last_ar()
+        if ar is not None:
+            attract[t] = int(bits[ar > 0.0].sum())
+        step = world.step(turn)
+        innate = record(t, step)
+        poses[t + 1] = world.pose
+        turns[t] = turn
+        moved[t] = step.moved
+        t += 1
+    tally = Tally()
+    tally.add_steps(
+        contact,
+        len(collisions),
+        len(captures),
+        moved,
+        poses[1:, 0],
+        poses[1:, 1],
+        2.0 * world.radius,
+    )
+    objs = world.objects
+    reactive = [
+        reactive_capture(
+            poses,
+            turns,
+            contact,
+            t,
+            objs.geoms[k],
+            world.radius,
+            world.range,
+            (attract, brain.column_angles),
+        )
+        for t, k in captures
+    ]
+    row = tally.row()
+    row.update(
+        capture_order=[objs.ids[k] for _, k in captures],
+        capture_iterations=[t for t, _ in captures],
+        reactive=reactive,
+        free_cells=free_cells(world),
+    )
+    traj = {
+        "x": poses[:, 0].astype(np.float32),
+        "y": poses[:, 1].astype(np.float32),
+        "heading": poses[:, 2].astype(np.float32),
+        "collision_iterations": np.asarray(collisions, dtype=np.int64),
+        "capture_iterations": np.asarray([t for t, _ in captures], dtype=np.int64),
+        "capture_ids": np.asarray([objs.ids[k] for _, k in captures], dtype=np.str_),
+    }
+    return {"row": row, "traj": traj}
+
+
+def nearest_target(world: World) -> str | None:
+    """Id of the attractive object closest to the start position (None without targets)."""
+    x, y, _ = world.pose
+    best, best_d = None, math.inf
+    for k, geom in enumerate(world.objects.geoms):
+        if world.objects.behaviours[k] > 0:
+            d = geom.distance(Point(x, y))
+            if d < best_d:
+                best, best_d = world.objects.ids[k], d
+    return best
+
+
+def make_brain(scenario: Scenario, brain: dict[str, Any], seed: int) -> Brain:
+    """The brain `colornav train` builds for `seed`, with the variant's brain block."""
+
+    block = dict(brain)
+    params = preset_params(str(block.pop("preset", "default")), **block)
+    robot = scenario.robot
+    rng = seed_streams(seed)[0]
+    return Brain(params, robot.sensors.count, robot.max_turn, rng, fov=robot.sensors.fov)
+
+
+def run_protocol(
+    spec: dict[str, Any],
+    seed: int,
+    out_dir: Path,
+    keep: Callable[[str, str, int, int], bool],
+) -> dict[str, Any]:
+    """Train and test one brain; `spec` = {"brain", "train": [Scenario], "tests": {role: Scenario}}.
+
+    `keep(phase, stage, pass_no, n_passes)` says which passes' trajectories to write under
+    `out_dir/traj/` (phase: "train" or "<role>-trained" / "<role>-control").
+    """
+    train: list[Scenario] = spec["train"]
+    brain = make_brain(train[0], spec["brain"], seed)
+    control = copy.deepcopy(brain)  # the untrained brain; it never learns
+    (out_dir / TRAJ).mkdir(parents=True, exist_ok=True)
+
+    def save(name: str, traj: dict[str, np.ndarray]) -> None:
+        npz.save_npz_reproducible(out_dir / TRAJ / f"{rundir.safe_name(name)}.npz", traj)
+
+    passes: list[dict[str, Any]] = []
+    total = sum(st.repeat for sc in train for st in sc.curriculum)
+    index = 0
+    for sc in train:
+        for st in sc.curriculum:
+            world = World(st, sc.classes, sc.robot)
+            for p in range(1, st.repeat + 1):
+                index += 1
+                res = run_pass(brain, world, st.iterations, learn=True)
+                passes.append({"scenario": sc.name, "stage": st.name, "pass": p, **res["row"]})
+                if keep("train", st.name, index, total):
+                    save(f"train_{sc.name}_{st.name}_p{p}", res["traj"])
+
+    tests: dict[str, Any] = {}
+    for role, sc in spec["tests"].items():
+        entries = []
+        for st in sc.curriculum:
+            entry: dict[str, Any] = {"stage": st.name, **_targets_of(st, sc)}
+            for who, b in (("trained", brain), ("control", control)):
+                world = World(st, sc.classes, sc.robot)
+                res = run_pass(b, world, st.iterations, learn=False)
+                entry[who] = res["row"]
+                if keep(f"{role}-{who}", st.name, 1, 1):
+                    save(f"{role}_{who}_{st.name}", res["traj"])
+            entries.append(entry)
+        tests[role] = entries
+    return {"train": passes, "tests": tests}
+
+
+def _targets_of(stage: StageSpec, scenario: Scenario) -> dict[str, Any]:
+    world = World(stage, scenario.classes, scenario.robot)
+    return {
+        "targets": int(world.objects.attractive.sum()),
+        "nearest": nearest_target(world),
+    }

@@ -1,0 +1,294 @@
+"""`colornav reproduce`: every claim of the paper, over many seeds, against the control (issue 5).
+
+The work is a grid of variants x seeds. A variant is a brain configuration with its training
+curriculum and its tests (`VARIANTS`); each (variant, seed) is one job of the sweep engine
+(`colornav.sweep.run_jobs`, Dask), run by `run_reproduce_job`, which writes its own folder
+`OUT/runs/<job id>/` (record.json, trajectories, job.json) and marks it complete only at the end,
+so a rerun skips finished jobs. The claims are then computed from the records
+(`colornav.reproduce.claims`), and `report.md`, `claims.json` and the figures are written into OUT.
+
+Training curricula are the shipped scenarios with the repeat counts of `Variant.repeats` (the
+reproduction's stage lengths, chosen to fit a few minutes on two cores; see docs/reproduction.md).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+import time
+import uuid
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from colornav.brain.params import preset_params
+from colornav.reproduce.claimset import evaluate_claims
+from colornav.reproduce.figures import write_figures
+from colornav.reproduce.protocol import run_protocol
+from colornav.reproduce.report import write_report
+from colornav.run import rundir
+from colornav.scenario import apply_overrides, dump_scenario_yaml, load_scenario, parse_scenario
+from colornav.store import atomic
+from colornav.sweep import run_jobs
+from colornav.sweep.job import JOB_JSON, RUNS, TMP, Job, make_job_id
+
+RECORD = "record.json"
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+DEFAULT_SEEDS = 20
+QUICK_SCALE = 0.1  # --quick: every training and test stage at a tenth of its length
+
+
+@dataclass(frozen=True)
+class Variant:
+    """A brain configuration, its training curriculum and its tests."""
+
+    name: str
+    label: str
+    brain: dict[str, Any]
+    train: tuple[str, ...] = ("corridors.yaml", "targets.yaml")
+    tests: dict[str, str] = field(
+        default_factory=lambda: {
+            "transfer": "transfer.yaml",
+            "targets": "targets.yaml",
+            "spatial": "spatial.yaml",
+        }
+    )
+    # stage name -> passes in the reproduction (stages not listed: as in the scenario file)
+    repeats: dict[str, int] = field(
+        default_factory=lambda: {
+            "hexagon-ring": 1,
+            "wide-ring": 2,
+            "narrow-ring": 2,
+            "blocks": 1,
+            "hexagon-ring-final": 2,
+            "targets": 2,
+        }
+    )
+    # a test "role:stage" restricts that test to one stage of its scenario
+    test_stage: dict[str, str] = field(default_factory=dict)
+
+
+def variants(preset: str = "default", brain: dict[str, Any] | None = None) -> list[Variant]:
+    """The reproduction's variants: the main brain, its ablations, the swapped hues, literal.
+
+    `brain` (field: value) changes the main brain (and so its ablations and the swapped run);
+    the literal comparison keeps the paper's values.
+    """
+    main = {"preset": preset, **(brain or {})}
+    out = [
+        Variant("main", f"{preset} preset", main),
+        Variant(
+            "u-frozen",
+            "ablation: PI proximity learning off (u frozen at u(0), eq. 10 off)",
+            {**main, "ablation": "proximity_frozen"},
+            tests={"spatial": "spatial.yaml"},
+        ),
+        Variant(
+            "no-proximity",
+            "ablation: PI proximity off in attraction (AR takes its column's mean u; D28)",
+            {**main, "ablation": "proximity_ar"},
+            tests={"targets": "targets.yaml", "spatial": "spatial.yaml"},
+        ),
+        Variant(
+            "no-colour",
+            "ablation: CI/AR/RR learning off",
+            {**main, "ablation": "colour"},
+            tests={"targets": "targets.yaml", "spatial": "spatial.yaml"},
+        ),
+        Variant(
+            "swapped",
+            "hue meanings swapped (swapped.yaml)",
+            main,
+            train=("swapped.yaml",),
+            tests={"targets": "swapped.yaml"},
+            test_stage={"targets": "targets"},
+        ),
+    ]
+    if preset != "literal":
+        out.append(Variant("literal", "literal preset (the paper's values)", {"preset": "literal"}))
+    return out
+
+
+# --------------------------------------------------------------------------- job descriptions
+
+
+def _scenario_text(
+    path: Path, repeats: dict[str, int] | None, scale: float, stage: str | None
+) -> str:
+    """The resolved scenario with the given repeats (None: every stage once), scaled lengths
+    and optionally only one stage."""
+
+    s = load_scenario(path)
+    over: dict[str, Any] = {}
+    for i, st in enumerate(s.curriculum):
+        if repeats is None or st.name in repeats:
+            over[f"curriculum[{i}].repeat"] = 1 if repeats is None else repeats[st.name]
+        if scale != 1.0:
+            over[f"curriculum[{i}].iterations"] = max(1, round(st.iterations * scale))
+    s = apply_overrides(s, over) if over else s
+    if stage is not None:
+        d = s.model_dump(by_alias=True, exclude_none=True)
+        d["curriculum"] = [c for c in d["curriculum"] if c["name"] == stage]
+        if not d["curriculum"]:
+            raise ValueError(f"{path}: no stage named {stage!r}")
+        s = type(s).model_validate(d)
+    return dump_scenario_yaml(s)
+
+
+def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[str, Any]:
+    """JSON-able description of a variant's protocol (resolved scenario texts included)."""
+    scale = QUICK_SCALE if quick else 1.0
+
+    block = dict(v.brain)
+    resolved = preset_params(str(block.pop("preset", "default")), **block).model_dump()
+    return {
+        "variant": v.name,
+        "label": v.label,
+        "brain": v.brain,
+        # The resolved parameters are part of the job's identity: a changed default must not
+        # reuse jobs computed with the old one.
+        "brain_resolved": resolved,
+        "train": [_scenario_text(scenarios / f, v.repeats, scale, None) for f in v.train],
+        "tests": {
+            role: _scenario_text(
+                scenarios / f,
+                None,  # tests: one pass per stage (with learning off, passes are identical)
+                scale if role != "spatial" else 1.0,
+                v.test_stage.get(role),
+            )
+            for role, f in v.tests.items()
+        },
+    }
+
+
+def make_jobs(vs: list[Variant], seeds: list[int], out: Path, quick: bool) -> list[Job]:
+    jobs = []
+    root = str(out.resolve())
+    for v in vs:
+        spec = variant_spec(v, quick)
+        text = json.dumps(spec, sort_keys=True)
+        digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
+        for seed in seeds:
+            jobs.append(
+                Job(
+                    job_id=make_job_id(f"reproduce-{v.name}", digest, seed, ()),
+                    scenario_name=v.name,
+                    scenario_source=f"reproduce:{v.name}",
+                    scenario_text=text,
+                    scenario_hash=digest,
+                    seed=seed,
+                    overrides=(),
+                    out_dir=root,
+                )
+            )
+    return jobs
+
+
+# --------------------------------------------------------------------------- the job
+
+
+def run_reproduce_job(job: Job) -> dict[str, Any]:
+    """One (variant, seed): run the protocol in a temp folder, then publish it complete."""
+
+    spec = json.loads(job.scenario_text)
+    protocol = {
+        "brain": spec["brain"],
+        "train": [parse_scenario(t, f"{job.scenario_source}:train") for t in spec["train"]],
+        "tests": {
+            r: parse_scenario(t, f"{job.scenario_source}:{r}") for r, t in spec["tests"].items()
+        },
+    }
+    first_seed = job.seed == 0
+    tmp = Path(job.out_dir) / RUNS / TMP / f"{job.job_id}-{uuid.uuid4().hex[:8]}"
+    tmp.mkdir(parents=True)
+    try:
+        t0 = time.perf_counter()
+        rec = run_protocol(protocol, job.seed, tmp, lambda *_: first_seed)
+        rec["wall_s"] = time.perf_counter() - t0
+        rec["variant"] = spec["variant"]
+        rec["seed"] = job.seed
+        rec["job_id"] = job.job_id
+        atomic.atomic_write_json(tmp / RECORD, rec)
+        record = {
+            "job": job.describe(),
+            "status": "ok",
+            "attempts": 1,
+            "error": None,
+            "run_dir": f"{RUNS}/{job.job_id}",
+            "finished": rundir.timestamp(),
+        }
+        atomic.atomic_write_json(tmp / JOB_JSON, record)
+        rundir.mark_complete(tmp)
+        final = job.run_dir
+        if final.exists():
+            shutil.rmtree(final)
+        os.replace(tmp, final)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return {**record, "reused": False}
+
+
+def read_records(jobs: list[Job]) -> dict[str, list[dict[str, Any]]]:
+    """{variant: [record per seed]} of the jobs whose folders are complete."""
+    out: dict[str, list[dict[str, Any]]] = {}
+    for j in jobs:
+        path = j.run_dir / RECORD
+        if rundir.is_complete(j.run_dir) and path.is_file():
+            out.setdefault(j.scenario_name, []).append(rundir.read_json(path))
+    return out
+
+
+# --------------------------------------------------------------------------- the command
+
+
+def reproduce(
+    seeds: int = DEFAULT_SEEDS,
+    out: Path = Path("results/reproduce"),
+    quick: bool = False,
+    workers: int | None = None,
+    preset: str = "default",
+    scheduler: str | None = None,
+    progress: bool = True,
+    brain: dict[str, Any] | None = None,
+) -> Path:
+    """Run (or resume) the reproduction and write OUT/report.md; returns its path."""
+
+    if seeds < 1:
+        raise ValueError("--seeds must be at least 1")
+    out.mkdir(parents=True, exist_ok=True)
+    vs = variants(preset, brain)
+    jobs = make_jobs(vs, list(range(seeds)), out, quick)
+    t0 = time.perf_counter()
+    results = run_jobs(
+        jobs, workers=workers, scheduler=scheduler, progress=progress, fn=run_reproduce_job
+    )
+    wall = time.perf_counter() - t0
+    failed = [r for r in results if r.get("status") != "ok"]
+    records = read_records(jobs)
+    specs = {v.name: variant_spec(v, quick) for v in vs}
+    claims = evaluate_claims(records)
+    figures = write_figures(out, records, specs, claims)
+    computed = sum(1 for r in results if not r.get("reused"))
+    timing_path = out / "timing.json"
+    if computed:
+        atomic.atomic_write_json(
+            timing_path, {"wall_s": wall, "computed_jobs": computed, "at": rundir.timestamp()}
+        )
+    last_compute = rundir.read_json(timing_path) if timing_path.is_file() else None
+    meta = {
+        "last_compute": last_compute,
+        "seeds": seeds,
+        "quick": quick,
+        "preset": preset,
+        "brain": brain or {},
+        "wall_s": wall,
+        "cpu_s": sum(r.get("wall_s", 0.0) for rs in records.values() for r in rs),
+        "computed_jobs": computed,
+        "jobs": len(jobs),
+        "failed": [f"{r['job']['job_id']}: {r.get('error')}" for r in failed],
+        "variants": {v.name: v.label for v in vs},
+        "repeats": vs[0].repeats,
+    }
+    return write_report(out, claims, records, specs, figures, meta)

@@ -1,0 +1,178 @@
+"""Evaluation: run a brain through stages (learning off unless asked) and count what happened.
+
+`evaluate` returns the JSON object of `colornav eval --json`:
+
+    {"stages": [{"name", "pass", "iterations", "collisions", "captures", "targets",
+                 "capture_order", "collisions_per_1000", "captures_per_1000",
+                 "attractive_contacts", "repulsive_contacts", "cells_visited"}, ...],
+     "total": {the same keys}}
+
+One entry per pass (`pass` 1-based; `repeat` passes unless `passes` says otherwise) of every
+selected stage, in curriculum order. The counts are
+those of metrics.csv (both go through state.Tally): `collisions` are contact episodes with
+repulsive objects, `attractive_contacts` / `repulsive_contacts` are steps ending in contact,
+`cells_visited` counts the distinct cells, one robot diameter wide, that the robot's centre was in
+after a step. In `total`, counts and `targets` are sums over the entries, `capture_order` their
+concatenation, the two rates are recomputed from the summed counts (not summed), `name` is
+"total" and `pass` the number of passes run.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Sequence
+from typing import Any
+
+from colornav.brain import Brain
+from colornav.run.context import new_world, untrained_brain
+from colornav.run.state import Tally, cell_of
+from colornav.scenario import Scenario
+
+KEYS = (
+    "name",
+    "pass",
+    "iterations",
+    "collisions",
+    "captures",
+    "targets",
+    "capture_order",
+    "collisions_per_1000",
+    "captures_per_1000",
+    "attractive_contacts",
+    "repulsive_contacts",
+    "cells_visited",
+)
+
+
+def _per_1000(count: int, iterations: int) -> float:
+    return 1000.0 * count / iterations if iterations else 0.0
+
+
+def _entry(
+    name: str, pass_no: int, t: Tally, targets: int, order: list[str], cells: int
+) -> dict[str, Any]:
+    return {
+        "name": name,
+        "pass": pass_no,
+        "iterations": t.iterations,
+        "collisions": t.collisions,
+        "captures": t.captures,
+        "targets": targets,
+        "capture_order": order,
+        "collisions_per_1000": _per_1000(t.collisions, t.iterations),
+        "captures_per_1000": _per_1000(t.captures, t.iterations),
+        "attractive_contacts": t.attractive_contacts,
+        "repulsive_contacts": t.repulsive_contacts,
+        "cells_visited": cells,
+    }
+
+
+def evaluate(
+    scenario: Scenario,
+    brain: Brain | None,
+    stages: Sequence[str] | None = None,
+    learn: bool = False,
+    seed: int = 0,
+    passes: int | None = None,
+) -> dict[str, Any]:
+    """Run every pass of the selected stages (default: all) with a copy of `brain`.
+
+    `brain=None` evaluates the untrained control of `seed`: exactly the brain that
+    `train(scenario, seed)` starts from. A given brain is never changed (a deep copy runs; with
+    `learn` the copy keeps learning across passes and stages, as in training) and `seed` is then
+    unused: the worlds are deterministic. Unknown stage names raise scenario.UnknownStageError (a
+    ScenarioError) listing the valid ones. `passes` replaces every stage's `repeat` (with learning
+    off, passes differ only through the reflex's hysteresis, so one is usually enough).
+    """
+    if passes is not None and passes < 1:
+        raise ValueError(f"passes must be >= 1 (got {passes})")
+    brain = untrained_brain(scenario, seed) if brain is None else copy.deepcopy(brain)
+    chosen = [scenario.stage(n) for n in stages] if stages else list(scenario.curriculum)
+    cell = 2.0 * scenario.robot.radius
+    entries: list[dict[str, Any]] = []
+    for stage in chosen:
+        world = new_world(stage, scenario)
+        ids = world.objects.ids
+        targets = int(world.objects.attractive.sum())
+        for pass_no in range(1, (passes or stage.repeat) + 1):
+            world.reset()
+            innate, tally, order = 0, Tally(), []
+            for _ in range(stage.iterations):
+                obs = world.sense()
+                turn = brain.step(obs.distance, obs.hue, obs.contact, innate, learn=learn)
+                step = world.step(turn)
+                innate = int(step.behaviour)
+                x, y, _heading = world.pose
+                captured = step.captured >= 0
+                tally.add(innate, step.collision, captured, step.moved, cell_of(x, y, cell))
+                if captured:
+                    order.append(ids[step.captured])
+            entries.append(_entry(stage.name, pass_no, tally, targets, order, len(tally.cells)))
+    return {"stages": entries, "total": total_of(entries)}
+
+
+def total_of(entries: list[dict[str, Any]]) -> dict[str, Any]:
+    """The `total` object: sums, the concatenated capture order, rates from the sums."""
+    t = Tally()
+    for e in entries:
+        t.iterations += e["iterations"]
+        t.collisions += e["collisions"]
+        t.captures += e["captures"]
+        t.attractive_contacts += e["attractive_contacts"]
+        t.repulsive_contacts += e["repulsive_contacts"]
+    order = [i for e in entries for i in e["capture_order"]]
+    return _entry(
+        "total",
+        len(entries),
+        t,
+        sum(e["targets"] for e in entries),
+        order,
+        sum(e["cells_visited"] for e in entries),
+    )
+
+
+def render_table(result: dict[str, Any], title: str) -> Any:
+    """A rich Table of an `evaluate` result (the default output of `colornav eval`)."""
+    from rich.table import Table
+
+    table = Table(
+        title=title,
+        title_justify="left",
+        caption="coll./capt.: collisions (contact episodes with repulsive objects) and captures "
+        "per 1000 iterations; attr./rep.: iterations ending in contact; cells: distinct cells "
+        "one robot diameter wide visited",
+        caption_justify="left",
+    )
+    for col, justify in (
+        ("stage", "left"),
+        ("pass", "right"),
+        ("iters", "right"),
+        ("collisions", "right"),
+        ("coll./1000", "right"),
+        ("captures", "right"),
+        ("capt./1000", "right"),
+        ("attr.", "right"),
+        ("rep.", "right"),
+        ("cells", "right"),
+        ("capture order", "left"),
+    ):
+        table.add_column(col, justify=justify, no_wrap=col != "capture order")  # type: ignore[arg-type]
+    rows = [*result["stages"], result["total"]]
+    for i, e in enumerate(rows):
+        last = i == len(rows) - 1
+        table.add_row(
+            e["name"],
+            f"{e['pass']} passes" if last else str(e["pass"]),
+            str(e["iterations"]),
+            str(e["collisions"]),
+            f"{e['collisions_per_1000']:.1f}",
+            f"{e['captures']}/{e['targets']}",
+            f"{e['captures_per_1000']:.1f}",
+            str(e["attractive_contacts"]),
+            str(e["repulsive_contacts"]),
+            str(e["cells_visited"]),
+            " ".join(e["capture_order"]) or "-",
+            end_section=i == len(rows) - 2,
+            style="bold" if last else None,
+        )
+    return table

@@ -1,0 +1,294 @@
+"""Quiet iterations back to back in one compiled call: sense -> brain -> turn -> move.
+
+Between two contacts the paper's loop (`world.sense()`, `brain.step(...)`, `world.step(turn)`)
+needs no Python: no learning, no capture, no contact to resolve. `run_quiet` runs such
+iterations in one numba call, made of the very kernels the step-by-step path calls
+(`kernels.sense`, `compiled_quiet.quiet_core`, `kernels.move`) plus the turn clamp and the
+heading wrap of `World.step`, and records what a loop needs (poses, turns, moved distances, the
+AR-active bits) into the caller's arrays. It hands back to Python:
+
+- after an iteration whose move touched something: the caller finishes that step with
+  `World.settle_compiled_move` (contact resolution, capture) and runs the contact iterations
+  that follow step by step;
+- before an iteration the brain kernel cannot decide alone (a near-tie): the caller runs that
+  iteration with `brain.step` (which falls back to NumPy) and the world's own calls;
+- at the end of the span asked for.
+
+So a pass gives exactly the trajectory, weights and counts of the step-by-step loop
+(tests/test_fastloop.py compares them on shipped scenarios, with learning on and off).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from colornav.brain import Brain
+from colornav.brain import compiled_quiet as cq
+from colornav.jit import jit
+from colornav.world import kernels
+from colornav.world.arena import StepResult, World
+
+JIT_DEPENDS = ("colornav.world.kernels", "colornav.brain.compiled_quiet")
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+END, TOUCH, BRAIN = 0, 1, 2
+"""`run_quiet`'s status: span done; the last iteration's move touched something; the next
+iteration needs the step-by-step brain."""
+
+
+# What a span replaces; a subclass or a patched method (instrumentation) must run as written.
+_REPLACED = (
+    (World, "sense", World.sense),
+    (World, "step", World.step),
+    (Brain, "step", Brain.step),
+)
+
+
+def available(brain: Brain, world: World) -> bool:
+    """True when both sides have the compiled quiet path (numba kernels, supported options) and
+    run colornav's own `World.sense`, `World.step` and `Brain.step`, which the span replaces."""
+    for obj, cls in ((world, World), (brain, Brain)):
+        for owner, name, original in _REPLACED:
+            if owner is cls and getattr(type(obj), name) is not original:
+                return False
+    # The kernel's heading wrap is exact for |heading + turn| <= 360 (World.step wraps anything).
+    return brain.quiet_kernel and world.kernel == "numba" and world.max_turn <= 180.0
+
+
+@dataclass
+class Span:
+    """What `run_quiet` did: iterations up to `t` (exclusive) are done; `step` is the StepResult
+    of iteration t - 1 when it touched something (status TOUCH), else None."""
+
+    t: int
+    status: int
+    step: StepResult | None
+
+
+def run_quiet(
+    brain: Brain,
+    world: World,
+    learn: bool,
+    t: int,
+    stop: int,
+    poses: FloatArray,
+    turns: FloatArray,
+    moved: FloatArray,
+    attract: IntArray,
+    bits: IntArray,
+) -> Span:
+    """Run iterations t.. stop - 1 of a pass while they are quiet (call only when `world.quiet`,
+    the innate signal is 0 and `available`). Row t + 1 of `poses` gets the pose after iteration
+    t; `turns[t]` the brain's turn, `moved[t]` the distance moved, `attract[t]` the sum of
+    `bits[k]` over the AR neurons k active in the iteration (as run_pass records them)."""
+    x, y, heading = (float(v) for v in world._pose)
+    if not -180.0 < heading <= 180.0:
+        return Span(t, BRAIN, None)  # a hand-set pose: let World.step wrap it
+    n = world.n_sensors
+    dist, hue, contact = np.empty(n), np.empty(n), np.empty(n)
+    end, status, mv, x, y, heading, win, count, qx, qy, turn = _run(
+        t,
+        stop,
+        x,
+        y,
+        heading,
+        world.max_turn,
+        bits,
+        poses,
+        turns,
+        moved,
+        attract,
+        dist,
+        hue,
+        contact,
+        world._near,
+        *world._sense_args,
+        *world._move_args,
+        *brain.quiet_args(learn),
+    )
+    if end > t:
+        brain.quiet_done(end - t, turn)
+    if status == TOUCH:
+        return Span(end, status, world.settle_compiled_move(mv, x, y, heading, win, count, qx, qy))
+    if end > t:
+        world._pose[0], world._pose[1], world._pose[2] = x, y, heading
+    return Span(end, status, None)
+
+
+@jit
+def _run(
+    t: int,
+    stop: int,
+    x: float,
+    y: float,
+    heading: float,
+    max_turn: float,
+    bits: IntArray,
+    poses: FloatArray,
+    turns: FloatArray,
+    moved_out: FloatArray,
+    attract: IntArray,
+    distance: FloatArray,
+    hue: FloatArray,
+    contact: FloatArray,
+    near: IntArray,
+    off_cos: FloatArray,
+    off_sin: FloatArray,
+    max_dist: float,
+    radius: float,
+    sensor_range: float,
+    packed: FloatArray,
+    cell_start: IntArray,
+    cell_edges: IntArray,
+    grid_geom: FloatArray,
+    grid_shape: IntArray,
+    active: NDArray[np.bool_],
+    edge_hue: FloatArray,
+    tols: FloatArray,
+    speed: float,
+    m_radius: float,
+    contact_tol: float,
+    contact_eps: float,
+    grid_pad: float,
+    m_packed: FloatArray,
+    m_cell_start: IntArray,
+    m_cell_edges: IntArray,
+    m_grid_geom: FloatArray,
+    m_grid_shape: IntArray,
+    m_active: NDArray[np.bool_],
+    barrier: FloatArray,
+    windows: IntArray,
+    centres: IntArray,
+    pi_w: FloatArray,
+    pi_u: FloatArray,
+    pi_e: FloatArray,
+    ci_w: FloatArray,
+    ci_m: FloatArray,
+    ar_w: FloatArray,
+    rr_w: FloatArray,
+    act_w: FloatArray,
+    directions: FloatArray,
+    h: FloatArray,
+    map_rate: FloatArray,
+    prev_distance: FloatArray,
+    prev_hue: FloatArray,
+    fpar: FloatArray,
+    ipar: IntArray,
+    x_d: FloatArray,
+    x_h: FloatArray,
+    silent: NDArray[np.bool_],
+    pi_win: IntArray,
+    ci_win: IntArray,
+    out: FloatArray,
+    y_act: FloatArray,
+    thresh: FloatArray,
+) -> tuple[int, int, float, float, float, float, int, int, float, float, float]:
+    q = pi_w.shape[0]
+    turn = 0.0
+    while t < stop:
+        # world.sense(): no contact is pending, so the contact sensor is -1
+        hr = math.radians(heading)
+        kernels.sense(
+            x,
+            y,
+            math.cos(hr),
+            math.sin(hr),
+            -1,
+            distance,
+            hue,
+            contact,
+            off_cos,
+            off_sin,
+            max_dist,
+            radius,
+            sensor_range,
+            packed,
+            cell_start,
+            cell_edges,
+            grid_geom,
+            grid_shape,
+            active,
+            edge_hue,
+            tols,
+        )
+        # brain.step(..., innate=0)
+        turn = cq.quiet_core(
+            distance,
+            hue,
+            contact,
+            windows,
+            centres,
+            pi_w,
+            pi_u,
+            pi_e,
+            ci_w,
+            ci_m,
+            ar_w,
+            rr_w,
+            act_w,
+            directions,
+            h,
+            map_rate,
+            prev_distance,
+            prev_hue,
+            fpar,
+            ipar,
+            x_d,
+            x_h,
+            silent,
+            pi_win,
+            ci_win,
+            out,
+            y_act,
+            thresh,
+        )
+        if turn != turn:
+            return t, BRAIN, 0.0, x, y, heading, -1, 0, 0.0, 0.0, turn
+        a = np.int64(0)
+        for c in range(q):
+            if out[c] > 0.0:
+                a += bits[c]
+        attract[t] = a
+        # world.step(turn): clamp, wrap_deg (exact: |heading + turn| <= 360), move
+        tc = min(max(turn, -max_turn), max_turn)
+        hd = heading + tc
+        if hd > 180.0:
+            hd -= 360.0
+        elif hd <= -180.0:
+            hd += 360.0
+        hr = math.radians(hd)
+        mv, x, y, win, count, qx, qy = kernels.move(
+            x,
+            y,
+            math.cos(hr),
+            math.sin(hr),
+            near,
+            speed,
+            m_radius,
+            contact_tol,
+            contact_eps,
+            grid_pad,
+            m_packed,
+            m_cell_start,
+            m_cell_edges,
+            m_grid_geom,
+            m_grid_shape,
+            m_active,
+            barrier,
+        )
+        heading = hd
+        poses[t + 1, 0] = x
+        poses[t + 1, 1] = y
+        poses[t + 1, 2] = heading
+        turns[t] = turn
+        moved_out[t] = mv
+        t += 1
+        if win >= 0:
+            return t, TOUCH, mv, x, y, heading, win, count, qx, qy, turn
+    return t, END, 0.0, x, y, heading, -1, 0, 0.0, 0.0, turn

@@ -1,0 +1,1 @@
+"""Storage below everything else: atomic writes and `.npz` archives (no colornav imports)."""

@@ -1,0 +1,58 @@
+"""Atomic writes: a reader sees the old file or the new one, never half of either.
+
+Each writer makes a temp file in the target's folder, fsyncs it, gives it the permissions a plain
+open() would have, and renames it over the target (os.replace).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+
+def _read_umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+_UMASK = _read_umask()  # read once, at import, while nothing else runs
+
+
+def make_readable(path: Path) -> None:
+    """Give a temp file the permissions a plain open() would have (mkstemp makes it 0600)."""
+    os.chmod(path, 0o666 & ~_UMASK)
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write `data` to `path` so that readers see the old file or the new one, never a mix."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        make_readable(Path(tmp))
+        os.replace(tmp, path)
+    except OSError as exc:
+        Path(tmp).unlink(missing_ok=True)
+        if exc.errno and exc.filename is None:  # a failed write (disk full) names no file
+            raise OSError(exc.errno, exc.strerror, str(path)) from exc
+        raise
+    except BaseException:
+        # Never leave the temp file behind, whatever interrupted us (disk full, KeyboardInterrupt).
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def atomic_write_json(path: Path, obj: Any) -> None:
+    """Sorted keys and a fixed indent, so equal objects give equal bytes."""
+    atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=True, allow_nan=False) + "\n")

@@ -1,0 +1,239 @@
+"""The sweep engine: runs `colornav.sweep.job.run_job` over many jobs on Dask distributed.
+
+`run_jobs` is the one entry point (re-exported as `colornav.sweep.run_jobs`; `colornav reproduce`
+uses it too). Without a scheduler address it starts a `LocalCluster` of single-threaded worker
+processes and shuts it down afterwards; with one it connects to a running cluster. Finished jobs
+are found on disk first and never submitted. A job that raises is retried by Dask (`retries=`);
+a job whose worker process dies is rescheduled by Dask on another worker (that does not use up a
+retry). After the last attempt the failure is recorded in the job's folder and the sweep goes on.
+
+Imports Dask only inside the functions: without the `sweep` extra, `workers=0` (in-process,
+serial) still works.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import traceback as tb_module
+from collections.abc import Callable, Sequence
+from contextlib import ExitStack
+from typing import Any
+
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+from colornav.sweep.job import (
+    TMP,
+    Job,
+    completed_record,
+    one_line,
+    read_attempts,
+    record_failure,
+    reset_attempts,
+    run_job,
+)
+
+# Each job is single-threaded NumPy; several BLAS/numba threads per worker would only fight
+# over the cores the other workers use.
+WORKER_ENV = {
+    "OMP_NUM_THREADS": "1",
+    "MKL_NUM_THREADS": "1",
+    "OPENBLAS_NUM_THREADS": "1",
+    "NUMBA_NUM_THREADS": "1",
+}
+
+Record = dict[str, Any]
+
+
+def default_workers() -> int:
+    try:
+        return max(len(os.sched_getaffinity(0)), 1)
+    except AttributeError:  # not on Linux
+        return max(os.cpu_count() or 1, 1)
+
+
+class _Bar:
+    """One rich bar over jobs: done / running / failed; silent when not a terminal."""
+
+    def __init__(self, total: int, enabled: bool) -> None:
+        console = Console(stderr=True)
+        self.progress = Progress(
+            TextColumn("sweep"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("{task.fields[state]}"),
+            TimeElapsedColumn(),
+            console=console,
+            disable=not (enabled and console.is_terminal),
+            transient=False,
+        )
+        self.task = self.progress.add_task("sweep", total=total, state="")
+        self.done = self.failed = self.reused = self.running = 0
+
+    def __enter__(self) -> _Bar:
+        self.progress.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.progress.stop()
+
+    def update(self, record: Record | None = None, running: int | None = None) -> None:
+        if record is not None:
+            self.done += 1
+            self.failed += record["status"] != "ok"
+            self.reused += bool(record.get("reused"))
+        if running is not None:
+            self.running = running
+        state = f"running {self.running}  failed {self.failed}"
+        if self.reused:
+            state += f"  (already done {self.reused})"
+        self.progress.update(self.task, completed=self.done, state=state)
+
+
+def _fail(job: Job, exc: BaseException, tb: Any = None) -> Record:
+    text = "".join(tb_module.format_tb(tb)) if tb is not None else None
+    return record_failure(job, one_line(exc), max(read_attempts(job), 1), text)
+
+
+def _run_serial(
+    pending: Sequence[tuple[int, Job]],
+    retries: int,
+    fn: Callable[[Job], Record],
+    done: Callable[[int, Record], None],
+) -> None:
+    for i, job in pending:
+        for attempt in range(retries + 1):
+            try:
+                rec = fn(job)
+                break
+            except Exception as exc:  # a failed job must not stop the sweep
+                if attempt == retries:
+                    rec = _fail(job, exc, exc.__traceback__)
+        done(i, rec)
+
+
+def _run_dask(
+    pending: Sequence[tuple[int, Job]],
+    workers: int,
+    scheduler: str | None,
+    retries: int,
+    fn: Callable[[Job], Record],
+    done: Callable[[int, Record], None],
+    bar: _Bar,
+    quiet: bool,
+) -> None:
+    import distributed
+
+    # Failures are reported in the summary and job.json (with the traceback); distributed's own
+    # log lines (a traceback per failed attempt) would only scramble the progress bar.
+    level = logging.CRITICAL
+    logging.getLogger("distributed").setLevel(logging.CRITICAL if quiet else logging.ERROR)
+    with ExitStack() as stack:
+        if scheduler is None:
+            cluster = stack.enter_context(
+                distributed.LocalCluster(
+                    n_workers=workers,
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=None,
+                    silence_logs=level,
+                    env=WORKER_ENV,
+                )
+            )
+            client = stack.enter_context(distributed.Client(cluster))
+        else:
+            client = stack.enter_context(distributed.Client(scheduler, timeout="30s"))
+        token = os.urandom(4).hex()  # keys unique per invocation on a shared scheduler
+        seed_rank = {s: r for r, s in enumerate(dict.fromkeys(j.seed for _, j in pending))}
+        futures = {
+            client.submit(
+                fn,
+                job,
+                key=f"colornav-{job.job_id}-{token}",
+                retries=retries,
+                pure=False,
+                # Seed-major order: a half-finished sweep has every setting at the first seeds.
+                priority=-seed_rank[job.seed],
+            ): (i, job)
+            for i, job in pending
+        }
+        left = set(futures)
+        while left:
+            try:
+                finished, _ = distributed.wait(left, timeout=1.0, return_when="FIRST_COMPLETED")
+            except TimeoutError:
+                finished = set()
+            for fut in finished:
+                left.discard(fut)
+                i, job = futures[fut]
+                try:
+                    rec = fut.result()
+                except Exception as exc:
+                    rec = _fail(job, exc, fut.traceback() if fut.status == "error" else None)
+                done(i, rec)
+            processing = client.processing()
+            bar.update(running=min(sum(len(v) for v in processing.values()), len(left)))
+
+
+def run_jobs(
+    jobs: Sequence[Job],
+    workers: int | None = None,
+    scheduler: str | None = None,
+    retries: int = 2,
+    progress: bool = True,
+    quiet: bool = False,
+    fn: Callable[[Job], Record] | None = None,
+) -> list[Record]:
+    """Run every job (skipping finished ones) and return their records, in job order.
+
+    `workers`: LocalCluster worker processes (default: the usable cores); 0 runs the jobs in this
+    process, one after the other, without Dask. `scheduler`: address of a running Dask scheduler
+    (`tcp://host:8786`); `workers` is then ignored. `retries`: extra attempts for a job that
+    raises. `fn`: the job function (default `colornav.sweep.job.run_job`; tests pass others).
+    A record is the job's job.json content plus `"reused"` (true when found finished on disk).
+    """
+
+    if retries < 0:
+        raise ValueError("retries must be >= 0")
+    ids = [j.job_id for j in jobs]
+    if len(set(ids)) != len(ids):
+        raise ValueError("two jobs with the same job_id would share a run folder")
+    fn = fn or run_job
+    results: list[Record | None] = [None] * len(jobs)
+    pending: list[tuple[int, Job]] = []
+    for i, job in enumerate(jobs):
+        rec = completed_record(job)
+        if rec is not None:
+            results[i] = {**rec, "reused": True}
+        else:
+            reset_attempts(job)
+            pending.append((i, job))
+
+    with _Bar(len(jobs), progress and not quiet) as bar:
+        for rec in results:
+            if rec is not None:
+                bar.update(rec)
+
+        def done(i: int, rec: Record) -> None:
+            # Computed by this sweep even if the job found its folder finished (a rescheduled
+            # duplicate of an attempt whose result was lost with its worker).
+            rec = {**rec, "reused": False}
+            results[i] = rec
+            bar.update(rec)
+
+        if pending and scheduler is None and workers == 0:
+            _run_serial(pending, retries, fn, done)
+        elif pending:
+            n = default_workers() if workers is None else workers
+            if n < 1:
+                raise ValueError("workers must be >= 1 (or 0 for in-process)")
+            # More worker processes than jobs would only cost start-up time.
+            _run_dask(pending, min(n, len(pending)), scheduler, retries, fn, done, bar, quiet)
+    for job in jobs[:1]:  # tidy: the temp folder is empty unless another sweep is running
+        try:
+            (job.run_dir.parent / TMP).rmdir()
+        except OSError:
+            pass
+    assert all(r is not None for r in results)
+    return [r for r in results if r is not None]
