@@ -2,13 +2,13 @@
 
 Usage: .venv/bin/python experiments/attraction_probe.py [--seeds 8] [--variant main]
        [brain.key=value ...]
-Variants (as colornav.reproduce.variants builds them, same scenario texts and repeats):
+Variants (as colornav.reproduce.study.variants builds them, same scenario texts and repeats):
 main, no-proximity, no-colour, swapped. Each seed trains the brain exactly as
 colornav.reproduce.protocol.run_protocol does, then tests it and its control with learning off.
 Printed per seed and as median [95% bootstrap interval] (share for spatial stages):
 
-- the claim metrics of colornav.reproduce.claims.seed_metrics (transfer ratio, captures, discrimination,
-  contacts before seeking, spatial first captures);
+- the claim metrics of colornav.reproduce.claims.seed_metrics (transfer ratio, captures,
+  discrimination, contacts before seeking, spatial first captures);
 - `ar_on_repulsive`: share of transfer-test iterations in which an AR neuron is active in a
   column whose centre sensor sees a repulsive hue (attraction to walls), and the median u of
   the PI winner in those columns;
@@ -29,13 +29,19 @@ from multiprocessing import Pool
 from typing import Any
 
 import numpy as np
-import yaml
 
+from colornav.brain.wiring import column_centres
 from colornav.reproduce.claims import bootstrap, seed_metrics
-from colornav.reproduce.protocol import _targets_of, make_brain, run_pass
+from colornav.reproduce.protocol import make_brain, nearest_target, run_pass
 from colornav.reproduce.study import variant_spec, variants
-from colornav.scenario import apply_overrides, dump_scenario_yaml, parse_scenario
-from colornav.world.arena import World
+from colornav.scenario import apply_overrides, dump_scenario_yaml, parse_override, parse_scenario
+from colornav.world import World
+
+
+def targets_of(stage: Any, scenario: Any) -> dict[str, Any]:
+    """The stage's target count and nearest target, as the protocol's test entries hold them."""
+    world = World(stage, scenario.classes, scenario.robot)
+    return {"targets": int(world.objects.attractive.sum()), "nearest": nearest_target(world)}
 
 
 def job(args: tuple[dict[str, Any], int]) -> dict[str, Any]:
@@ -56,7 +62,7 @@ def job(args: tuple[dict[str, Any], int]) -> dict[str, Any]:
     for role, sc in tests.items():
         entries = []
         for st in sc.curriculum:
-            entry: dict[str, Any] = {"stage": st.name, **_targets_of(st, sc)}
+            entry: dict[str, Any] = {"stage": st.name, **targets_of(st, sc)}
             for who, b in (("trained", brain), ("control", control)):
                 world = World(st, sc.classes, sc.robot)
                 res = run_pass(copy.deepcopy(b), world, st.iterations, learn=False)
@@ -91,7 +97,7 @@ def _diag(brain: Any, world: World, iterations: int) -> dict[str, float]:
     beh = np.asarray(world.objects.behaviours)
     hues = np.asarray(world.objects.hues, dtype=float)
     rep_hues = np.unique(hues[beh < 0])
-    centres = brain._centres
+    centres = column_centres(brain.n_sensors, brain.params.columns)
     on_rep = any_ar = 0
     us: list[float] = []
     innate = 0
@@ -144,9 +150,7 @@ def main() -> None:
     )
     ap.add_argument("sets", nargs="*")
     a = ap.parse_args()
-    brain = {
-        k.removeprefix("brain."): yaml.safe_load(v) for k, v in (s.split("=", 1) for s in a.sets)
-    }
+    brain = {k.removeprefix("brain."): v for k, v in map(parse_override, a.sets)}
     v = next(x for x in variants("default", brain) if x.name == a.variant)
     spec = variant_spec(v, quick=False)
     if a.flip_hues:

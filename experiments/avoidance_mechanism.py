@@ -17,11 +17,10 @@ import argparse
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from colornav.reproduce.protocol import make_brain, run_pass
-from colornav.scenario import load_scenario
-from colornav.world.arena import World
+from colornav.scenario import load_scenario, parse_override
+from colornav.world import World
 
 SC = Path(__file__).resolve().parents[1] / "scenarios" / "corridors.yaml"
 COLS = [0, 4, 8, 10, 12, 14, 16, 20, 24]
@@ -36,9 +35,7 @@ def main() -> None:
     ap.add_argument("--show", type=int, default=3)
     ap.add_argument("sets", nargs="*")
     a = ap.parse_intermixed_args()
-    brain = {
-        k.removeprefix("brain."): yaml.safe_load(v) for k, v in (s.split("=", 1) for s in a.sets)
-    }
+    brain = {k.removeprefix("brain."): v for k, v in map(parse_override, a.sets)}
     sc = load_scenario(SC)
     stages = {st.name: st for st in sc.curriculum}
     b = make_brain(sc, brain, a.seed)

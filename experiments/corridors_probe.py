@@ -11,11 +11,10 @@ from multiprocessing import Pool
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from colornav.reproduce.protocol import make_brain, run_pass
-from colornav.scenario import load_scenario
-from colornav.world.arena import World
+from colornav.scenario import load_scenario, parse_override
+from colornav.world import World
 
 SC = Path(__file__).resolve().parents[1] / "scenarios" / "corridors.yaml"
 REPEATS = (2, 2, 1, 1)
@@ -40,9 +39,7 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=6)
     ap.add_argument("sets", nargs="*")
     a = ap.parse_args()
-    brain = {
-        k.removeprefix("brain."): yaml.safe_load(v) for k, v in (s.split("=", 1) for s in a.sets)
-    }
+    brain = {k.removeprefix("brain."): v for k, v in map(parse_override, a.sets)}
     with Pool(2) as pool:
         res = pool.map(job, [(brain, s) for s in range(a.seeds)])
     coll = np.array([r[0] for r in res])

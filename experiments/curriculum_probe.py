@@ -10,7 +10,8 @@ Usage:
 cannot express without a second stage name. Prints the median collisions per 1000 iterations of
 every pass, the untrained control's rate (learning off) in the first world, and for 1a (last /
 first), 1b (last pass per 1000) and 1c (coverage last / first) the median over seeds with a 95%
-percentile bootstrap interval (colornav.reproduce.claims.bootstrap), and the per-seed last-pass values.
+percentile bootstrap interval (colornav.reproduce.claims.bootstrap), and the per-seed last-pass
+values.
 """
 
 from __future__ import annotations
@@ -20,12 +21,11 @@ from multiprocessing import Pool
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from colornav.reproduce.claims import bootstrap
 from colornav.reproduce.protocol import make_brain, run_pass
-from colornav.scenario import load_scenario
-from colornav.world.arena import World
+from colornav.scenario import load_scenario, parse_override
+from colornav.world import World
 
 SC = Path(__file__).resolve().parents[1] / "scenarios"
 
@@ -62,9 +62,7 @@ def main() -> None:
     ap.add_argument("--order", default="wide-ring:2,narrow-ring:2,blocks:1,hexagon-ring:1")
     ap.add_argument("sets", nargs="*")
     a = ap.parse_args()
-    brain = {
-        k.removeprefix("brain."): yaml.safe_load(v) for k, v in (s.split("=", 1) for s in a.sets)
-    }
+    brain = {k.removeprefix("brain."): v for k, v in map(parse_override, a.sets)}
     order = [(s.split(":")[0], int(s.split(":")[1])) for s in a.order.split(",")]
     with Pool(2) as pool:
         seeds = range(a.first_seed, a.first_seed + a.seeds)

@@ -19,15 +19,14 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from stability_probe import ROOT  # noqa: E402
 
 from colornav.brain import Brain  # noqa: E402
 from colornav.reproduce.protocol import make_brain, run_pass  # noqa: E402
-from colornav.scenario import load_scenario  # noqa: E402
-from colornav.world.arena import World  # noqa: E402
+from colornav.scenario import load_scenario, parse_override  # noqa: E402
+from colornav.world import World  # noqa: E402
 
 TRAIN = [
     ("corridors", "hexagon-ring", 1),
@@ -94,9 +93,7 @@ def main() -> None:
     ap.add_argument("--extra", type=int, default=24000)
     ap.add_argument("sets", nargs="*")
     a = ap.parse_intermixed_args()
-    brain = {
-        k.removeprefix("brain."): yaml.safe_load(v) for k, v in (s.split("=", 1) for s in a.sets)
-    }
+    brain = {k.removeprefix("brain."): v for k, v in map(parse_override, a.sets)}
     scs = {n: load_scenario(ROOT / f"{n}.yaml") for n in ("corridors", "targets", "transfer")}
     rows: dict[str, list[float]] = {}
     for seed in range(a.first_seed, a.first_seed + a.seeds):

@@ -16,11 +16,10 @@ from multiprocessing import Pool
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from colornav.reproduce.claims import seed_metrics
 from colornav.reproduce.protocol import run_protocol
-from colornav.scenario import apply_overrides, load_scenario
+from colornav.scenario import apply_overrides, load_scenario, parse_override
 
 ROOT = Path(__file__).resolve().parents[1] / "scenarios"
 
@@ -73,8 +72,7 @@ def main() -> None:
     ap.add_argument("--repeat", action="append", default=[], help="STAGE=N")
     ap.add_argument("sets", nargs="*")
     a = ap.parse_args()
-    pairs = (s.split("=", 1) for s in a.sets)
-    brain = {k.removeprefix("brain."): yaml.safe_load(v) for k, v in pairs}
+    brain = {k.removeprefix("brain."): v for k, v in map(parse_override, a.sets)}
     scale = {k: int(v) for k, v in (s.split("=") for s in a.repeat)}
     sp = spec(brain, a.swapped, scale)
     t0 = time.time()

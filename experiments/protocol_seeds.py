@@ -5,7 +5,7 @@ Usage: .venv/bin/python experiments/protocol_seeds.py [--seeds 10] [--first-seed
            [--repeat STAGE=N ...] [--jobs 1] [--split 10] [brain.key=value ...]
 Same jobs as experiments/probe.py (colornav.reproduce.protocol.run_protocol, metrics of
 colornav.reproduce.claims.seed_metrics); without --repeat it uses the reproduction's repeats
-(colornav.reproduce.Variant), so its numbers are those `colornav reproduce` computes.
+(colornav.reproduce.study.Variant), so its numbers are those `colornav reproduce` computes.
 """
 
 from __future__ import annotations
@@ -16,13 +16,13 @@ from multiprocessing import Pool
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from probe import job, spec  # noqa: E402
 
 from colornav.reproduce.claims import bootstrap  # noqa: E402
 from colornav.reproduce.study import Variant  # noqa: E402
+from colornav.scenario import parse_override  # noqa: E402
 
 KEYS = (
     "last_over_first",
@@ -43,9 +43,7 @@ def main() -> None:
     ap.add_argument("--split", type=int, default=0, help="also print medians per N seeds")
     ap.add_argument("sets", nargs="*")
     a = ap.parse_args()
-    brain = {
-        k.removeprefix("brain."): yaml.safe_load(v) for k, v in (s.split("=", 1) for s in a.sets)
-    }
+    brain = {k.removeprefix("brain."): v for k, v in map(parse_override, a.sets)}
     repeats = {k: int(v) for k, v in (s.split("=") for s in a.repeat)} or dict(
         Variant("main", "", {}).repeats
     )

@@ -20,12 +20,12 @@ import copy
 from collections import defaultdict
 
 import numpy as np
-import yaml
 
+from colornav.brain.wiring import column_centres
 from colornav.reproduce.protocol import make_brain, run_pass
 from colornav.reproduce.study import variant_spec, variants
-from colornav.scenario import parse_scenario
-from colornav.world.arena import World
+from colornav.scenario import parse_override, parse_scenario
+from colornav.world import World
 
 
 def train(spec: dict, seed: int):  # type: ignore[no-untyped-def]
@@ -51,9 +51,7 @@ def main() -> None:
     ap.add_argument("--control", action="store_true", help="test the untrained brain instead")
     ap.add_argument("sets", nargs="*")
     a = ap.parse_args()
-    block = {
-        k.removeprefix("brain."): yaml.safe_load(v) for k, v in (s.split("=", 1) for s in a.sets)
-    }
+    block = {k.removeprefix("brain."): v for k, v in map(parse_override, a.sets)}
     v = next(x for x in variants("default", block) if x.name == a.variant)
     spec = variant_spec(v, quick=False)
     if a.control:
@@ -70,6 +68,7 @@ def main() -> None:
     rep_h = np.unique(hues[beh < 0])
     att_h = np.unique(hues[beh > 0])
     q = b.params.columns
+    centres = column_centres(b.n_sensors, q)
     ar_n = np.zeros(q)
     rr_n = np.zeros(q)
     seen: dict[int, list[tuple[str, float, float, float]]] = defaultdict(list)
@@ -87,14 +86,14 @@ def main() -> None:
         ar_n += tr.ar > 0
         rr_n += tr.rr > 0
         for c in np.flatnonzero(tr.ar > 0):
-            h = obs.hue[b._centres[c]]
+            h = obs.hue[centres[c]]
             kind = "none" if h < 0 else ("wall" if np.isclose(h, rep_h).any() else "target")
             if kind == "none" and np.isclose(obs.hue[b.column_windows[c]], att_h[:, None]).any():
                 kind = "target-in-window"
             ci = tr.ci_winner[c]
             w_ar = b.ar_weights[c, ci] if ci >= 0 else np.nan
             seen[int(c)].append(
-                (kind, float(obs.distance[b._centres[c]]), b.pi_u[c, tr.pi_winner[c]], w_ar)
+                (kind, float(obs.distance[centres[c]]), b.pi_u[c, tr.pi_winner[c]], w_ar)
             )
         s = world.step(turn)
         innate = int(s.behaviour)

@@ -14,21 +14,17 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from colornav.reproduce.protocol import make_brain, run_pass
-from colornav.scenario import load_scenario
-from colornav.world.arena import World
+from colornav.scenario import load_scenario, parse_override
+from colornav.world import World
 
 ROOT = Path(__file__).resolve().parents[1] / "scenarios"
 
 
 def main() -> None:
     seed = int(sys.argv[1]) if len(sys.argv) > 1 else 0
-    brain = {
-        k.removeprefix("brain."): yaml.safe_load(v)
-        for k, v in (s.split("=", 1) for s in sys.argv[2:])
-    }
+    brain = {k.removeprefix("brain."): v for k, v in map(parse_override, sys.argv[2:])}
     sc = load_scenario(ROOT / "corridors.yaml")
     tg = load_scenario(ROOT / "targets.yaml")
     sp = load_scenario(ROOT / "spatial.yaml")

@@ -24,11 +24,10 @@ import argparse
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from colornav.reproduce.protocol import make_brain
-from colornav.scenario import load_scenario
-from colornav.world.arena import World
+from colornav.scenario import load_scenario, parse_override
+from colornav.world import World
 
 ROOT = Path(__file__).resolve().parents[1] / "scenarios"
 ORDER = (
@@ -115,9 +114,7 @@ def main() -> None:
     ap.add_argument("--quiet", action="store_true")
     ap.add_argument("sets", nargs="*")
     a = ap.parse_intermixed_args()
-    brain = {
-        k.removeprefix("brain."): yaml.safe_load(v) for k, v in (s.split("=", 1) for s in a.sets)
-    }
+    brain = {k.removeprefix("brain."): v for k, v in map(parse_override, a.sets)}
     order = [(x, y, int(z)) for x, y, z in (item.split(":") for item in a.order.split(","))]
     per_seed = []
     for seed in range(a.first_seed, a.first_seed + a.seeds):

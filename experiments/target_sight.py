@@ -14,13 +14,13 @@ import argparse
 import copy
 
 import numpy as np
-import yaml
 from shapely.geometry import Point
 
+from colornav.brain.wiring import column_centres
 from colornav.reproduce.protocol import make_brain, run_pass
 from colornav.reproduce.study import variant_spec, variants
-from colornav.scenario import parse_scenario
-from colornav.world.arena import World
+from colornav.scenario import parse_override, parse_scenario
+from colornav.world import World
 
 
 def main() -> None:
@@ -30,9 +30,7 @@ def main() -> None:
     ap.add_argument("--variant", default="main")
     ap.add_argument("sets", nargs="*")
     a = ap.parse_args()
-    block = {
-        k.removeprefix("brain."): yaml.safe_load(v) for k, v in (s.split("=", 1) for s in a.sets)
-    }
+    block = {k.removeprefix("brain."): v for k, v in map(parse_override, a.sets)}
     v = next(x for x in variants("default", block) if x.name == a.variant)
     spec = variant_spec(v, quick=False)
     for seed in (int(s) for s in a.seeds.split(",")):
@@ -77,7 +75,7 @@ def main() -> None:
                 on = np.asarray(hits)
                 if on.any():
                     seen += 1
-                    cen = on[brain._centres]
+                    cen = on[column_centres(brain.n_sensors, brain.params.columns)]
                     at_centre += bool(cen.any())
                     attracted += bool((tr.ar[cen] > 0).any())
             innate = int(world.step(turn).behaviour)
