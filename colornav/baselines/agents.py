@@ -13,6 +13,7 @@ from numpy.typing import NDArray
 
 from colornav.baselines.braitenberg import BraitenbergAgent
 from colornav.envs.colornav_env import ColorNavEnv
+from colornav.run.driver import decide
 from colornav.run.training import new_brain, seed_streams
 
 AGENTS = ("paper", "random", "braitenberg", "ppo")
@@ -60,7 +61,7 @@ class PaperAgent:
         if o is None:
             raise RuntimeError("PaperAgent.act: the environment has not been reset")
         innate = int(info.get("behaviour", 0))
-        return float(self.brain.step(o.distance, o.hue, o.contact, innate, learn=True))
+        return float(decide(self.brain, o, innate, learn=True))  # the brain half of an iteration
 
 
 def make_agent(name: str, env: ColorNavEnv, seed: int) -> Agent:

@@ -31,12 +31,13 @@ from shapely.geometry import Point, Polygon, box
 from colornav.brain import Brain
 from colornav.brain.params import preset_params
 from colornav.reproduce.claims import reactive_capture
-from colornav.run import fastloop, rundir
+from colornav.run import rundir
+from colornav.run.driver import Driver
 from colornav.run.state import Tally
 from colornav.run.training import seed_streams
 from colornav.scenario import Scenario, StageSpec
 from colornav.store import npz
-from colornav.world.arena import StepResult, World
+from colornav.world.arena import World
 
 TRAJ = "traj"
 
@@ -59,54 +60,16 @@ def free_cells(world: World) -> int:
 def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[str, Any]:
     """One pass from the stage's start: the paper's loop, with everything the claims need.
 
-    Quiet iterations (no contact pending) run in compiled spans (`colornav.run.fastloop`) when the
-    brain and the world have the compiled path; contact iterations, and every iteration of any
-    other configuration, run step by step. Both give the same bits (tests/test_fastloop.py).
+    The iterations run through `colornav.run.driver` (quiet ones in compiled spans when the
+    brain and the world have the compiled path; the same bits either way, tests/test_fastloop.py),
+    the whole pass into one trace: the reactive-capture test looks back along it.
     """
     world.reset()
-    poses = np.empty((iterations + 1, 3), dtype=np.float64)
-    poses[0] = world.pose
-    turns = np.empty(iterations, dtype=np.float64)
-    moved = np.empty(iterations, dtype=np.float64)
-    contact = np.zeros(iterations, dtype=np.int8)  # behaviour at the end of each step
-    attract = np.zeros(iterations, dtype=np.int64)  # bit k: AR neuron k active in the step
     bits = np.left_shift(np.int64(1), np.arange(brain.params.columns, dtype=np.int64))
-    collisions: list[int] = []
-    captures: list[tuple[int, int]] = []
-    fast = fastloop.available(brain, world)
-
-    def record(t: int, step: StepResult) -> int:
-        contact[t] = step.behaviour
-        if step.collision:
-            collisions.append(t)
-        if step.captured >= 0:
-            captures.append((t, int(step.captured)))
-        return int(step.behaviour)
-
-    innate = 0
-    t = 0
-    while t < iterations:
-        if fast and innate == 0 and world.quiet:
-            span = fastloop.run_quiet(
-                brain, world, learn, t, iterations, poses, turns, moved, attract, bits
-            )
-            t = span.t
-            if span.step is not None:
-                innate = record(t - 1, span.step)
-            if span.status != fastloop.BRAIN or t >= iterations:
-                continue
-        # One iteration step by step (a contact, a near-tie, or no compiled path).
-        obs = world.sense()
-        turn = brain.step(obs.distance, obs.hue, obs.contact, innate, learn=learn)
-        ar = brain.last_ar()
-        if ar is not None:
-            attract[t] = int(bits[ar > 0.0].sum())
-        step = world.step(turn)
-        innate = record(t, step)
-        poses[t + 1] = world.pose
-        turns[t] = turn
-        moved[t] = step.moved
-        t += 1
+    tr = Driver(brain, world, learn, iterations, bits).run(iterations)
+    poses, turns, moved, contact, attract = tr.poses, tr.turns, tr.moved, tr.behaviour, tr.attract
+    collisions = [t for t, step in tr.contacts if step.collision]
+    captures = [(t, int(step.captured)) for t, step in tr.contacts if step.captured >= 0]
     tally = Tally()
     tally.add_steps(
         contact,

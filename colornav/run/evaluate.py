@@ -25,8 +25,11 @@ from typing import Any
 
 from colornav.brain import Brain
 from colornav.run.context import new_world, untrained_brain
-from colornav.run.state import Tally, cell_of
+from colornav.run.driver import Driver
+from colornav.run.state import Tally
 from colornav.scenario import Scenario
+
+CHUNK = 4096  # iterations per Driver.run: its trace's arrays, ~200 kB
 
 KEYS = (
     "name",
@@ -94,19 +97,25 @@ def evaluate(
         world = new_world(stage, scenario)
         ids = world.objects.ids
         targets = int(world.objects.attractive.sum())
+        driver = Driver(brain, world, learn, CHUNK)
         for pass_no in range(1, (passes or stage.repeat) + 1):
             world.reset()
-            innate, tally, order = 0, Tally(), []
-            for _ in range(stage.iterations):
-                obs = world.sense()
-                turn = brain.step(obs.distance, obs.hue, obs.contact, innate, learn=learn)
-                step = world.step(turn)
-                innate = int(step.behaviour)
-                x, y, _heading = world.pose
-                captured = step.captured >= 0
-                tally.add(innate, step.collision, captured, step.moved, cell_of(x, y, cell))
-                if captured:
-                    order.append(ids[step.captured])
+            driver.begin()
+            tally, order = Tally(), []
+            for start in range(0, stage.iterations, CHUNK):
+                # --- the paper's loop (colornav.run.driver), then its counts ---------------
+                tr = driver.run(min(CHUNK, stage.iterations - start))
+                n, rows = tr.n, tr.after
+                tally.add_steps(
+                    tr.behaviour[:n],
+                    tr.collisions,
+                    tr.captures,
+                    tr.moved[:n],
+                    rows[:, 0],
+                    rows[:, 1],
+                    cell,
+                )
+                order += [ids[step.captured] for _, step in tr.contacts if step.captured >= 0]
             entries.append(_entry(stage.name, pass_no, tally, targets, order, len(tally.cells)))
     return {"stages": entries, "total": total_of(entries)}
 

@@ -7,10 +7,10 @@ Read `_loop` top to bottom: it is the whole experiment. Per iteration (architect
     step = world.step(turn)                                       # move or touch; step.behaviour
     innate = step.behaviour                                       # feeds the next brain step
 
-Between two contacts those three calls need no Python: when the brain and the world have the
-compiled path (`colornav.run.fastloop.available`), such quiet iterations run back to back in one
-compiled call up to the next window row, progress tick, checkpoint or the pass's end, with the
-same bits (colornav.run.book books both kinds; tests/test_train_spans.py).
+`colornav.run.driver.Driver` runs those iterations, up to the next window row, progress tick,
+checkpoint or the pass's end; between two contacts it runs quiet iterations back to back in one
+compiled call when the brain and the world have the compiled path, with the same bits
+(colornav.run.book books them; tests/test_train_spans.py).
 
 Everything else is bookkeeping that a researcher can trace: metrics.csv (a row per window and per
 pass), events.csv (a row per contact step), one trajectory .npz per pass, periodic checkpoints of
@@ -30,7 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from colornav.run import rundir
-from colornav.run.book import PROGRESS_TICK, StageBook
+from colornav.run.book import PROGRESS_TICK, StageBook, next_boundary
 from colornav.run.checkpoint import write_checkpoint
 from colornav.run.context import (
     KEEP_CHECKPOINTS,
@@ -47,6 +47,7 @@ from colornav.run.context import (
     spool_path,
     untrained_brain,
 )
+from colornav.run.driver import Driver
 from colornav.run.state import PassRecord, Tally
 from colornav.scenario import (
     Scenario,
@@ -80,11 +81,16 @@ class Interrupted(Exception):
 def _loop(r: Run) -> None:
     """Run the curriculum from `r.cursor` to the end (or to a stop request)."""
     sc, c = r.scenario, r.cursor
+
+    def halt() -> bool:  # a signal was caught: stop after this iteration, checkpoint, exit
+        return r.stop.signum is not None
+
     for stage_index in range(c.stage_index, len(sc.curriculum)):
         stage = sc.curriculum[stage_index]
         c.stage_index = stage_index
         world = new_world(stage, sc)
         book = StageBook(r, world, stage)
+        driver = Driver(r.brain, world, True, PROGRESS_TICK)
         task = _progress_task(r, stage, stage_index)
         for pass_no in range(c.pass_no, stage.repeat + 1):
             c.pass_no = pass_no
@@ -99,18 +105,11 @@ def _loop(r: Run) -> None:
             elif r.world_state is not None:
                 world.set_state(r.world_state)
                 r.world_state = None
-            book.one_step = False
+            driver.begin(c.innate)
             while c.iteration < stage.iterations:
-                if book.spans and not book.one_step and c.innate == 0 and world.quiet:
-                    # --- the paper's loop, quiet iterations in one compiled call ------------
-                    if book.span() == 0:
-                        continue  # the brain asked for its step-by-step path at once
-                else:
-                    # --- the paper's loop, one iteration ------------------------------------
-                    obs = world.sense()
-                    turn = r.brain.step(obs.distance, obs.hue, obs.contact, c.innate, learn=True)
-                    book.step(world.step(turn))
-                    book.one_step = False
+                # --- the paper's loop up to the next boundary (colornav.run.driver) ----------
+                trace = driver.run(next_boundary(r, stage) - c.iteration, halt)
+                book.book(trace, driver.innate)
                 # --- at an iteration boundary: window row, progress, checkpoint, signal -----
                 if c.iteration % r.window_size == 0:
                     r.metrics_row("window", stage, r.window, book.targets_left())
