@@ -288,3 +288,11 @@ def test_ppo_trains_through_the_env(ring: Scenario) -> None:
     assert rows == ppo_mod.run_ppo(ring, 0, 150, 50, ppo_kwargs=kwargs)  # seeded
     with pytest.raises(ValueError, match="--ppo n_stepz: not a PPO argument"):
         ppo_mod.check_ppo_kwargs({"n_stepz": 3})
+
+
+def test_paper_rows_through_drive_are_the_stepped_rows(ring: Scenario) -> None:
+    """`run_online("paper")` runs `ColorNavEnv.drive` (compiled spans): the rows of the paper
+    agent stepped through `env.step` by `run_agent`."""
+    env = ColorNavEnv(ring)
+    stepped = run_agent(env, PaperAgent(env, 4), 4, 1500, 100)
+    assert run_online(ColorNavEnv(ring), "paper", 4, 1500, 100) == stepped

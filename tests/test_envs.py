@@ -14,6 +14,7 @@ import colornav.envs
 from colornav.conventions import NO_HUE
 from colornav.envs import ENV_ID, ColorNavEnv
 from colornav.scenario import parse_scenario
+from colornav.world.arena import StepResult
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "scenarios" / "tiny.yaml"
@@ -228,3 +229,38 @@ def test_render_without_mode_warns_and_returns_none(two: object) -> None:
     env.reset(seed=0)
     with pytest.warns(UserWarning, match="render_mode"):
         assert env.render() is None
+
+
+@pytest.mark.parametrize(("source", "steps"), [("two", 1500), ("targets", 4000)])
+def test_drive_gives_the_paper_agents_steps(two: object, source: str, steps: int) -> None:
+    """`ColorNavEnv.drive` (the brain through colornav.run.driver, compiled spans) against the
+    paper agent stepped through `step`: every step's result, reward and ends, the same brain."""
+    from colornav.baselines.agents import PaperAgent
+
+    scenario = two if source == "two" else ROOT / "scenarios" / "targets.yaml"
+    stepped, driven = ColorNavEnv(scenario), ColorNavEnv(scenario)  # type: ignore[arg-type]
+    a, b = PaperAgent(stepped, 3), PaperAgent(driven, 3)
+    obs, info = stepped.reset(seed=0)
+    driven.reset(seed=0)
+    mine: list[tuple[object, float, bool, bool]] = []
+    theirs: list[tuple[object, float, bool, bool]] = []
+    while len(theirs) < steps:
+        obs, reward, terminated, truncated, info = stepped.step(
+            np.array([a.act(obs, info)], dtype=np.float64)
+        )
+        result = StepResult(*(info[k] for k in StepResult.__slots__))
+        theirs.append((result, reward, terminated, truncated))
+        if terminated or truncated:
+            obs, info = stepped.reset()
+    while len(mine) < steps:
+        out = driven.drive(b.brain, min(steps - len(mine), 700))  # cut mid-episode too
+        mine += out
+        if out[-1][2] or out[-1][3]:
+            driven.reset()
+    assert mine == theirs
+    assert any(r.captured >= 0 for r, *_ in mine)
+    if source == "two":
+        assert any(t for *_, t, _ in mine)  # an episode ended on its last capture
+    assert np.array_equal(driven.last_observation.distance, stepped.last_observation.distance)
+    for k, v in a.brain.state_dict().items():
+        np.testing.assert_array_equal(v, b.brain.state_dict()[k], err_msg=k)

@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from colornav.baselines.agents import AGENTS, Agent, make_agent
+from colornav.baselines.agents import AGENTS, Agent, PaperAgent, make_agent
 from colornav.baselines.curves import CURVE_COLUMNS, CurveRecorder, Targets
 from colornav.baselines.summary import CURVES, summarise, targets_dict, write_csv
 from colornav.envs.colornav_env import ColorNavEnv, reward_weights
@@ -46,7 +46,10 @@ def run_online(
     env: ColorNavEnv, agent_name: str, seed: int, steps: int, window: int
 ) -> list[dict[str, Any]]:
     """`steps` steps of a stepped agent (paper, random, braitenberg); its curve rows."""
-    return run_agent(env, make_agent(agent_name, env, seed), seed, steps, window)
+    agent = make_agent(agent_name, env, seed)
+    if isinstance(agent, PaperAgent):
+        return run_paper(env, agent, seed, steps, window)
+    return run_agent(env, agent, seed, steps, window)
 
 
 def run_agent(
@@ -63,6 +66,26 @@ def run_agent(
         rec.add(info, reward, terminated or truncated)
         if terminated or truncated:
             obs, info = env.reset()
+    rec.flush()
+    return rec.rows
+
+
+def run_paper(
+    env: ColorNavEnv, agent: PaperAgent, seed: int, steps: int, window: int
+) -> list[dict[str, Any]]:
+    """`run_agent` for the paper agent, its quiet iterations in compiled spans
+    (`ColorNavEnv.drive`, colornav.run.driver): the same rows and the same learned brain."""
+    rec = CurveRecorder(agent.name, seed, window)
+    env.reset(seed=seed)
+    done = 0
+    while done < steps:
+        outcomes = env.drive(agent.brain, steps - done)
+        for result, reward, terminated, truncated in outcomes:
+            info = {"collision": result.collision, "captured": result.captured}
+            rec.add(info, reward, terminated or truncated)
+        done += len(outcomes)
+        if outcomes[-1][2] or outcomes[-1][3]:  # the episode ended: the next one
+            env.reset()
     rec.flush()
     return rec.rows
 

@@ -16,12 +16,15 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
+from colornav.brain import Brain
 from colornav.conventions import NO_HUE
+from colornav.run.driver import Driver
 from colornav.scenario import Scenario, StageSpec, load_scenario
 from colornav.world.arena import Observation, StepResult, World
 
 DEFAULT_REWARD: dict[str, float] = {"capture": 1.0, "collision": -1.0, "step": 0.0}
 RENDER_WIDTH_IN = 6.0
+DRIVE_CHUNK = 4096  # iterations per Driver.run in `drive`
 RENDER_DPI = 100  # 600 pixels wide: enough to tell the objects and rays apart, cheap to draw
 
 
@@ -168,6 +171,8 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             low=-self.max_turn, high=self.max_turn, shape=(1,), dtype=np.float32
         )
         self._worlds: dict[int, World] = {}
+        self._drivers: dict[int, Driver] = {}  # `drive`'s, one per stage's world
+        self._behaviour = 0  # the last step's behaviour: the paper agent's next innate signal
         self._walk = 0  # position in the stage walk of the next reset
         self.episode = -1
         self.stage_index = -1
@@ -201,6 +206,7 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self.world = world
         self._targets = np.flatnonzero(world.objects.behaviours > 0)
         self.iteration = 0
+        self._behaviour = 0
         self._done = False
         return self._observe(), self._info(None)
 
@@ -218,18 +224,44 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             raise ValueError(f"action: expected one finite turn in degrees, got {action!r}")
         turn = min(max(float(a[0]), -self.max_turn), self.max_turn)
         result = self.world.step(turn)
-        self.iteration += 1
-        w = self.reward_weights
-        reward = w["step"]
-        if result.captured >= 0:
-            reward += w["capture"]
-        if result.collision:
-            reward += w["collision"]
         left = self.targets_left
-        terminated = self._targets.size > 0 and left == 0
-        truncated = not terminated and self.iteration >= self.current_stage.iterations
-        self._done = terminated or truncated
-        return self._observe(), float(reward), terminated, truncated, self._info(result, left)
+        reward, terminated, truncated = self._rules(result, left)
+        return self._observe(), reward, terminated, truncated, self._info(result, left)
+
+    def drive(
+        self, brain: Brain, steps: int, learn: bool = True
+    ) -> list[tuple[StepResult, float, bool, bool]]:
+        """Up to `steps` steps of this episode with `brain` turning, as `step(brain's turn)`
+        would run them (the paper agent's loop: innate = the last step's behaviour), through
+        `colornav.run.driver`: quiet iterations in compiled spans. Stops at the episode's end.
+        Returns (StepResult, reward, terminated, truncated) per step; `last_observation` is
+        then the next observation, as after `step`."""
+        if self.world is None or self._done:
+            raise RuntimeError(
+                "ColorNavEnv.drive: the episode is over (or never began); call reset()"
+            )
+        driver = self._drivers.get(self.stage_index)
+        if driver is None or driver.brain is not brain or driver.learn != learn:
+            driver = Driver(brain, self.world, learn, DRIVE_CHUNK)
+            self._drivers[self.stage_index] = driver
+        driver.innate = self._behaviour
+        steps = min(steps, self.current_stage.iterations - self.iteration)
+        left = self.targets_left
+
+        def halt() -> bool:  # every target captured: the episode terminates after this step
+            return self._targets.size > 0 and self.targets_left == 0
+
+        out: list[tuple[StepResult, float, bool, bool]] = []
+        while len(out) < steps and not self._done:
+            tr = driver.run(min(steps - len(out), DRIVE_CHUNK), halt)
+            contacts = dict(tr.contacts)
+            for i in range(tr.n):
+                result = contacts.get(i) or StepResult(-1, -1, 0, False, -1, float(tr.moved[i]))
+                left -= int(result.captured >= 0)
+                out.append((result, *self._rules(result, left)))
+        self._behaviour = driver.innate
+        self._observe()
+        return out
 
     def render(self) -> NDArray[np.uint8] | None:
         """The scene as `colornav show` draws it, at the current pose: (H, W, 3) uint8."""
@@ -268,6 +300,22 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         if self.stage_index < 0:
             raise RuntimeError("ColorNavEnv: call reset() first")
         return self.scenario.curriculum[self.stage_index]
+
+    def _rules(self, result: StepResult, left: int) -> tuple[float, bool, bool]:
+        """The episode's rules for one step that ended in `result` with `left` targets alive:
+        (reward, terminated, truncated)."""
+        self.iteration += 1
+        self._behaviour = int(result.behaviour)
+        w = self.reward_weights
+        reward = w["step"]
+        if result.captured >= 0:
+            reward += w["capture"]
+        if result.collision:
+            reward += w["collision"]
+        terminated = self._targets.size > 0 and left == 0
+        truncated = not terminated and self.iteration >= self.current_stage.iterations
+        self._done = terminated or truncated
+        return float(reward), terminated, truncated
 
     @property
     def targets_left(self) -> int:
