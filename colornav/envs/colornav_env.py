@@ -116,6 +116,13 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     -1 repulsive, 0 none), `collision`, `captured`, `moved`) and the contact's `object` id and
     `class` name (None without contact). After `reset` they describe "no step yet".
 
+    ## Driving a brain
+
+    `drive(brain, steps)` runs up to `steps` steps of the episode with a colornav `Brain` turning
+    (innate signal: the last step's `behaviour`), exactly as stepping it through `step` would, but
+    through `colornav.run.driver`: quiet iterations in compiled spans. It returns
+    `(StepResult, reward, terminated, truncated)` per step and stops at the episode's end.
+
     ## Arguments
 
     ```python

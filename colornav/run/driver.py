@@ -20,9 +20,10 @@ Who drives what:
   a stop request ends a `run` early (`halt`, asked after every step and every span);
 - `eval` (colornav.run.evaluate) counts each trace in the pass's Tally;
 - `reproduce` (colornav.reproduce.protocol.run_pass) runs a whole pass into one trace;
-- the Gymnasium env (colornav.envs) is one iteration per `step`, the turn coming from an agent
-  outside, so it calls `world.sense` and `world.step` itself; the baselines' `paper` agent turns
-  with `decide`, the brain half of the iteration below.
+- the Gymnasium env (colornav.envs): `ColorNavEnv.drive` runs a brain's steps of an episode
+  (what `colornav baseline`'s `paper` agent uses), stopping at the episode's end (`halt`);
+  `ColorNavEnv.step` is one iteration whose turn comes from an agent outside, so it calls
+  `world.step` itself, and `PaperAgent.act` turns with `decide`, the brain half of an iteration.
 """
 
 from __future__ import annotations
