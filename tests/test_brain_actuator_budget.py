@@ -7,6 +7,7 @@ import pytest
 
 from colornav.brain import Brain, BrainParams
 from colornav.brain import actuator as act
+from colornav.brain import equations as eq
 from colornav.brain.wiring import actuator_directions
 
 N, Q, R = 67, 25, 11
@@ -43,9 +44,9 @@ def test_a_bounded_sum_keeps_the_nearer_side_winning_in_eq7() -> None:
     x = np.zeros(2 * Q)
     x[Q + left] = 0.6
     x[Q + right] = 0.3
-    free = act.read_out(act.actuator_activations(w, x, 2.5), d, 15.0)
+    free = eq.eq7_read_out(eq.eq6_actuator_activations(w, x, 2.5, np.empty(w.shape[0])), d, 15.0)
     act.scale_to_budget(w, Q, 1.0)
-    bounded = act.read_out(act.actuator_activations(w, x, 2.5), d, 15.0)
+    bounded = eq.eq7_read_out(eq.eq6_actuator_activations(w, x, 2.5, np.empty(w.shape[0])), d, 15.0)
     assert abs(free) < 0.1
     assert bounded < -2.0
 

@@ -9,6 +9,7 @@ import pytest
 
 from colornav.brain import Brain, BrainParams
 from colornav.brain import actuator as act
+from colornav.brain import equations as eq
 from colornav.brain import repertoires as rep
 from colornav.brain.wiring import (
     actuator_directions,
@@ -22,27 +23,27 @@ from colornav.brain.wiring import (
 def test_eq1_pi_output_is_u_of_the_winner_only() -> None:
     # u = [0.2, 0.5, 0.9], winner 1 -> y = [0, 0.5, 0].
     u = np.array([[0.2, 0.5, 0.9]])
-    assert rep.pi_outputs(u, np.array([1])).tolist() == [[0.0, 0.5, 0.0]]
+    assert eq.eq1_pi_outputs(u, np.array([1])).tolist() == [[0.0, 0.5, 0.0]]
 
 
 def test_eq2_winner_is_nearest_prototype() -> None:
     # x = (0.5, 0.5); squared distances to (0,0), (1,1), (0.4,0.5) are 0.5, 0.5, 0.01 -> 2.
     w = np.array([[[0.0, 0.0], [1.0, 1.0], [0.4, 0.5]]])
     x = np.array([[0.5, 0.5]])
-    assert rep.pi_winners(w, x).tolist() == [2]
+    assert eq.eq2_pi_winners(w, x).tolist() == [2]
     # A tie (0.5 vs 0.5) goes to the lower index.
-    assert rep.pi_winners(w[:, :2], x).tolist() == [0]
+    assert eq.eq2_pi_winners(w[:, :2], x).tolist() == [0]
 
 
 def test_eq3_degree_of_activity() -> None:
     # gain 0.028, loss 0.013, winner 1:
     # e0 = 0.06 * (1 - 0.013) = 0.05922; e1 = 1.0 * 1.028 = 1.028; e2 = 2.0 * 0.987 = 1.974.
     e = np.array([[0.06, 1.0, 2.0]])
-    rep.activity_update(e, np.array([1]), 0.028, 0.013, 2.0)
+    eq.eq3_activity_update(e, np.array([1]), 0.028, 0.013, 2.0)
     assert e == pytest.approx(np.array([[0.05922, 1.028, 1.974]]))
     # The winner at the bound: 2.0 * 1.028 = 2.056, clipped to e_max = 2.
     e = np.array([[0.5, 2.0]])
-    rep.activity_update(e, np.array([1]), 0.028, 0.013, 2.0)
+    eq.eq3_activity_update(e, np.array([1]), 0.028, 0.013, 2.0)
     assert e == pytest.approx(np.array([[0.5 * 0.987, 2.0]]))
 
 
@@ -60,33 +61,33 @@ def test_eq3_runs_every_step_in_the_brain() -> None:
 
 def test_eq4_ci_output_one_hot_and_acceptance_reasoning() -> None:
     # Winners [2, -1] with l = 3 -> rows [0, 0, 1] and [0, 0, 0] (silent column).
-    assert rep.ci_outputs(np.array([2, -1]), 3).tolist() == [[0, 0, 1], [0, 0, 0]]
+    assert eq.eq4_ci_outputs(np.array([2, -1]), 3).tolist() == [[0, 0, 1], [0, 0, 0]]
     # x = (0.9, 0.9): neuron 1 at (1, 1) is nearest (0.1414) but its m = 0.1 rejects it, so with
     # acceptance the winner is neuron 0 (distance 1.27 < 50); plain argmin (eq. 2) says 1.
     w = np.array([[[0.0, 0.0], [1.0, 1.0]]])
     x = np.array([[0.9, 0.9]])
     quiet = np.array([False])
-    assert rep.ci_winners(w, x, quiet).tolist() == [1]
-    assert rep.ci_winners(w, x, quiet, np.array([[50.0, 0.1]])).tolist() == [0]
-    assert rep.ci_winners(w, x, quiet, np.array([[0.5, 0.1]])).tolist() == [-1]
-    assert rep.ci_winners(w, x, np.array([True])).tolist() == [-1]
+    assert eq.eq4_ci_winners(w, x, quiet).tolist() == [1]
+    assert eq.eq4_ci_winners(w, x, quiet, np.array([[50.0, 0.1]])).tolist() == [0]
+    assert eq.eq4_ci_winners(w, x, quiet, np.array([[0.5, 0.1]])).tolist() == [-1]
+    assert eq.eq4_ci_winners(w, x, np.array([True])).tolist() == [-1]
 
 
 def test_eq5_piecewise_linear_output() -> None:
     # alpha 1.3, phi 1.1: s <= 1.1 -> 0; s = 1.5 -> 1.3 * 0.4 = 0.52; s >= 1.1 + 1/1.3 -> 1.
     s = np.array([1.0, 1.1, 1.5, 1.1 + 1 / 1.3, 2.0])
-    assert rep.association_outputs(s, 1.3, 1.1) == pytest.approx([0, 0, 0.52, 1, 1])
+    assert eq.eq5_association_output(s, 1.3, 1.1) == pytest.approx([0, 0, 0.52, 1, 1])
     # s = x.w with PI weights 1 and CI weights w_ci: u_winner 0.6 + w_ci[winner 1] 0.7 = 1.3;
     # a silent CI column contributes nothing: 0.6.
     w_ci = np.array([[0.1, 0.7, 0.2], [0.1, 0.7, 0.2]])
-    s2 = rep.association_sums(np.array([0.6, 0.6]), w_ci, np.array([1, -1]))
+    s2 = eq.eq5_association_sums(np.array([0.6, 0.6]), w_ci, np.array([1, -1]))
     assert s2 == pytest.approx([1.3, 0.6])
 
 
 def test_eq6_actuator_tanh_of_weighted_sum() -> None:
     # a = w @ x = [0.1 + 0.1, 0.5] -> tanh(2.5 * 0.2) = tanh(0.5), tanh(1.25).
     w = np.array([[0.1, 0.2], [0.5, 0.0]])
-    y = act.actuator_activations(w, np.array([1.0, 0.5]), 2.5)
+    y = eq.eq6_actuator_activations(w, np.array([1.0, 0.5]), 2.5, np.empty(w.shape[0]))
     assert y == pytest.approx([math.tanh(0.5), math.tanh(1.25)])
     assert y == pytest.approx([0.462117, 0.848284], abs=1e-6)
 
@@ -94,9 +95,9 @@ def test_eq6_actuator_tanh_of_weighted_sum() -> None:
 def test_eq7_read_out_and_directions() -> None:
     # y = [0.5, 0.25, 0.25], w_j = [-15, 0, 15]: (-7.5 + 0 + 3.75) / 1.0 = -3.75.
     dirs = np.array([-15.0, 0.0, 15.0])
-    assert act.read_out(np.array([0.5, 0.25, 0.25]), dirs, 15.0) == pytest.approx(-3.75)
+    assert eq.eq7_read_out(np.array([0.5, 0.25, 0.25]), dirs, 15.0) == pytest.approx(-3.75)
     # All inputs 0: the paper's ratio is 0/0; the choice is no turn.
-    assert act.read_out(np.zeros(3), dirs, 15.0) == 0.0
+    assert eq.eq7_read_out(np.zeros(3), dirs, 15.0) == 0.0
     # Literal w_j = 15(2j - r)/r, r = 3: j = 1, 2, 3 -> -5, 5, 15 (lopsided); even: -15, 0, 15.
     assert actuator_directions(3, 15.0, "paper") == pytest.approx([-5, 5, 15])
     assert actuator_directions(3, 15.0, "even") == pytest.approx([-15, 0, 15])

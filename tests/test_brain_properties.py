@@ -7,6 +7,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from colornav.brain import Brain, BrainParams, preset_params
+from colornav.brain import equations as eq
 from colornav.brain import repertoires as rep
 
 N = 13  # sensors; small so that hypothesis explores many episodes quickly
@@ -81,11 +82,11 @@ def test_winner_is_argmin_of_distance(q: int, n: int, m: int, seed: int) -> None
     rng = np.random.default_rng(seed)
     w = rng.uniform(0, 1, (q, n, m))
     x = rng.uniform(0, 1, (q, m))
-    win = rep.pi_winners(w, x)
+    win = eq.eq2_pi_winners(w, x)
     for k in range(q):
         d = [float(np.linalg.norm(x[k] - w[k, j])) for j in range(n)]
         assert d[win[k]] == min(d)
-    ci = rep.ci_winners(w, x, np.zeros(q, dtype=bool))
+    ci = eq.eq4_ci_winners(w, x, np.zeros(q, dtype=bool))
     assert ci.tolist() == win.tolist()
 
 

@@ -15,6 +15,7 @@ from colornav.brain import Brain, BrainParams, compiled, preset_params
 from colornav.brain import actuator as act
 from colornav.brain import compiled_learn as cl
 from colornav.brain import compiled_quiet as cq
+from colornav.brain import equations as eq
 from colornav.brain import repertoires as rep
 from colornav.conventions import NO_HUE
 from colornav.jit import ENV_VAR, HAVE_NUMBA
@@ -102,39 +103,48 @@ def test_associate_matches_the_numpy_reasoning(seed: int, q: int, n: int, m: int
     accept[0, 0] = 0.0
     ar_w, rr_w = rng.random((q, n)), rng.random((q, n))
     silent = rng.random(q) < 0.3
+    fpar = np.zeros(9)
+    fpar[cq.F_ALPHA], fpar[cq.F_PHI_AR], fpar[cq.F_PHI_RR] = 1.3, 1.1, 0.9
     for acc in (accept, None):
-        got = compiled.associate(pi_w, x_d, u, ci_w, x_h, silent, acc, ar_w, rr_w, 1.3, 1.1, 0.9)
+        no_act, no_prev = np.zeros((1, 2 * q)), np.zeros(1)  # not read by the reasoning
+        state = cq.QuietState(pi_w, u, u, ci_w, accept, ar_w, rr_w, no_act, no_prev, no_prev)
+        got = cq.associate(state, x_d, x_h, silent, fpar, acc is not None)
         assert got is not None
         pi_win, ci_win, ar, rr, both = got
         cols = np.arange(q)
-        want_pi = rep.pi_winners(pi_w, x_d)
-        want_ci = rep.ci_winners(ci_w, x_h, silent, acc)
+        want_pi = eq.eq2_pi_winners(pi_w, x_d)
+        want_ci = eq.eq4_ci_winners(ci_w, x_h, silent, acc)
         pi_out = u[cols, want_pi]
-        want_ar = rep.association_outputs(rep.association_sums(pi_out, ar_w, want_ci), 1.3, 1.1)
-        want_rr = rep.association_outputs(rep.association_sums(pi_out, rr_w, want_ci), 1.3, 0.9)
+        want_ar = eq.eq5_association_output(
+            eq.eq5_association_sums(pi_out, ar_w, want_ci), 1.3, 1.1
+        )
+        want_rr = eq.eq5_association_output(
+            eq.eq5_association_sums(pi_out, rr_w, want_ci), 1.3, 0.9
+        )
         assert np.array_equal(pi_win, want_pi) and np.array_equal(ci_win, want_ci)
         assert np.array_equal(ar, want_ar) and np.array_equal(rr, want_rr)
         assert np.array_equal(both, np.concatenate((want_ar, want_rr)))
 
 
 def test_converged_neurons_are_decided_exactly_and_true_near_ties_fall_back() -> None:
+    """Learning's winner (8) reproduces einsum's sums through a near-tie rule: a neuron one
+    ulp from its input (every square and sum exact) is decided, a true near-tie falls back."""
     q, n, m = 2, 3, 5
     x = np.full((q, m), 0.333)
     w = np.tile(x[:, None, :], (1, n, 1))
-    w[:, 1] += np.spacing(0.333)  # one ulp from the input in every component
-    accept = np.full((q, n), 1e-16)  # d = sqrt(5) ulp ~ 1.2e-16: right at the acceptance edge
-    accept[:, 1] = np.sqrt(rep.squared_distances(w, x)[:, 1])
-    zeros = np.zeros((q, n))
-    silent = np.zeros(q, dtype=bool)
-    got = compiled.associate(w, x, zeros, w, x, silent, accept, zeros, zeros, 1.0, 1.0, 1.0)
-    assert got is not None  # every square and sum is exact: no rounding to worry about
-    assert np.array_equal(got[1], rep.ci_winners(w, x, silent, accept))
+    w[:, 0] += np.spacing(0.333)  # one ulp from the input in every component, above ...
+    w[:, 1] -= np.spacing(0.333)  # ... and below: equal sums, decided as exact
+    w[:, 2] += 0.5
+    u, e, h = np.zeros((q, n)), np.ones((q, n)), np.eye(n)
+    cols = np.arange(q, dtype=np.int64)
+    win = np.empty(q, dtype=np.int64)
+    assert cl._pi_learn(w.copy(), u.copy(), e.copy(), e, x, cols, 0.4, h, win)
+    assert np.array_equal(win, eq.eq8_pi_learning_winners(w, x))
     # Two different prototypes whose distances differ by about one rounding: ambiguous.
     w2 = np.array([[[0.1, 0.2, 0.3], [0.3, 0.2, 0.1]]])
     x2 = np.array([[0.2, 0.2, 0.2 + 1e-17]])
-    z = np.zeros((1, 2))
-    s = np.zeros(1, dtype=bool)
-    assert compiled.associate(w2, x2, z, w2, x2, s, None, z, z, 1.0, 1.0, 1.0) is None
+    z, one = np.zeros((1, 2)), np.array([0], dtype=np.int64)
+    assert not cl._pi_learn(w2, z.copy(), z.copy(), z, x2, one, 0.4, np.eye(2), win[:1])
 
 
 @settings(max_examples=40, deadline=None)
@@ -144,8 +154,8 @@ def test_activity_map_and_input_kernels_match_numpy(seed: int, q: int, n: int, m
     winners = rng.integers(0, n, q)
     e = rng.uniform(0.0, 2.0, (q, n))
     e_ref = e.copy()
-    compiled.activity_update(e, winners, 0.028, 0.013, 2.0)
-    rep.activity_update(e_ref, winners, 0.028, 0.013, 2.0)
+    eq.eq3_activity_update_jit(e, winners, 0.028, 0.013, 2.0)
+    eq.eq3_activity_update(e_ref, winners, 0.028, 0.013, 2.0)
     assert np.array_equal(e, e_ref)
 
     w, x, h, rate = rng.random((q, n, m)), rng.random((q, m)), rng.random((n, n)), rng.random(q)

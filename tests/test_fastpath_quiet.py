@@ -17,8 +17,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from colornav.brain import Brain, BrainParams
-from colornav.brain import actuator as act
 from colornav.brain import compiled_quiet as cq
+from colornav.brain import equations as eq
 from colornav.jit import ENV_VAR, HAVE_NUMBA
 
 pytestmark = pytest.mark.skipif(not HAVE_NUMBA, reason="numba not installed")
@@ -68,9 +68,9 @@ def test_actuator_twin_is_the_reference(seed: int, r: int, n: int) -> None:
     directions = np.sort(rng.uniform(-15.0, 15.0, r))
     y = np.empty(r)
     turn = cq.actuator_turn(w, x, slope, directions, 15.0, y)
-    want = act.actuator_activations(w, x, slope)
+    want = eq.eq6_actuator_activations(w, x, slope, np.empty(w.shape[0]))
     assert np.array_equal(y, want)
-    assert turn == act.read_out(want, directions, 15.0)
+    assert turn == eq.eq7_read_out(want, directions, 15.0)
 
 
 def _observation(seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -21,8 +21,7 @@ from reliability_helpers import record, size
 from reliability_worlds import random_scenario
 
 from colornav.brain import Brain, BrainParams
-from colornav.brain import actuator as act
-from colornav.brain import repertoires as rep
+from colornav.brain import equations as eq
 from colornav.conventions import NO_HUE
 from colornav.run.training import new_brain, new_world, seed_streams
 from colornav.scenario import Scenario
@@ -114,13 +113,13 @@ def test_non_finite_input_is_refused_and_changes_nothing(bad: float, where: str)
 def test_eq7_with_no_active_actuator_turns_zero() -> None:
     # (7) divides by sum_p y_p; with every y_p = 0 the guard returns no turn, not 0/0.
     directions = np.linspace(-15, 15, 11)
-    assert act.read_out(np.zeros(11), directions, 15.0) == 0.0
+    assert eq.eq7_read_out(np.zeros(11), directions, 15.0) == 0.0
     tiny = np.full(11, 5e-324)  # the smallest positive double: the sum is still > 0
-    turn = act.read_out(tiny, directions, 15.0)
+    turn = eq.eq7_read_out(tiny, directions, 15.0)
     assert np.isfinite(turn) and abs(turn) <= 15.0
     one = np.zeros(11)
     one[-1] = 1e-300
-    assert act.read_out(one, directions, 15.0) == pytest.approx(15.0, abs=1e-12)
+    assert eq.eq7_read_out(one, directions, 15.0) == pytest.approx(15.0, abs=1e-12)
 
 
 def test_zero_and_maximal_inputs_keep_the_brain_finite() -> None:
@@ -142,10 +141,10 @@ def test_zero_and_maximal_inputs_keep_the_brain_finite() -> None:
 
 def test_association_and_activity_are_clipped_at_the_extremes() -> None:
     s = np.array([-1e300, 0.0, 1.1, 1e300])
-    out = rep.association_outputs(s, 100.0, 1.1)  # (5)
+    out = eq.eq5_association_output(s, 100.0, 1.1)  # (5)
     assert np.all(np.isfinite(out)) and out.min() == 0.0 and out.max() == 1.0
     e = np.array([[2.0, 2.0], [0.0, 1e-300]])
-    rep.activity_update(e, np.array([0, 1]), 10.0, 1.0, 2.0)  # (3)
+    eq.eq3_activity_update(e, np.array([0, 1]), 10.0, 1.0, 2.0)  # (3)
     assert np.all(np.isfinite(e)) and e.min() >= 0.0 and e.max() <= 2.0
 
 

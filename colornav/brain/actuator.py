@@ -1,47 +1,17 @@
-"""Actuator network: first-layer activations (6), read-out (7), learning (14), teacher signal."""
+"""Actuator network: the teacher signal, learning (14) and its synaptic scaling (NumPy).
+
+The activations (6) and the read-out (7) are in `colornav.brain.equations`.
+"""
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 from numpy.typing import NDArray
 
+from colornav.brain import equations as eq
+
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
-
-
-def actuator_activations(w: FloatArray, inputs: FloatArray, slope: float) -> FloatArray:
-    """Eq. (6): y_j = tanh(slope * sum_i w_ji x_i) over the 2q AR then RR outputs; w is (r, 2q).
-
-    The sum runs over i in index order (one rounding per product and per addition) and tanh is
-    libm's (`math.tanh`): a fixed order the compiled step (`colornav.brain.compiled_quiet`)
-    repeats bit for bit, where a BLAS product and `np.tanh` round in CPU-dependent ways. Zero
-    inputs are skipped: adding w * 0 = +0 leaves every partial sum as it is.
-    """
-    s = np.zeros(w.shape[0])
-    for i in np.flatnonzero(inputs):
-        s += w[:, i] * inputs[i]
-    return np.array([math.tanh(slope * v) for v in s.tolist()])
-
-
-def read_out(y: FloatArray, directions: FloatArray, max_turn: float) -> float:
-    """Eq. (7): turn = sum_j w_j y_j / sum_p y_p, with w_j the neurons' direction values.
-
-    The paper leaves sum_p y_p = 0 undefined: no active neuron means no turn (0). The result
-    is a weighted mean of directions in [-max_turn, max_turn]; the clip only guards rounding.
-    """
-    # Both sums in index order, as the compiled step sums them (np.sum and a dot product
-    # reassociate in CPU-dependent ways).
-    total = 0.0
-    weighted = 0.0
-    for d, v in zip(directions.tolist(), y.tolist(), strict=True):
-        total += v
-        weighted += d * v
-    if not total > 0.0:
-        return 0.0
-    turn = weighted / total
-    return min(max(turn, -max_turn), max_turn)
 
 
 def teacher(directions: FloatArray, targets: FloatArray, kind: str, width: float) -> FloatArray:
@@ -71,7 +41,7 @@ def actuator_learn(
     if inputs.size == 0:
         return
     wi = w[:, inputs]
-    w[:, inputs] = wi + eta * y.T * x[None, :] * (1.0 - wi)
+    w[:, inputs] = eq.eq14_actuator_step(wi, eta, y.T, x[None, :])
 
 
 def scale_to_budget(w: FloatArray, q: int, budget: float) -> None:

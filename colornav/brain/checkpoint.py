@@ -26,7 +26,8 @@ _META_KEYS = ("format_version", "config_hash", "params_json")
 
 
 def _text_array(text: str) -> NDArray[np.uint8]:
-    return np.frombuffer(text.encode("utf-8"), dtype=np.uint8).copy()
+    out: NDArray[np.uint8] = np.frombuffer(text.encode("utf-8"), dtype=np.uint8).copy()
+    return out
 
 
 def _array_text(path: Path, key: str, a: NDArray[np.generic]) -> str:

@@ -1,20 +1,19 @@
-"""Compiled (numba) twins of the brain's per-iteration steps that NumPy spends most time on.
+"""Compiled (numba) kernels of the brain's step-by-step path, beside the NumPy reference.
 
-The NumPy functions in `repertoires` and `network` stay the definition of the model; the Brain
-calls these only when the kernel is "numba" (`colornav.jit`: $COLORNAV_KERNEL, default numba),
-and tests/test_fastpath.py checks them against the NumPy path. Each returns exactly what its NumPy
-counterpart returns, bit for bit:
+The equations are `colornav.brain.equations` (NumPy forms and their inlined `_jit` twins); this
+module holds what the Brain needs around them when the kernel is "numba" (`colornav.jit`:
+$COLORNAV_KERNEL, default numba), each returning exactly what its NumPy counterpart returns:
 
-- `column_inputs`, `activity_update` (3), `map_update` (9) and the association outputs (5) are
-  gathers, comparisons and element-wise arithmetic: the same operations in the same order round
-  the same way (no fastmath, no fused multiply-add).
-- The winners of (2) and (4) compare squared distances. NumPy sums them with `np.einsum`, whose
-  order (SIMD lanes, fused multiply-adds) depends on the CPU, so a compiled sum may differ from it
-  in the last bits. Any order of summing m non-negative rounded products is within
-  gamma_m = m u / (1 - m u) (u = 2**-53) of the exact sum, so whenever every comparison a winner
-  depends on is decided by more than TIE_MARGIN times the values, einsum's values compare the same
-  way and the winners are NumPy's. When one is not (a near-tie), `associate` returns None and the
-  Brain runs the NumPy reasoning for that iteration: the result is NumPy's in every case.
+- `column_inputs` (`Brain._inputs`) and `all_finite`: gathers and comparisons;
+- `map_update`: eq. (9) at the map's rate in every column (`repertoires.pi_map_update`);
+- `learning_winner`: eq. (8)'s winner for `compiled_learn.pi_learn`. NumPy sums its squared
+  distances with `np.einsum` (`equations.squared_distances_einsum`), whose order (SIMD lanes,
+  fused multiply-adds) depends on the CPU, so a compiled sum may differ from it in the last bits.
+  Any order of summing m non-negative rounded products is within gamma_m = m u / (1 - m u)
+  (u = 2**-53) of the exact sum, so whenever every comparison the winner depends on is decided by
+  more than TIE_MARGIN times the values, einsum's values compare the same way and the winner is
+  NumPy's. When one is not (a near-tie), it says so and the caller runs the NumPy rule: the
+  result is NumPy's in every case.
 """
 
 from __future__ import annotations
@@ -24,11 +23,14 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from colornav.brain import equations as eq
 from colornav.jit import jit, jit_inline
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 BoolArray = NDArray[np.bool_]
+
+JIT_DEPENDS = ("colornav.brain.equations",)
 
 SILENT_MODES = {"never": 0, "window_empty": 1, "centre_empty": 2}
 """`BrainParams.ci_silent` as the integer code `column_inputs` takes."""
@@ -162,49 +164,27 @@ def _order_exact(w: FloatArray, x: FloatArray, c: int, j: int) -> bool:
 
 
 @jit
-def _winner(
-    w: FloatArray,
-    x: FloatArray,
-    c: int,
-    thresh: FloatArray,
-    use_thresh: bool,
-    d2: FloatArray,
-    memo: IntArray,
-) -> int:
-    """First argmin of the squared distances of column c's neurons to x[c] (among those below
-    thresh[c] when use_thresh), -1 when none qualifies, -2 when a comparison it depends on is a
+def learning_winner(w: FloatArray, x: FloatArray, c: int, d2: FloatArray, memo: IntArray) -> int:
+    """Eq. (8): the first argmin of the squared distances of column c's neurons to x[c] (as
+    `equations.eq8_pi_learning_winners` decides it), -2 when a comparison it depends on is a
     near-tie: values closer than the worst-case rounding of two sums, unless both sums are the
     same in every order (`_order_exact`) or the prototypes are identical. `d2` and `memo` are
     scratch space of one entry per neuron."""
     n, m = w.shape[1], x.shape[1]
     k_tie = TIE_MARGIN * m
     best = -1
-    bv = np.inf  # best and second-best sums among the qualifying neurons
+    bv = np.inf  # best and second-best sums
     sv = np.inf
     for j in range(n):
         memo[j] = -1
-        acc = 0.0
-        for k in range(m):
-            d = w[c, j, k] - x[c, k]
-            acc += d * d
+        acc = eq.squared_distance_jit(w, x, c, j)
         if acc != acc:
             return -2  # NaN: argmin would pick it; let NumPy decide
-        if use_thresh:
-            t = thresh[c, j]
-            # A threshold compares like the sum of a neuron with an exact value.
-            if abs(acc - t) <= k_tie * acc + TINY:
-                memo[j] = 1 if _order_exact(w, x, c, j) else 0
-                if memo[j] == 0:
-                    return -2
-            if not acc < t:
-                acc = np.inf  # not accepted: out of the competition, as np.where(.., inf) does
         d2[j] = acc
         if acc < bv:
             sv, bv, best = bv, acc, j
         elif acc < sv:
             sv = acc
-    if best < 0:
-        return -1
     # Every rival is at least sv away; far enough apart for the largest possible rounding?
     if sv == np.inf or sv - bv > k_tie * (sv + bv) + 2.0 * TINY:
         return best
@@ -223,120 +203,15 @@ def _winner(
 
 
 @jit
-def _associate(
-    pi_w: FloatArray,
-    x_d: FloatArray,
-    pi_u: FloatArray,
-    ci_w: FloatArray,
-    x_h: FloatArray,
-    silent: BoolArray,
-    accept: FloatArray,
-    use_accept: bool,
-    ar_w: FloatArray,
-    rr_w: FloatArray,
-    alpha: float,
-    phi_ar: float,
-    phi_rr: float,
-    pi_win: IntArray,
-    ci_win: IntArray,
-    out: FloatArray,
-) -> bool:
-    q = pi_w.shape[0]
-    n = max(pi_w.shape[1], ci_w.shape[1])
-    d2 = np.empty(n)
-    memo = np.empty(n, dtype=np.int64)
-    thresh = np.empty((q, ci_w.shape[1]))
-    if use_accept:
-        for c in range(q):
-            for j in range(ci_w.shape[1]):
-                thresh[c, j] = accept[c, j] * accept[c, j]
-    for c in range(q):
-        pw = _winner(pi_w, x_d, c, thresh, False, d2, memo)  # (2)
-        cw = _winner(ci_w, x_h, c, thresh, use_accept, d2, memo)  # (4)
-        if pw == -2 or cw == -2:
-            return False
-        if silent[c]:
-            cw = -1
-        pi_win[c] = pw
-        ci_win[c] = cw
-        u = pi_u[c, pw]  # (1)
-        ca = ar_w[c, cw] if cw >= 0 else 0.0
-        cr = rr_w[c, cw] if cw >= 0 else 0.0
-        out[c] = min(max(alpha * ((u + ca) - phi_ar), 0.0), 1.0)  # (5)
-        out[q + c] = min(max(alpha * ((u + cr) - phi_rr), 0.0), 1.0)  # (5)
-    return True
-
-
-def associate(
-    pi_w: FloatArray,
-    x_d: FloatArray,
-    pi_u: FloatArray,
-    ci_w: FloatArray,
-    x_h: FloatArray,
-    silent: BoolArray,
-    accept: FloatArray | None,
-    ar_w: FloatArray,
-    rr_w: FloatArray,
-    alpha: float,
-    phi_ar: float,
-    phi_rr: float,
-) -> tuple[IntArray, IntArray, FloatArray, FloatArray, FloatArray] | None:
-    """Reasoning (1)-(5) as `Brain._reason` computes it: (pi_win, ci_win, ar, rr, ar then rr), or
-    None on a near-tie (the caller then runs the NumPy reasoning). `accept` is the CI acceptance
-    radii when they gate the CI winner (ci_reasoning = "accepted"), else None."""
-    q = pi_w.shape[0]
-    pi_win, ci_win, out = np.empty(q, dtype=np.int64), np.empty(q, dtype=np.int64), np.empty(2 * q)
-    ok = _associate(
-        pi_w,
-        x_d,
-        pi_u,
-        ci_w,
-        x_h,
-        silent,
-        pi_u if accept is None else accept,
-        accept is not None,
-        ar_w,
-        rr_w,
-        alpha,
-        phi_ar,
-        phi_rr,
-        pi_win,
-        ci_win,
-        out,
-    )
-    if not ok:
-        return None
-    return pi_win, ci_win, out[:q], out[q:], out
-
-
-@jit
-def activity_update(
-    e: FloatArray, winners: IntArray, gain: float, loss: float, e_max: float
-) -> None:
-    """`repertoires.activity_update`, eq. (3), in place."""
-    q, n = e.shape
-    up = 1.0 + gain
-    down = 1.0 - loss
-    for c in range(q):
-        w = winners[c]
-        win_e = e[c, w] * up
-        for j in range(n):
-            e[c, j] *= down
-        e[c, w] = min(win_e, e_max)
-        for j in range(n):
-            e[c, j] = max(e[c, j], 0.0)
-
-
-@jit
 def map_update(
     w: FloatArray, x: FloatArray, h: FloatArray, rate: FloatArray, winners: IntArray
 ) -> None:
-    """The Brain's every-iteration eq. (9) step, in place:
-    w[c, j] += h[winner_c, j] * rate[c] * (x[c] - w[c, j])."""
+    """`repertoires.pi_map_update` with one rate per column, in place: eq. (9) with
+    g = h[winner_c, j] * rate[c]."""
     q, n, m = w.shape
     for c in range(q):
         hw = winners[c]
         for j in range(n):
             g = h[hw, j] * rate[c]
             for k in range(m):
-                w[c, j, k] += g * (x[c, k] - w[c, j, k])
+                w[c, j, k] = eq.eq9_prototype_step_jit(w[c, j, k], x[c, k], g)

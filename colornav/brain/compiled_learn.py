@@ -1,15 +1,17 @@
-"""Compiled (numba) twins of the brain's contact learning rules (8)-(14), as in `compiled`.
+"""Compiled (numba) twins of the brain's contact learning rules (8)-(14).
 
 Each returns what its NumPy function in `repertoires` / `actuator` returns and leaves the same
-arrays behind, bit for bit; `Brain._learn` calls them when the kernel is numba, and
-tests/test_fastpath_brain.py checks them against the NumPy functions.
+arrays behind, bit for bit, calling the same equations (`colornav.brain.equations`, inlined);
+`Brain._learn` calls them when the kernel is numba, and tests/test_fastpath_brain.py checks them
+against the NumPy functions.
 
-- `pi_learn` (8)-(10): the winners are decided as in `compiled.associate` (a near-tie falls back
-  to NumPy before anything changes); the updates are element-wise in NumPy's order.
-- `ci_learn` (11)-(12): the distances are NumPy's own (`repertoires.squared_distances` on the
-  same rows, as `repertoires.ci_learn` computes them), because the acceptance radii store them;
-  the masked argmin and the update are compiled. The "after" radius (a NumPy sum) stays NumPy.
-- `association_learn` (13) and `actuator_learn` (14): element-wise.
+- `pi_learn` (8)-(10): the winners are decided by `compiled.learning_winner` (a near-tie falls
+  back to NumPy before anything changes); the updates (9), (10) element by element.
+- `ci_learn` (11)-(12): the distances are NumPy's own (`equations.squared_distances_einsum` on
+  the same rows, as `repertoires.ci_learn` computes them), because the acceptance radii store
+  them; the masked argmin (11) and the update (12) are compiled. The "after" radius (a NumPy
+  sum) stays NumPy.
+- `association_learn` (13) and `actuator_learn` (14): element by element.
 """
 
 from __future__ import annotations
@@ -19,13 +21,14 @@ from numpy.typing import NDArray
 
 from colornav.brain import actuator as act
 from colornav.brain import compiled
+from colornav.brain import equations as eq
 from colornav.brain import repertoires as rep
 from colornav.jit import jit
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
-JIT_DEPENDS = ("colornav.brain.compiled",)
+JIT_DEPENDS = ("colornav.brain.equations", "colornav.brain.compiled")
 
 
 @jit
@@ -44,7 +47,7 @@ def _pi_learn(
     d2 = np.empty(n)
     memo = np.empty(n, dtype=np.int64)
     for i in range(cols.size):  # every winner first: a near-tie must leave the state untouched
-        wi = compiled._winner(w, x, cols[i], d2.reshape(1, n), False, d2, memo)  # (8)
+        wi = compiled.learning_winner(w, x, cols[i], d2, memo)  # (8)
         if wi < 0:
             return False
         win[i] = wi
@@ -53,8 +56,8 @@ def _pi_learn(
         for j in range(n):
             g = eta * h[win[i], j]
             for k in range(w.shape[2]):
-                w[c, j, k] = w[c, j, k] + g * (x[c, k] - w[c, j, k])  # (9)
-            u[c, j] = u[c, j] + g * (1.0 - u[c, j]) * e_before[c, j] / 3.0  # (10)
+                w[c, j, k] = eq.eq9_prototype_step_jit(w[c, j, k], x[c, k], g)
+            u[c, j] = eq.eq10_potential_step_jit(u[c, j], g, e_before[c, j])
             e[c, j] = 1.0
     return True
 
@@ -88,27 +91,15 @@ def _ci_learn(
     win: IntArray,
 ) -> bool:
     for i in range(cols.size):  # decide first (NaN: let NumPy decide, nothing changed yet)
-        c = cols[i]
-        best = -1
-        bv = np.inf
-        first = 0  # plain argmin, for `empty` = "argmin"
-        for j in range(d.shape[1]):
-            v = d[i, j]
-            if v != v:
-                return False
-            if v < d[i, first]:
-                first = j
-            if v < m[c, j] and v < bv:
-                best, bv = j, v
-        if best < 0 and plain_if_none:
-            best = first
-        win[i] = best
+        win[i] = eq.eq11_ci_learning_winner_jit(d, i, m, cols[i], plain_if_none)
+        if win[i] == -2:
+            return False
     for i in range(cols.size):
         c, b = cols[i], win[i]
         if b < 0:
             continue
         for k in range(w.shape[2]):
-            w[c, b, k] = w[c, b, k] + eta * (x[c, k] - w[c, b, k])  # (12)
+            w[c, b, k] = eq.eq12_ci_prototype_step_jit(w[c, b, k], x[c, k], eta)
         m[c, b] = d[i, b]
     return True
 
@@ -125,7 +116,7 @@ def ci_learn(
     """`repertoires.ci_learn`."""
     if cols.size == 0 or distance != "before":
         return rep.ci_learn(w, m, x, cols, eta, distance, empty)
-    d = np.sqrt(rep.squared_distances(w[cols], x[cols]))  # (11): NumPy's values, stored as m
+    d = np.sqrt(eq.squared_distances_einsum(w[cols], x[cols]))  # (11): NumPy's, stored as m
     win = np.empty(cols.size, dtype=np.int64)
     if not _ci_learn(w, m, x, cols, eta, empty == "argmin", d, win):
         return rep.ci_learn(w, m, x, cols, eta, distance, empty)
@@ -138,7 +129,7 @@ def association_learn(w: FloatArray, cols: IntArray, ci_win: IntArray, eta: floa
     for i in range(cols.size):
         if ci_win[i] >= 0:
             c, b = cols[i], ci_win[i]
-            w[c, b] = w[c, b] + eta * (1.0 - w[c, b])
+            w[c, b] = eq.eq13_association_step_jit(w[c, b], eta)
 
 
 @jit
@@ -151,7 +142,7 @@ def _actuator_learn(
     for i in range(inputs.size):
         col = inputs[i]
         for j in range(w.shape[0]):
-            w[j, col] = w[j, col] + eta * y[i, j] * x[i] * (1.0 - w[j, col])
+            w[j, col] = eq.eq14_actuator_step_jit(w[j, col], eta, y[i, j], x[i])
     return True
 
 

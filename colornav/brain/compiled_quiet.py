@@ -22,20 +22,20 @@ BrainParams field is in neither, so it has to be classified before the kernel ca
 
 from __future__ import annotations
 
-import math
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
 from colornav.brain import compiled
+from colornav.brain import equations as eq
 from colornav.brain.params import BrainParams
 from colornav.jit import jit, jit_inline
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
-JIT_DEPENDS = ("colornav.brain.compiled",)
+JIT_DEPENDS = ("colornav.brain.equations", "colornav.brain.compiled")
 
 QUIET_OPTIONS: dict[str, tuple[Any, ...] | None] = {
     # field -> the values the kernel implements (None: every value; numbers and sizes)
@@ -90,7 +90,7 @@ LEARNING_ONLY = frozenset(
 )
 """BrainParams fields that act only on contact iterations (innate != 0)."""
 
-# Layout of the packed parameters (one array each keeps the call's argument count down).
+# Layout of the packed parameters (one array for the floats, one for the switches).
 F_NO_HUE, F_ALPHA, F_PHI_AR, F_PHI_RR, F_SLOPE, F_MAX_TURN, F_GAIN, F_LOSS, F_E_MAX = range(9)
 I_SILENT, I_ACCEPT, I_RR_INHIBITS, I_MAP, I_KEEP_PREV, I_AR_FLAT = range(6)
 
@@ -109,7 +109,7 @@ def quiet_supported(params: BrainParams) -> bool:
 
 
 def packed_params(params: BrainParams, max_turn: float, learn: bool) -> tuple[FloatArray, IntArray]:
-    """(fpar, ipar) of `quiet_step` for a brain with these parameters."""
+    """(fpar, ipar) of `QuietWiring` for a brain with these parameters."""
     p = params
     fpar = np.array(
         [p.no_hue_value, p.alpha, p.phi_ar, p.phi_rr, p.tanh_slope, max_turn, p.gain, p.loss]
@@ -130,153 +130,113 @@ def packed_params(params: BrainParams, max_turn: float, learn: bool) -> tuple[Fl
     return fpar, ipar
 
 
-@jit_inline
-def _winner(w: FloatArray, x: FloatArray, c: int, thresh: FloatArray, use_thresh: bool) -> int:
-    """Eq. (2)/(4) winner of column c: the first argmin of the squared distances summed left to
-    right (`network.squared_distances`' order, so the same bits), among the neurons below
-    thresh[c] when use_thresh; -1 when none is, -2 on a NaN (NumPy's argmin would pick it)."""
-    best = -1
-    bv = np.inf
-    for j in range(w.shape[1]):
-        acc = 0.0
-        for k in range(x.shape[1]):
-            d = w[c, j, k] - x[c, k]
-            acc += d * d
-        if acc != acc:
-            return -2
-        if use_thresh and not acc < thresh[c, j]:
-            continue  # not accepted: out of the competition, as np.where(.., inf) does
-        if acc < bv:
-            bv = acc
-            best = j
-    return best
+class QuietWiring(NamedTuple):
+    """What a brain fixes at construction: its wiring and packed parameters."""
+
+    windows: IntArray  # (q, m) sensor indices of each column's window
+    centres: IntArray  # (q,) each column's centre sensor
+    directions: FloatArray  # (r,) the actuator neurons' direction values, eq. (7)
+    h: FloatArray  # (l, l) neighbourhood h(i, j) of eq. (9)
+    map_rate: FloatArray  # (q,) rate of the every-iteration map step (9)
+    fpar: FloatArray  # packed float parameters (F_*)
+    ipar: IntArray  # packed switches (I_*)
+
+
+class QuietState(NamedTuple):
+    """The brain's learned state (arrays updated in place)."""
+
+    pi_w: FloatArray  # (q, l, m) PI prototypes
+    pi_u: FloatArray  # (q, l) PI potentials u
+    pi_e: FloatArray  # (q, l) PI degrees of activity e
+    ci_w: FloatArray  # (q, l, m) CI prototypes
+    ci_m: FloatArray  # (q, l) CI acceptance radii
+    ar_w: FloatArray  # (q, l) AR weights from the CI neurons
+    rr_w: FloatArray  # (q, l) RR weights from the CI neurons
+    act_w: FloatArray  # (r, 2q) actuator weights
+    prev_distance: FloatArray  # (n,) the observation kept for capture_input "previous"
+    prev_hue: FloatArray  # (n,)
+
+
+class QuietBuffers(NamedTuple):
+    """Preallocated outputs of one iteration (the Brain reads its last reasoning here)."""
+
+    x_d: FloatArray  # (q, m) PI input of each column
+    x_h: FloatArray  # (q, m) CI input
+    silent: NDArray[np.bool_]  # (q,) columns without colour input
+    pi_win: IntArray  # (q,) PI winners (2)
+    ci_win: IntArray  # (q,) CI winners (4), -1: none
+    out: FloatArray  # (2q,) AR then RR outputs (5)
+    y: FloatArray  # (r,) actuator activations (6)
+    thresh: FloatArray  # (q, l) scratch: squared CI acceptance radii
 
 
 @jit_inline
-def associate_into(
-    pi_w: FloatArray,
-    x_d: FloatArray,
-    pi_u: FloatArray,
-    ci_w: FloatArray,
-    x_h: FloatArray,
-    silent: NDArray[np.bool_],
-    accept: FloatArray,
-    use_accept: bool,
-    ar_w: FloatArray,
-    rr_w: FloatArray,
-    alpha: float,
-    phi_ar: float,
-    phi_rr: float,
-    pi_win: IntArray,
-    ci_win: IntArray,
-    out: FloatArray,
-    thresh: FloatArray,
-) -> bool:
-    """`Brain._reason`'s (1)-(5): winners into pi_win / ci_win (-1: silent), AR then RR outputs
-    into out (2q,); False on a NaN distance. `thresh` (q, l) is scratch."""
-    q = pi_w.shape[0]
+def quiet_groups(
+    wiring: tuple[Any, ...], state: tuple[Any, ...], buf: tuple[Any, ...]
+) -> tuple[QuietWiring, QuietState, QuietBuffers]:
+    """The three plain tuples a Python caller passes, as the NamedTuples the kernels read."""
+    return QuietWiring(*wiring), QuietState(*state), QuietBuffers(*buf)
+
+
+@jit_inline
+def reason_into(st: QuietState, fpar: FloatArray, use_accept: bool, b: QuietBuffers) -> bool:
+    """`Brain._reason`'s (1)-(5) from b.x_d, b.x_h, b.silent: winners into b.pi_win / b.ci_win
+    (-1: silent or none accepted), AR then RR outputs into b.out; False on a NaN distance."""
+    q = st.pi_w.shape[0]
     if use_accept:
         for c in range(q):
-            for j in range(ci_w.shape[1]):
-                thresh[c, j] = accept[c, j] * accept[c, j]
+            for j in range(st.ci_w.shape[1]):
+                b.thresh[c, j] = st.ci_m[c, j] * st.ci_m[c, j]
+    alpha, phi_ar, phi_rr = fpar[F_ALPHA], fpar[F_PHI_AR], fpar[F_PHI_RR]
     for c in range(q):
-        pw = _winner(pi_w, x_d, c, thresh, False)  # (2)
-        cw = _winner(ci_w, x_h, c, thresh, use_accept)  # (4)
+        pw = eq.eq2_eq4_winner_jit(st.pi_w, b.x_d, c, b.thresh, False)  # (2)
+        cw = eq.eq2_eq4_winner_jit(st.ci_w, b.x_h, c, b.thresh, use_accept)  # (4)
         if pw == -2 or cw == -2:
             return False
-        if silent[c]:
+        if b.silent[c]:
             cw = -1
-        pi_win[c] = pw
-        ci_win[c] = cw
-        u = pi_u[c, pw]  # (1)
-        ca = ar_w[c, cw] if cw >= 0 else 0.0
-        cr = rr_w[c, cw] if cw >= 0 else 0.0
-        out[c] = min(max(alpha * ((u + ca) - phi_ar), 0.0), 1.0)  # (5)
-        out[q + c] = min(max(alpha * ((u + cr) - phi_rr), 0.0), 1.0)  # (5)
+        b.pi_win[c] = pw
+        b.ci_win[c] = cw
+        u = st.pi_u[c, pw]  # (1): the winner's output
+        s_ar = eq.eq5_association_sum_jit(u, st.ar_w, c, cw)
+        s_rr = eq.eq5_association_sum_jit(u, st.rr_w, c, cw)
+        b.out[c] = eq.eq5_association_output_jit(s_ar, alpha, phi_ar)
+        b.out[q + c] = eq.eq5_association_output_jit(s_rr, alpha, phi_rr)
     return True
 
 
 @jit
 def _associate(
-    pi_w: FloatArray,
-    x_d: FloatArray,
-    pi_u: FloatArray,
-    ci_w: FloatArray,
-    x_h: FloatArray,
-    silent: NDArray[np.bool_],
-    accept: FloatArray,
-    use_accept: bool,
-    ar_w: FloatArray,
-    rr_w: FloatArray,
-    alpha: float,
-    phi_ar: float,
-    phi_rr: float,
-    pi_win: IntArray,
-    ci_win: IntArray,
-    out: FloatArray,
+    state: tuple[Any, ...], fpar: FloatArray, use_accept: bool, buf: tuple[Any, ...]
 ) -> bool:
-    thresh = np.empty((pi_w.shape[0], ci_w.shape[1]))
-    return associate_into(
-        pi_w,
-        x_d,
-        pi_u,
-        ci_w,
-        x_h,
-        silent,
-        accept,
-        use_accept,
-        ar_w,
-        rr_w,
-        alpha,
-        phi_ar,
-        phi_rr,
-        pi_win,
-        ci_win,
-        out,
-        thresh,
-    )
+    return reason_into(QuietState(*state), fpar, use_accept, QuietBuffers(*buf))
 
 
 def associate(
-    pi_w: FloatArray,
+    state: QuietState,
     x_d: FloatArray,
-    pi_u: FloatArray,
-    ci_w: FloatArray,
     x_h: FloatArray,
     silent: NDArray[np.bool_],
-    accept: FloatArray | None,
-    ar_w: FloatArray,
-    rr_w: FloatArray,
-    alpha: float,
-    phi_ar: float,
-    phi_rr: float,
+    fpar: FloatArray,
+    use_accept: bool,
 ) -> tuple[IntArray, IntArray, FloatArray, FloatArray, FloatArray] | None:
     """Reasoning (1)-(5) as `Brain._reason` computes it, in fresh arrays: (pi_win, ci_win, ar,
-    rr, ar then rr), or None on a NaN distance. `accept`: the CI acceptance radii when they gate
-    the CI winner (ci_reasoning = "accepted"), else None."""
-    q = pi_w.shape[0]
-    pi_win, ci_win, out = np.empty(q, dtype=np.int64), np.empty(q, dtype=np.int64), np.empty(2 * q)
-    ok = _associate(
-        pi_w,
+    rr, ar then rr), or None on a NaN distance. `use_accept`: the CI acceptance radii gate the
+    CI winner (ci_reasoning = "accepted")."""
+    q, n = state.pi_u.shape
+    buf = QuietBuffers(
         x_d,
-        pi_u,
-        ci_w,
         x_h,
         silent,
-        pi_u if accept is None else accept,
-        accept is not None,
-        ar_w,
-        rr_w,
-        alpha,
-        phi_ar,
-        phi_rr,
-        pi_win,
-        ci_win,
-        out,
+        np.empty(q, dtype=np.int64),
+        np.empty(q, dtype=np.int64),
+        np.empty(2 * q),
+        np.empty(0),
+        np.empty((q, n)),
     )
-    if not ok:
+    if not _associate(tuple(state), fpar, use_accept, tuple(buf)):
         return None
-    return pi_win, ci_win, out[:q], out[q:], out
+    return buf.pi_win, buf.ci_win, buf.out[:q], buf.out[q:], buf.out
 
 
 @jit_inline
@@ -288,27 +248,22 @@ def actuator_turn(
     max_turn: float,
     y: FloatArray,
 ) -> float:
-    """Eq. (6) into y and the turn of eq. (7), in `actuator.actuator_activations` / `read_out`'s
-    order: sums in index order, zero inputs skipped, libm's tanh."""
-    r, n_in = act_w.shape
-    for j in range(r):
-        y[j] = 0.0
-    for i in range(n_in):
-        x = inputs[i]
-        if x != 0.0:
-            for j in range(r):
-                y[j] += act_w[j, i] * x
-    total = 0.0
-    weighted = 0.0
-    for j in range(r):
-        v = math.tanh(slope * y[j])  # (6)
-        y[j] = v
-        total += v
-        weighted += directions[j] * v
-    if not total > 0.0:
-        return 0.0
-    turn = weighted / total  # (7)
-    return min(max(turn, -max_turn), max_turn)
+    """Eq. (6) into y and the turn of eq. (7)."""
+    eq.eq6_actuator_activations_jit(act_w, inputs, slope, y)
+    return eq.eq7_read_out_jit(y, directions, max_turn)
+
+
+@jit_inline
+def _flat_ar_into(st: QuietState, fpar: FloatArray, b: QuietBuffers) -> None:
+    """Ablation proximity_ar (D28): AR from each column's mean u (`Brain._flat_ar`), the mean
+    summed left to right as Brain._flat_ar's cumsum does."""
+    q, n = st.pi_u.shape
+    for c in range(q):
+        s = 0.0
+        for j in range(n):
+            s += st.pi_u[c, j]
+        s_ar = eq.eq5_association_sum_jit(s / n, st.ar_w, c, b.ci_win[c])
+        b.out[c] = eq.eq5_association_output_jit(s_ar, fpar[F_ALPHA], fpar[F_PHI_AR])
 
 
 @jit_inline
@@ -316,83 +271,44 @@ def quiet_core(
     distance: FloatArray,
     hue: FloatArray,
     contact: FloatArray,
-    windows: IntArray,
-    centres: IntArray,
-    pi_w: FloatArray,
-    pi_u: FloatArray,
-    pi_e: FloatArray,
-    ci_w: FloatArray,
-    ci_m: FloatArray,
-    ar_w: FloatArray,
-    rr_w: FloatArray,
-    act_w: FloatArray,
-    directions: FloatArray,
-    h: FloatArray,
-    map_rate: FloatArray,
-    prev_distance: FloatArray,
-    prev_hue: FloatArray,
-    fpar: FloatArray,
-    ipar: IntArray,
-    x_d: FloatArray,
-    x_h: FloatArray,
-    silent: NDArray[np.bool_],
-    pi_win: IntArray,
-    ci_win: IntArray,
-    out: FloatArray,
-    y: FloatArray,
-    thresh: FloatArray,
+    wr: QuietWiring,
+    st: QuietState,
+    b: QuietBuffers,
 ) -> float:
     """`Brain.step` for innate == 0; the turn, or NaN (nothing changed) to let NumPy decide."""
     if not compiled.all_finite(distance, hue, contact):
         return np.nan  # the reference step raises its error
+    fpar, ipar = wr.fpar, wr.ipar
     compiled._column_inputs(
-        distance, hue, windows, centres, fpar[F_NO_HUE], ipar[I_SILENT], x_d, x_h, silent
+        distance,
+        hue,
+        wr.windows,
+        wr.centres,
+        fpar[F_NO_HUE],
+        ipar[I_SILENT],
+        b.x_d,
+        b.x_h,
+        b.silent,
     )
-    ok = associate_into(
-        pi_w,
-        x_d,
-        pi_u,
-        ci_w,
-        x_h,
-        silent,
-        ci_m,
-        ipar[I_ACCEPT] != 0,
-        ar_w,
-        rr_w,
-        fpar[F_ALPHA],
-        fpar[F_PHI_AR],
-        fpar[F_PHI_RR],
-        pi_win,
-        ci_win,
-        out,
-        thresh,
-    )  # (1)-(5)
-    if not ok:
+    if not reason_into(st, fpar, ipar[I_ACCEPT] != 0, b):  # (1)-(5)
         return np.nan  # a NaN distance: the reference reasoning decides this iteration
-    q = pi_w.shape[0]
+    q = st.pi_w.shape[0]
     if ipar[I_AR_FLAT] != 0:
-        # ablation proximity_ar (D28): AR from the column's mean u, summed left to right as
-        # Brain._flat_ar does
-        n = pi_u.shape[1]
-        for c in range(q):
-            s = 0.0
-            for j in range(n):
-                s += pi_u[c, j]
-            cw = ci_win[c]
-            ca = ar_w[c, cw] if cw >= 0 else 0.0
-            out[c] = min(max(fpar[F_ALPHA] * ((s / n + ca) - fpar[F_PHI_AR]), 0.0), 1.0)  # (5)
+        _flat_ar_into(st, fpar, b)
     if ipar[I_RR_INHIBITS] != 0:
         for c in range(q):
-            if out[q + c] > 0.0:
-                out[c] = 0.0  # D24: what repels does not also attract
-    turn = actuator_turn(act_w, out, fpar[F_SLOPE], directions, fpar[F_MAX_TURN], y)  # (6)-(7)
-    compiled.activity_update(pi_e, pi_win, fpar[F_GAIN], fpar[F_LOSS], fpar[F_E_MAX])  # (3)
+            if b.out[q + c] > 0.0:
+                b.out[c] = 0.0  # D24: what repels does not also attract
+    turn = actuator_turn(
+        st.act_w, b.out, fpar[F_SLOPE], wr.directions, fpar[F_MAX_TURN], b.y
+    )  # (6)-(7)
+    eq.eq3_activity_update_jit(st.pi_e, b.pi_win, fpar[F_GAIN], fpar[F_LOSS], fpar[F_E_MAX])
     if ipar[I_MAP] != 0:
-        compiled.map_update(pi_w, x_d, h, map_rate, pi_win)  # (9) at pi_map_rate
+        compiled.map_update(st.pi_w, b.x_d, wr.h, wr.map_rate, b.pi_win)  # (9) at pi_map_rate
     if ipar[I_KEEP_PREV] != 0:
         for i in range(distance.size):
-            prev_distance[i] = distance[i]
-            prev_hue[i] = hue[i]
+            st.prev_distance[i] = distance[i]
+            st.prev_hue[i] = hue[i]
     return turn
 
 
@@ -401,61 +317,11 @@ def quiet_step(
     distance: FloatArray,
     hue: FloatArray,
     contact: FloatArray,
-    windows: IntArray,
-    centres: IntArray,
-    pi_w: FloatArray,
-    pi_u: FloatArray,
-    pi_e: FloatArray,
-    ci_w: FloatArray,
-    ci_m: FloatArray,
-    ar_w: FloatArray,
-    rr_w: FloatArray,
-    act_w: FloatArray,
-    directions: FloatArray,
-    h: FloatArray,
-    map_rate: FloatArray,
-    prev_distance: FloatArray,
-    prev_hue: FloatArray,
-    fpar: FloatArray,
-    ipar: IntArray,
-    x_d: FloatArray,
-    x_h: FloatArray,
-    silent: NDArray[np.bool_],
-    pi_win: IntArray,
-    ci_win: IntArray,
-    out: FloatArray,
-    y: FloatArray,
-    thresh: FloatArray,
+    wiring: tuple[Any, ...],
+    state: tuple[Any, ...],
+    buf: tuple[Any, ...],
 ) -> float:
-    """One quiet iteration (see `quiet_core`); the arguments after `contact` are
-    `Brain.quiet_args(learn)`."""
-    return quiet_core(
-        distance,
-        hue,
-        contact,
-        windows,
-        centres,
-        pi_w,
-        pi_u,
-        pi_e,
-        ci_w,
-        ci_m,
-        ar_w,
-        rr_w,
-        act_w,
-        directions,
-        h,
-        map_rate,
-        prev_distance,
-        prev_hue,
-        fpar,
-        ipar,
-        x_d,
-        x_h,
-        silent,
-        pi_win,
-        ci_win,
-        out,
-        y,
-        thresh,
-    )
+    """One quiet iteration (see `quiet_core`); `wiring`, `state` and `buf` are
+    `Brain.quiet_args(learn)`: `QuietWiring`, `QuietState` and `QuietBuffers` as plain tuples."""
+    wr, st, b = quiet_groups(wiring, state, buf)
+    return quiet_core(distance, hue, contact, wr, st, b)

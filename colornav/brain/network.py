@@ -23,6 +23,7 @@ from colornav.brain import actuator as act
 from colornav.brain import compiled
 from colornav.brain import compiled_learn as cl
 from colornav.brain import compiled_quiet as cq
+from colornav.brain import equations as eq
 from colornav.brain import innate as reflex
 from colornav.brain import repertoires as rep
 from colornav.brain.params import BrainParams
@@ -74,20 +75,6 @@ class _Reasoning:
     turn: float
 
 
-def squared_distances(w: FloatArray, x: FloatArray) -> FloatArray:
-    """(q, l) squared distances of eqs. (2) and (4), ||x^k - w_j^k||^2, summed over the window
-    left to right with one rounding per product and per sum: a fixed order the compiled
-    reasoning (`compiled_quiet._winner`) repeats bit for bit, so the winners agree without a
-    near-tie rule (`np.einsum`'s order, as in `repertoires.squared_distances`, depends on the
-    CPU). Learning's winner (8) and the CI radii (12) keep `repertoires`' einsum."""
-    diff = w - x[:, None, :]
-    sq = diff * diff
-    acc = sq[:, :, 0].copy()
-    for k in range(1, sq.shape[2]):
-        acc += sq[:, :, k]
-    return acc
-
-
 class _Buffered:
     """The type of `_IN_BUFFERS`: one instance, kept by copy, deepcopy and pickle (a copied
     brain copies its buffers too)."""
@@ -137,7 +124,7 @@ class Brain:
         self.fov = float(fov)
         p = params
         q, n_neur, m, r = p.columns, p.neurons, p.window, p.actuators
-        self._windows = column_windows(self.n_sensors, q, m)
+        self._windows: IntArray = column_windows(self.n_sensors, q, m)
         self._centres = column_centres(self.n_sensors, q)
         self._sensor_column = sensor_to_column(self.n_sensors, q)
         # position of each column's centre sensor inside its window (ends shift inwards, D1)
@@ -158,26 +145,35 @@ class Brain:
         # value the kernel implements (compiled_quiet.QUIET_OPTIONS); the rest step in NumPy.
         self._quiet = self._compiled and cq.quiet_supported(p)
         self._qpar = {lrn: cq.packed_params(p, self.max_turn, lrn) for lrn in (False, True)}
-        self._qbuf = (
-            np.empty((q, m)),  # x_d
-            np.empty((q, m)),  # x_h
-            np.empty(q, dtype=np.bool_),  # silent
-            np.empty(q, dtype=np.int64),  # pi_win
-            np.empty(q, dtype=np.int64),  # ci_win
-            np.empty(2 * q),  # AR then RR outputs
-            np.empty(r),  # actuator activations
-            np.empty((q, n_neur)),  # scratch: squared CI acceptance radii
+        self._qwiring = {
+            lrn: tuple(
+                cq.QuietWiring(
+                    self._windows, self._centres, self.directions, self._h, self._map_rate, *par
+                )
+            )
+            for lrn, par in self._qpar.items()
+        }
+        self._qbuf = cq.QuietBuffers(
+            x_d=np.empty((q, m)),
+            x_h=np.empty((q, m)),
+            silent=np.empty(q, dtype=np.bool_),
+            pi_win=np.empty(q, dtype=np.int64),
+            ci_win=np.empty(q, dtype=np.int64),
+            out=np.empty(2 * q),
+            y=np.empty(r),
+            thresh=np.empty((q, n_neur)),
         )
+        self._qbuf_args = tuple(self._qbuf)  # what quiet_step takes (see quiet_args)
 
         # Learned state. PI and CI prototypes start anywhere in the input range [0, 1].
-        self._pi_w = rng.uniform(0.0, 1.0, (q, n_neur, m))
-        self._pi_u = np.full((q, n_neur), p.u0)
-        self._pi_e = np.full((q, n_neur), p.e0)
-        self._ci_w = rng.uniform(0.0, 1.0, (q, n_neur, m))
-        self._ci_m = np.full((q, n_neur), p.m0)
-        self._ar_w = rng.uniform(0.0, p.assoc_init_max, (q, n_neur))
-        self._rr_w = rng.uniform(0.0, p.assoc_init_max, (q, n_neur))
-        self._act_w = rng.uniform(0.0, p.actuator_init_max, (r, 2 * q))
+        self._pi_w: FloatArray = rng.uniform(0.0, 1.0, (q, n_neur, m))
+        self._pi_u: FloatArray = np.full((q, n_neur), p.u0)
+        self._pi_e: FloatArray = np.full((q, n_neur), p.e0)
+        self._ci_w: FloatArray = rng.uniform(0.0, 1.0, (q, n_neur, m))
+        self._ci_m: FloatArray = np.full((q, n_neur), p.m0)
+        self._ar_w: FloatArray = rng.uniform(0.0, p.assoc_init_max, (q, n_neur))
+        self._rr_w: FloatArray = rng.uniform(0.0, p.assoc_init_max, (q, n_neur))
+        self._act_w: FloatArray = rng.uniform(0.0, p.actuator_init_max, (r, 2 * q))
         self._reflex_dir = 0.0
         self._since = _SINCE_MAX
         self._run = 0  # length of the current run of repulsive contacts (contact_run_lessons)
@@ -221,20 +217,13 @@ class Brain:
     def _reason(self, x_d: FloatArray, x_h: FloatArray, silent: NDArray[np.bool_]) -> _Reasoning:
         p = self.params
         if self._compiled:
-            accept = self._ci_m if self._acceptance_in_reasoning else None
             fast = cq.associate(
-                self._pi_w,
+                self._quiet_state(),
                 x_d,
-                self._pi_u,
-                self._ci_w,
                 x_h,
                 silent,
-                accept,
-                self._ar_w,
-                self._rr_w,
-                p.alpha,
-                p.phi_ar,
-                p.phi_rr,
+                self._qpar[False][0],
+                self._acceptance_in_reasoning,
             )  # (1)-(5), the same bits as below; None on a NaN distance: then NumPy decides
             if fast is not None:
                 pi_win, ci_win, ar, rr, ar_rr = fast
@@ -247,26 +236,24 @@ class Brain:
                     self._act_w, ar_rr, p.tanh_slope, self.directions, self.max_turn, y
                 )  # (6)-(7), in actuator.actuator_activations / read_out's order
                 return _Reasoning(pi_win, ci_win, ar, rr, y, turn)
-        cols = np.arange(p.columns)
-        pi_win = np.argmin(squared_distances(self._pi_w, x_d), axis=1)  # (2)
-        pi_out = self._pi_u[cols, pi_win]  # (1): the winner's u, the rest 0
-        d2 = squared_distances(self._ci_w, x_h)
-        if self._acceptance_in_reasoning:
-            d2 = np.where(d2 < self._ci_m * self._ci_m, d2, np.inf)  # accepted only (D7)
-        ci_win = np.argmin(d2, axis=1)
-        ci_win = np.where(silent | np.isinf(d2[cols, ci_win]), -1, ci_win)  # (4)
-        ar = rep.association_outputs(
-            rep.association_sums(pi_out, self._ar_w, ci_win), p.alpha, p.phi_ar
+        pi_win = eq.eq2_pi_winners(self._pi_w, x_d)  # (2)
+        pi_out = self._pi_u[np.arange(p.columns), pi_win]  # (1): the winner's u, the rest 0
+        accept = self._ci_m if self._acceptance_in_reasoning else None  # accepted only (D7)
+        ci_win = eq.eq4_ci_winners(self._ci_w, x_h, silent, accept)  # (4)
+        ar = eq.eq5_association_output(
+            eq.eq5_association_sums(pi_out, self._ar_w, ci_win), p.alpha, p.phi_ar
         )  # (5)
         if self._ar_flat:
             ar = self._flat_ar(ci_win)
-        rr = rep.association_outputs(
-            rep.association_sums(pi_out, self._rr_w, ci_win), p.alpha, p.phi_rr
+        rr = eq.eq5_association_output(
+            eq.eq5_association_sums(pi_out, self._rr_w, ci_win), p.alpha, p.phi_rr
         )  # (5)
         if self._rr_inhibits:
             ar = np.where(rr > 0.0, 0.0, ar)  # D24: what repels does not also attract
-        y = act.actuator_activations(self._act_w, np.concatenate((ar, rr)), p.tanh_slope)  # (6)
-        turn = act.read_out(y, self.directions, self.max_turn)  # (7)
+        y = eq.eq6_actuator_activations(
+            self._act_w, np.concatenate((ar, rr)), p.tanh_slope, np.empty(p.actuators)
+        )  # (6)
+        turn = eq.eq7_read_out(y, self.directions, self.max_turn)  # (7)
         return _Reasoning(pi_win, ci_win, ar, rr, y, turn)
 
     def _flat_ar(self, ci_win: IntArray) -> FloatArray:
@@ -275,8 +262,8 @@ class Brain:
         p = self.params
         # The mean summed left to right (cumsum), an order the compiled step repeats.
         u_flat = np.cumsum(self._pi_u, axis=1)[:, -1] / self._pi_u.shape[1]
-        s = rep.association_sums(u_flat, self._ar_w, ci_win)
-        return rep.association_outputs(s, p.alpha, p.phi_ar)
+        s = eq.eq5_association_sums(u_flat, self._ar_w, ci_win)
+        return eq.eq5_association_output(s, p.alpha, p.phi_ar)
 
     # ------------------------------------------------------------------ step
     def step(
@@ -323,7 +310,7 @@ class Brain:
         res = self._reason(x_d, x_h, silent)
         learning_now = learn and innate != 0
         e_before = self._pi_e.copy() if learning_now else self._pi_e
-        update = compiled.activity_update if self._compiled else rep.activity_update
+        update = eq.eq3_activity_update_jit if self._compiled else eq.eq3_activity_update
         update(self._pi_e, res.pi_win, p.gain, p.loss, p.e_max)  # (3)
         self._since = min(self._since + 1, _SINCE_MAX)
 
@@ -382,8 +369,7 @@ class Brain:
             if self._compiled:
                 compiled.map_update(self._pi_w, x_d, self._h, rate, res.pi_win)
             else:
-                gain = self._h[res.pi_win] * rate[:, None]
-                self._pi_w += gain[:, :, None] * (x_d[:, None, :] - self._pi_w)
+                rep.pi_map_update(self._pi_w, x_d, res.pi_win, rate, self._h)
 
         if self._keep_prev:
             self._prev_distance = distance.copy()
@@ -500,14 +486,9 @@ class Brain:
         """True when non-contact steps run in one compiled call (`compiled_quiet.quiet_step`)."""
         return self._quiet
 
-    def quiet_args(self, learn: bool) -> tuple[Any, ...]:
-        """The arguments of `compiled_quiet.quiet_step` after (distance, hue, contact): the
-        current state arrays (rebuilt per call: learning and checkpoints may replace them), the
-        packed parameters and the preallocated buffers."""
-        fpar, ipar = self._qpar[bool(learn)]
-        return (
-            self._windows,
-            self._centres,
+    def _quiet_state(self) -> cq.QuietState:
+        """The current state arrays (built per call: checkpoints and capture_input replace them)."""
+        return cq.QuietState(
             self._pi_w,
             self._pi_u,
             self._pi_e,
@@ -516,15 +497,15 @@ class Brain:
             self._ar_w,
             self._rr_w,
             self._act_w,
-            self.directions,
-            self._h,
-            self._map_rate,
             self._prev_distance,
             self._prev_hue,
-            fpar,
-            ipar,
-            *self._qbuf,
         )
+
+    def quiet_args(self, learn: bool) -> tuple[tuple[Any, ...], tuple[Any, ...], tuple[Any, ...]]:
+        """The arguments of `compiled_quiet.quiet_step` after (distance, hue, contact):
+        `QuietWiring` (the packed parameters for `learn`), `QuietState` and `QuietBuffers`, each
+        as a plain tuple (see `colornav.brain.compiled_quiet`)."""
+        return self._qwiring[bool(learn)], tuple(self._quiet_state()), self._qbuf_args
 
     def quiet_done(self, count: int, turn: float) -> None:
         """Book `count` quiet iterations run by the compiled kernel, the last returning `turn`
@@ -542,7 +523,7 @@ class Brain:
             return self._last
         b = self._qbuf
         q = self.params.columns
-        return _Reasoning(b[3], b[4], b[5][:q], b[5][q:], b[6], self._last_turn)
+        return _Reasoning(b.pi_win, b.ci_win, b.out[:q], b.out[q:], b.y, self._last_turn)
 
     def last_ar(self) -> FloatArray | None:
         """The last step's AR outputs (q,) (a copy; `last.ar` without building the trace)."""
@@ -574,50 +555,51 @@ class Brain:
         """Iterations run since construction (restored by load_state_dict)."""
         return self._steps
 
+    # The copies below use np.copy: NumPy's stubs type ndarray.copy() as Any under Python 3.10.
     @property
     def pi_weights(self) -> FloatArray:
         """(q, n_neur, m) PI prototype vectors (copy)."""
-        return self._pi_w.copy()
+        return np.copy(self._pi_w, order="C")
 
     @property
     def pi_u(self) -> FloatArray:
         """(q, l) activation potentials u of the PI neurons (copy)."""
-        return self._pi_u.copy()
+        return np.copy(self._pi_u, order="C")
 
     @property
     def pi_e(self) -> FloatArray:
         """(q, l) degrees of activity e of the PI neurons (copy)."""
-        return self._pi_e.copy()
+        return np.copy(self._pi_e, order="C")
 
     @property
     def ci_weights(self) -> FloatArray:
         """(q, n_neur, m) CI prototype vectors (copy)."""
-        return self._ci_w.copy()
+        return np.copy(self._ci_w, order="C")
 
     @property
     def ci_acceptance(self) -> FloatArray:
         """(q, l) CI acceptance radii m (copy)."""
-        return self._ci_m.copy()
+        return np.copy(self._ci_m, order="C")
 
     @property
     def ar_weights(self) -> FloatArray:
         """(q, l) adjustable AR weights from each column's CI neurons (copy)."""
-        return self._ar_w.copy()
+        return np.copy(self._ar_w, order="C")
 
     @property
     def rr_weights(self) -> FloatArray:
         """(q, l) adjustable RR weights from each column's CI neurons (copy)."""
-        return self._rr_w.copy()
+        return np.copy(self._rr_w, order="C")
 
     @property
     def actuator_weights(self) -> FloatArray:
         """(r, 2q) actuator first-layer weights; inputs 0..q-1 are AR, q..2q-1 RR (copy)."""
-        return self._act_w.copy()
+        return np.copy(self._act_w, order="C")
 
     @property
     def column_windows(self) -> IntArray:
         """(q, m) sensor indices seen by each column (copy)."""
-        return self._windows.copy()
+        return np.copy(self._windows, order="C")
 
     # ------------------------------------------------------------------ checkpoints
     def state_dict(self) -> dict[str, NDArray[np.generic]]:

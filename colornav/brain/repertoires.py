@@ -1,7 +1,9 @@
-"""PI, CI, AR and RR repertoires: reasoning (1)-(5) and learning (8)-(13), vectorised over columns.
+"""PI, CI, AR and RR learning rules (8)-(13), vectorised over the learning columns (NumPy).
 
-Shapes: q columns, l neurons per column, m sensors per column window. Functions that learn
-update their array arguments in place (the brain owns pre-allocated state arrays).
+Each rule composes the equations of `colornav.brain.equations` (where the reasoning (1)-(5) is
+too) for the columns that learn. Shapes: q columns, l neurons per column, m sensors per column
+window. The rules update their array arguments in place (the brain owns pre-allocated state
+arrays); `colornav.brain.compiled_learn` holds their compiled twins.
 """
 
 from __future__ import annotations
@@ -9,86 +11,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from colornav.brain import equations as eq
+
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
-BoolArray = NDArray[np.bool_]
-
-
-def squared_distances(w: FloatArray, x: FloatArray) -> FloatArray:
-    """(q, l) squared distances of the neurons' weights (q, l, m) to their column's x (q, m)."""
-    diff = w - x[:, None, :]
-    return np.einsum("qlm,qlm->ql", diff, diff)
-
-
-def pi_winners(w: FloatArray, x: FloatArray) -> IntArray:
-    """Eq. (2)/(8): winner of each column, argmin_j ||x^k - w_j^k|| (ties: lowest index)."""
-    return np.argmin(squared_distances(w, x), axis=1)
-
-
-def pi_outputs(u: FloatArray, winners: IntArray) -> FloatArray:
-    """Eq. (1): (q, l) outputs, u of the winner and 0 elsewhere."""
-    y = np.zeros_like(u)
-    cols = np.arange(u.shape[0])
-    y[cols, winners] = u[cols, winners]
-    return y
-
-
-def activity_update(
-    e: FloatArray, winners: IntArray, gain: float, loss: float, e_max: float
-) -> None:
-    """Eq. (3), in place: the winner's e grows by gain*e, the others' shrink by loss*e.
-
-    The paper states e in [0, 2] without saying how; the result is clipped to [0, e_max].
-    """
-    cols = np.arange(e.shape[0])
-    win_e = e[cols, winners] * (1.0 + gain)
-    e *= 1.0 - loss
-    e[cols, winners] = np.minimum(win_e, e_max)
-    np.maximum(e, 0.0, out=e)
-
-
-def ci_winners(
-    w: FloatArray,
-    x: FloatArray,
-    silent: BoolArray,
-    acceptance: FloatArray | None = None,
-) -> IntArray:
-    """Eq. (4) winners (q,), -1 for a column with no winner (its outputs are all 0).
-
-    With `acceptance` None the winner is the plain argmin of eq. (2); otherwise it is the argmin
-    among neurons with ||x - w_j|| < m_j as in eq. (11), and a column none accepts is silent.
-    """
-    d2 = squared_distances(w, x)
-    if acceptance is not None:
-        d2 = np.where(d2 < acceptance * acceptance, d2, np.inf)
-    win = np.argmin(d2, axis=1)
-    none = np.isinf(d2[np.arange(d2.shape[0]), win])
-    return np.where(silent | none, -1, win)
-
-
-def ci_outputs(winners: IntArray, neurons: int) -> FloatArray:
-    """Eq. (4): (q, l) outputs, 1 at the winner and 0 elsewhere (all 0 for a silent column)."""
-    y = np.zeros((winners.shape[0], neurons))
-    has = winners >= 0
-    y[np.flatnonzero(has), winners[has]] = 1.0
-    return y
-
-
-def association_sums(pi_out: FloatArray, w_ci: FloatArray, ci_win: IntArray) -> FloatArray:
-    """s_k = x_k . w_k of eq. (5) for every AR (or RR) neuron k.
-
-    The input x_k is column k's PI outputs (weights fixed at 1) followed by its CI outputs
-    (weights w_ci[k]); with one-hot/winner-only outputs this is u_winner + w_ci[k, ci_winner].
-    `pi_out` is the (q,) output of each column's PI winner.
-    """
-    cols = np.arange(w_ci.shape[0])
-    ci_part = np.where(ci_win >= 0, w_ci[cols, np.maximum(ci_win, 0)], 0.0)
-    return pi_out + ci_part
-
-
-def association_outputs(s: FloatArray, alpha: float, phi: float) -> FloatArray:
-    """Eq. (5): 0 below phi, alpha(s - phi) on the ramp, 1 from phi + 1/alpha on."""
-    return np.minimum(np.maximum(alpha * (s - phi), 0.0), 1.0)
 
 
 def pi_learn(
@@ -108,19 +34,21 @@ def pi_learn(
     activity before this iteration's eq. (3) update), then e_j(n+1) = 1 for the whole column.
     """
     wc, xc = w[cols], x[cols]
-    win = pi_winners(wc, xc)
-    hw = h[win]  # (c, l)
-    w[cols] = wc + eta * hw[:, :, None] * (xc[:, None, :] - wc)
-    u[cols] += eta * hw * (1.0 - u[cols]) * e_before[cols] / 3.0
+    win = eq.eq8_pi_learning_winners(wc, xc)
+    g = eta * h[win]  # (c, l)
+    w[cols] = eq.eq9_prototype_step(wc, xc[:, None, :], g[:, :, None])
+    u[cols] = eq.eq10_potential_step(u[cols], g, e_before[cols])
     e[cols] = 1.0
     return win
 
 
 def pi_map_update(
-    w: FloatArray, x: FloatArray, winners: IntArray, rate: float, h: FloatArray
+    w: FloatArray, x: FloatArray, winners: IntArray, rate: float | FloatArray, h: FloatArray
 ) -> None:
-    """Eq. (9) at a small `rate` in every column, in place (the self-ordering of the PI map)."""
-    w += rate * h[winners][:, :, None] * (x[:, None, :] - w)
+    """Eq. (9) at a small `rate` (a float, or one per column) in every column, in place: the
+    self-ordering of the PI map (`compiled.map_update` is its twin)."""
+    g = h[winners] * np.reshape(rate, (-1, 1))
+    w[...] = eq.eq9_prototype_step(w, x[:, None, :], g[:, :, None])
 
 
 def ci_learn(
@@ -142,23 +70,17 @@ def ci_learn(
     if cols.size == 0:
         return np.zeros(0, dtype=np.int64)
     wc, xc = w[cols], x[cols]
-    d = np.sqrt(squared_distances(wc, xc))  # (c, l)
-    masked = np.where(d < m[cols], d, np.inf)
-    win = np.argmin(masked, axis=1)
-    rows = np.arange(cols.size)
-    none = np.isinf(masked[rows, win])
-    if empty == "argmin":
-        win = np.where(none, np.argmin(d, axis=1), win)
-        none = np.zeros_like(none)
-    ok = ~none
+    d = np.sqrt(eq.squared_distances_einsum(wc, xc))  # (c, l)
+    win = eq.eq11_ci_learning_winners(d, m[cols], empty == "argmin")
+    ok = win >= 0
     kc, ki = cols[ok], win[ok]
-    d_before = d[rows[ok], ki]
-    w[kc, ki] += eta * (x[kc] - w[kc, ki])
+    d_before = d[np.flatnonzero(ok), ki]
+    w[kc, ki] = eq.eq12_ci_prototype_step(w[kc, ki], x[kc], eta)
     if distance == "before":
         m[kc, ki] = d_before
     else:
         m[kc, ki] = np.sqrt(np.sum((x[kc] - w[kc, ki]) ** 2, axis=1))
-    return np.where(ok, win, -1)
+    return win
 
 
 def association_learn(w: FloatArray, cols: IntArray, ci_win: IntArray, eta: float) -> None:
@@ -169,4 +91,4 @@ def association_learn(w: FloatArray, cols: IntArray, ci_win: IntArray, eta: floa
     """
     ok = ci_win >= 0
     kc, ki = cols[ok], ci_win[ok]
-    w[kc, ki] += eta * (1.0 - w[kc, ki])
+    w[kc, ki] = eq.eq13_association_step(w[kc, ki], eta)

@@ -25,7 +25,8 @@ def column_centres(n_sensors: int, columns: int) -> IntArray:
     """Centre sensor of each column, evenly spread from the rightmost to the leftmost sensor."""
     if columns == 1:
         return np.array([(n_sensors - 1) // 2], dtype=np.int64)
-    return np.rint(np.arange(columns) * ((n_sensors - 1) / (columns - 1))).astype(np.int64)
+    centres: IntArray = np.rint(np.arange(columns) * ((n_sensors - 1) / (columns - 1)))
+    return centres.astype(np.int64)
 
 
 def column_windows(n_sensors: int, columns: int, window: int) -> IntArray:
@@ -45,7 +46,8 @@ def sensor_to_column(n_sensors: int, columns: int) -> IntArray:
     """(n_sensors,) column whose centre is nearest each sensor (ties: the right-hand column)."""
     centres = column_centres(n_sensors, columns)
     gaps = np.abs(np.arange(n_sensors)[:, None] - centres[None, :])
-    return np.argmin(gaps, axis=1).astype(np.int64)
+    nearest: IntArray = np.argmin(gaps, axis=1)
+    return nearest.astype(np.int64)
 
 
 def actuator_directions(actuators: int, max_turn: float, kind: str) -> FloatArray:

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -91,25 +92,17 @@ def run_quiet(
     if not -180.0 < heading <= 180.0:
         return Span(t, BRAIN, None)  # a hand-set pose: let World.step wrap it
     n = world.n_sensors
-    dist, hue, contact = np.empty(n), np.empty(n), np.empty(n)
+    obs = np.empty(n), np.empty(n), np.empty(n)
+    record = bits, poses, turns, moved, attract
     end, status, mv, x, y, heading, win, count, qx, qy, turn = _run(
-        t,
-        stop,
-        x,
-        y,
-        heading,
+        (t, stop),
+        (x, y, heading),
         world.max_turn,
-        bits,
-        poses,
-        turns,
-        moved,
-        attract,
-        dist,
-        hue,
-        contact,
+        record,
+        obs,
         world._near,
-        *world._sense_args,
-        *world._move_args,
+        world._sense_args,
+        world._move_args,
         *brain.quiet_args(learn),
     )
     if end > t:
@@ -123,136 +116,40 @@ def run_quiet(
 
 @jit
 def _run(
-    t: int,
-    stop: int,
-    x: float,
-    y: float,
-    heading: float,
+    span: tuple[int, int],
+    pose: tuple[float, float, float],
     max_turn: float,
-    bits: IntArray,
-    poses: FloatArray,
-    turns: FloatArray,
-    moved_out: FloatArray,
-    attract: IntArray,
-    distance: FloatArray,
-    hue: FloatArray,
-    contact: FloatArray,
+    record: tuple[IntArray, FloatArray, FloatArray, FloatArray, IntArray],
+    obs: tuple[FloatArray, FloatArray, FloatArray],
     near: IntArray,
-    off_cos: FloatArray,
-    off_sin: FloatArray,
-    max_dist: float,
-    radius: float,
-    sensor_range: float,
-    packed: FloatArray,
-    cell_start: IntArray,
-    cell_edges: IntArray,
-    grid_geom: FloatArray,
-    grid_shape: IntArray,
-    active: NDArray[np.bool_],
-    edge_hue: FloatArray,
-    tols: FloatArray,
-    speed: float,
-    m_radius: float,
-    contact_tol: float,
-    contact_eps: float,
-    grid_pad: float,
-    m_packed: FloatArray,
-    m_cell_start: IntArray,
-    m_cell_edges: IntArray,
-    m_grid_geom: FloatArray,
-    m_grid_shape: IntArray,
-    m_active: NDArray[np.bool_],
-    barrier: FloatArray,
-    windows: IntArray,
-    centres: IntArray,
-    pi_w: FloatArray,
-    pi_u: FloatArray,
-    pi_e: FloatArray,
-    ci_w: FloatArray,
-    ci_m: FloatArray,
-    ar_w: FloatArray,
-    rr_w: FloatArray,
-    act_w: FloatArray,
-    directions: FloatArray,
-    h: FloatArray,
-    map_rate: FloatArray,
-    prev_distance: FloatArray,
-    prev_hue: FloatArray,
-    fpar: FloatArray,
-    ipar: IntArray,
-    x_d: FloatArray,
-    x_h: FloatArray,
-    silent: NDArray[np.bool_],
-    pi_win: IntArray,
-    ci_win: IntArray,
-    out: FloatArray,
-    y_act: FloatArray,
-    thresh: FloatArray,
+    sense_args: tuple[Any, ...],
+    move_args: tuple[Any, ...],
+    wiring: tuple[Any, ...],
+    state: tuple[Any, ...],
+    buf: tuple[Any, ...],
 ) -> tuple[int, int, float, float, float, float, int, int, float, float, float]:
-    q = pi_w.shape[0]
+    """Iterations span[0] .. span[1] - 1 from `pose` (x, y, heading); `record` = (bits, poses,
+    turns, moved, attract) of `run_quiet`, `obs` = (distance, hue, contact) scratch; the world's
+    fixed kernel arguments `World._sense_args` / `_move_args` and the brain's
+    `Brain.quiet_args`, each as the tuple its owner prepared."""
+    t, stop = span
+    x, y, heading = pose
+    bits, poses, turns, moved_out, attract = record
+    distance, hue, contact = obs
+    wr, st, b = cq.quiet_groups(wiring, state, buf)
+    q = st.pi_w.shape[0]
     turn = 0.0
     while t < stop:
         # world.sense(): no contact is pending, so the contact sensor is -1
         hr = math.radians(heading)
-        kernels.sense(
-            x,
-            y,
-            math.cos(hr),
-            math.sin(hr),
-            -1,
-            distance,
-            hue,
-            contact,
-            off_cos,
-            off_sin,
-            max_dist,
-            radius,
-            sensor_range,
-            packed,
-            cell_start,
-            cell_edges,
-            grid_geom,
-            grid_shape,
-            active,
-            edge_hue,
-            tols,
-        )
+        kernels.sense(x, y, math.cos(hr), math.sin(hr), -1, distance, hue, contact, *sense_args)
         # brain.step(..., innate=0)
-        turn = cq.quiet_core(
-            distance,
-            hue,
-            contact,
-            windows,
-            centres,
-            pi_w,
-            pi_u,
-            pi_e,
-            ci_w,
-            ci_m,
-            ar_w,
-            rr_w,
-            act_w,
-            directions,
-            h,
-            map_rate,
-            prev_distance,
-            prev_hue,
-            fpar,
-            ipar,
-            x_d,
-            x_h,
-            silent,
-            pi_win,
-            ci_win,
-            out,
-            y_act,
-            thresh,
-        )
+        turn = cq.quiet_core(distance, hue, contact, wr, st, b)
         if turn != turn:
             return t, BRAIN, 0.0, x, y, heading, -1, 0, 0.0, 0.0, turn
         a = np.int64(0)
         for c in range(q):
-            if out[c] > 0.0:
+            if b.out[c] > 0.0:
                 a += bits[c]
         attract[t] = a
         # world.step(turn): clamp, wrap_deg (exact: |heading + turn| <= 360), move
@@ -264,23 +161,7 @@ def _run(
             hd += 360.0
         hr = math.radians(hd)
         mv, x, y, win, count, qx, qy = kernels.move(
-            x,
-            y,
-            math.cos(hr),
-            math.sin(hr),
-            near,
-            speed,
-            m_radius,
-            contact_tol,
-            contact_eps,
-            grid_pad,
-            m_packed,
-            m_cell_start,
-            m_cell_edges,
-            m_grid_geom,
-            m_grid_shape,
-            m_active,
-            barrier,
+            x, y, math.cos(hr), math.sin(hr), near, *move_args
         )
         heading = hd
         poses[t + 1, 0] = x
