@@ -60,6 +60,21 @@ def save_brain(path: str | os.PathLike[str], brain: Brain, extra: Arrays | None 
     save_npz(path, arrays)
 
 
+def _check_header(path: Path, data: Arrays) -> None:
+    """CheckpointError unless `data` has a brain checkpoint's keys and this format version."""
+    for key in (*_META_KEYS, "brain/n_sensors", "brain/max_turn", "brain/fov"):
+        if key not in data:
+            raise CheckpointError(f"{path}: not a brain checkpoint (no {key!r})")
+    version = data["format_version"]
+    if version.shape != () or version.dtype.kind not in "iu":
+        raise CheckpointError(f"{path}: format_version must be an integer scalar")
+    if int(version) != FORMAT_VERSION:
+        raise CheckpointError(
+            f"{path}: checkpoint format version {int(version)}, this colornav reads "
+            f"{FORMAT_VERSION}"
+        )
+
+
 def load_checkpoint(
     path: str | os.PathLike[str],
     params: BrainParams | None = None,
@@ -76,17 +91,7 @@ def load_checkpoint(
     """
     path = Path(path)
     data = load_npz(path)
-    for key in (*_META_KEYS, "brain/n_sensors", "brain/max_turn", "brain/fov"):
-        if key not in data:
-            raise CheckpointError(f"{path}: not a brain checkpoint (no {key!r})")
-    version = data["format_version"]
-    if version.shape != () or version.dtype.kind not in "iu":
-        raise CheckpointError(f"{path}: format_version must be an integer scalar")
-    if int(version) != FORMAT_VERSION:
-        raise CheckpointError(
-            f"{path}: checkpoint format version {int(version)}, this colornav reads "
-            f"{FORMAT_VERSION}"
-        )
+    _check_header(path, data)
     stored_hash = _array_text(path, "config_hash", data["config_hash"])
     try:
         stored_params = BrainParams.model_validate(

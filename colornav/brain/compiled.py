@@ -113,15 +113,10 @@ def _same_row(w: FloatArray, c: int, i: int, j: int) -> bool:
 
 
 @jit_inline
-def _order_exact(w: FloatArray, x: FloatArray, c: int, j: int) -> bool:
-    """True when every summation order (fused or not) of neuron j's squared distance gives the
-    same bits: at most one term is non-zero, or every square d*d is exact (d has at most 26
-    significant bits) and every partial sum is a multiple of the smallest term's last bit below
-    2**53 of those bits. The second is the converged neuron one rounding step from its input
-    (each d one ulp), a frequent near-tie."""
-    # The common case first: every non-zero |d| is one and the same power of two (a neuron one
-    # ulp from its input in every component). Its squares are equal powers of two and every
-    # partial sum a small multiple of one: exact in any order.
+def _one_step(w: FloatArray, x: FloatArray, c: int, j: int) -> bool:
+    """`_order_exact`'s common case: every non-zero |d| is one and the same power of two (a
+    neuron one ulp from its input in every component), or none is non-zero. Its squares are
+    equal powers of two and every partial sum a small multiple of one: exact in any order."""
     step = 0.0
     for k in range(x.shape[1]):
         d = abs(w[c, j, k] - x[c, k])
@@ -130,11 +125,20 @@ def _order_exact(w: FloatArray, x: FloatArray, c: int, j: int) -> bool:
         if step == 0.0:
             step = d
         elif d != step:
-            step = -1.0
-            break
+            return False
     if step == 0.0:
         return True
-    if step > 0.0 and 2.0**-500 < step < 2.0**500 and math.frexp(step)[0] == 0.5:
+    return 2.0**-500 < step < 2.0**500 and math.frexp(step)[0] == 0.5
+
+
+@jit_inline
+def _order_exact(w: FloatArray, x: FloatArray, c: int, j: int) -> bool:
+    """True when every summation order (fused or not) of neuron j's squared distance gives the
+    same bits: at most one term is non-zero, or every square d*d is exact (d has at most 26
+    significant bits) and every partial sum is a multiple of the smallest term's last bit below
+    2**53 of those bits. The second is the converged neuron one rounding step from its input
+    (each d one ulp), a frequent near-tie."""
+    if _one_step(w, x, c, j):
         return True
     g = np.inf
     total = 0.0
@@ -188,7 +192,18 @@ def learning_winner(w: FloatArray, x: FloatArray, c: int, d2: FloatArray, memo: 
     # Every rival is at least sv away; far enough apart for the largest possible rounding?
     if sv == np.inf or sv - bv > k_tie * (sv + bv) + 2.0 * TINY:
         return best
-    for j in range(n):
+    return best if _rivals_exact(w, x, c, best, d2, memo) else -2
+
+
+@jit_inline
+def _rivals_exact(
+    w: FloatArray, x: FloatArray, c: int, best: int, d2: FloatArray, memo: IntArray
+) -> bool:
+    """True when every neuron whose sum d2[j] is within rounding of the best's is identical to
+    it or has, like it, a sum that is the same in every order (`_order_exact`, memoised)."""
+    bv = d2[best]
+    k_tie = TIE_MARGIN * x.shape[1]
+    for j in range(w.shape[1]):
         v = d2[j]
         if j == best or v == np.inf or v - bv > k_tie * (v + bv) + 2.0 * TINY:
             continue
@@ -198,8 +213,8 @@ def learning_winner(w: FloatArray, x: FloatArray, c: int, d2: FloatArray, memo: 
             if memo[i] < 0:
                 memo[i] = 1 if _order_exact(w, x, c, i) else 0
             if memo[i] == 0:
-                return -2
-    return best
+                return False
+    return True
 
 
 @jit

@@ -75,6 +75,30 @@ class _Reasoning:
     turn: float
 
 
+@dataclass(frozen=True)
+class _Observed:
+    """One observation and the column inputs made from it."""
+
+    distance: FloatArray
+    hue: FloatArray
+    contact: FloatArray
+    x_d: FloatArray
+    x_h: FloatArray
+    silent: NDArray[np.bool_]
+
+
+@dataclass(frozen=True)
+class _Touch:
+    """The contact being learned from: its sensor, column and angle, the innate behaviour
+    (+1 attraction, -1 repulsion) and the reflex turn."""
+
+    sensor: int
+    column: int
+    angle: float
+    behaviour: int
+    turn: float
+
+
 class _Buffered:
     """The type of `_IN_BUFFERS`: one instance, kept by copy, deepcopy and pickle (a copied
     brain copies its buffers too)."""
@@ -275,6 +299,52 @@ class Brain:
         learn: bool = True,
     ) -> float:
         """One iteration; returns the turn in degrees (+ = left). See the module docstring."""
+        distance, hue, contact = self._as_observation(distance, hue, contact)
+        if self._quiet and innate == 0:
+            turn = cq.quiet_step(distance, hue, contact, *self.quiet_args(learn))
+            if turn == turn:
+                self.quiet_done(1, turn)
+                return turn
+            # NaN: a near-tie or a non-finite input; the step below decides (or raises)
+        self._check_finite(distance, hue, contact, innate)
+        p = self.params
+        x_d, x_h, silent = self._inputs(distance, hue)
+        if p.ci_fill == "seen":
+            x_h = _fill_unseen(x_h, hue[self._windows])
+        res = self._reason(x_d, x_h, silent)
+        learning_now = learn and innate != 0
+        e_before = self._pi_e.copy() if learning_now else self._pi_e
+        update = eq.eq3_activity_update_jit if self._compiled else eq.eq3_activity_update
+        update(self._pi_e, res.pi_win, p.gain, p.loss, p.e_max)  # (3)
+        self._since = min(self._since + 1, _SINCE_MAX)
+
+        turn = res.turn
+        contact_col = -1
+        learning_cols = np.zeros(0, dtype=np.int64)
+        pi_cols = learning_cols
+        if innate != 0:
+            obs = _Observed(distance, hue, contact, x_d, x_h, silent)
+            turn, contact_col, learning_cols, pi_cols = self._contact(
+                obs, innate, learn, e_before, res
+            )
+        if learn and p.pi_map_rate > 0.0:
+            self._map_step(x_d, res.pi_win, pi_cols)
+
+        if self._keep_prev:
+            self._prev_distance = distance.copy()
+            self._prev_hue = hue.copy()
+        self._steps += 1
+        self._last = res
+        self._last_turn = turn
+        self._last_reflex = innate != 0
+        self._last_contact_col = contact_col
+        self._last_learning_cols = learning_cols
+        return turn
+
+    def _as_observation(
+        self, distance: FloatArray, hue: FloatArray, contact: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The three sensor arrays as float64, or ValueError when a shape is wrong."""
         n = self.n_sensors
         distance = np.asarray(distance, dtype=np.float64)
         hue = np.asarray(hue, dtype=np.float64)
@@ -284,12 +354,11 @@ class Brain:
                 f"brain.step: distance, hue and contact must have shape ({n},), got "
                 f"{distance.shape}, {hue.shape}, {contact.shape}"
             )
-        if self._quiet and innate == 0:
-            turn = cq.quiet_step(distance, hue, contact, *self.quiet_args(learn))
-            if turn == turn:
-                self.quiet_done(1, turn)
-                return turn
-            # NaN: a near-tie or a non-finite input; the step below decides (or raises)
+        return distance, hue, contact
+
+    def _check_finite(
+        self, distance: FloatArray, hue: FloatArray, contact: FloatArray, innate: int
+    ) -> None:
         if self._compiled:
             finite = compiled.all_finite(distance, hue, contact)
         else:
@@ -303,104 +372,70 @@ class Brain:
             raise ValueError("brain.step: distance, hue and contact must be finite (got NaN/inf)")
         if innate not in (-1, 0, 1):
             raise ValueError(f"brain.step: innate must be -1, 0 or +1, got {innate!r}")
+
+    def _contact(
+        self, obs: _Observed, innate: int, learn: bool, e_before: FloatArray, res: _Reasoning
+    ) -> tuple[float, int, IntArray, IntArray]:
+        """A contact iteration's reflex and learning: (turn, contact column, colour columns,
+        PI columns)."""
         p = self.params
-        x_d, x_h, silent = self._inputs(distance, hue)
-        if p.ci_fill == "seen":
-            x_h = _fill_unseen(x_h, hue[self._windows])
-        res = self._reason(x_d, x_h, silent)
-        learning_now = learn and innate != 0
-        e_before = self._pi_e.copy() if learning_now else self._pi_e
-        update = eq.eq3_activity_update_jit if self._compiled else eq.eq3_activity_update
-        update(self._pi_e, res.pi_win, p.gain, p.loss, p.e_max)  # (3)
-        self._since = min(self._since + 1, _SINCE_MAX)
-
-        turn = res.turn
+        sensor = int(np.argmax(obs.contact))
+        if not obs.contact[sensor] > 0.0:
+            raise ValueError(f"brain.step: innate = {innate} but no contact sensor is set")
+        contact_col = int(self._sensor_column[sensor])
+        angle = float(self._sensor_angles[sensor])
         past_lessons = False
-        contact_col = -1
-        learning_cols = np.zeros(0, dtype=np.int64)
-        pi_cols = learning_cols
-        if innate != 0:
-            sensor = int(np.argmax(contact))
-            if not contact[sensor] > 0.0:
-                raise ValueError(f"brain.step: innate = {innate} but no contact sensor is set")
-            contact_col = int(self._sensor_column[sensor])
-            angle = float(self._sensor_angles[sensor])
-            if innate > 0:
-                turn = reflex.attraction_turn(angle, self._mag)
-            else:
-                # contacts in this run of consecutive repulsive contacts, this one included
-                self._run = self._run + 1 if self._since == 1 else 1
-                past_lessons = 0 < p.contact_run_lessons < self._run
-                self._reflex_dir = reflex.repulsion_direction(
-                    angle, distance, self._reflex_dir, self._since, p.reflex_hold
-                )
-                self._since = 0
-                turn = self._reflex_dir * self._mag
-            if learn and innate > 0 and self._keep_prev and self._steps > 0:
-                # The world removed the captured target before this observation: learn from the
-                # last one, in which the touched target was still seen (D22).
-                l_d, l_h, l_s = self._inputs(self._prev_distance, self._prev_hue)
-                if p.ci_fill == "seen":
-                    l_h = _fill_unseen(l_h, self._prev_hue[self._windows])
-                learning_cols, pi_cols = self._learn(
-                    l_d,
-                    l_h,
-                    l_s,
-                    self._prev_hue,
-                    e_before,
-                    sensor,
-                    contact_col,
-                    angle,
-                    innate,
-                    turn,
-                    res,
-                )
-            elif learn and not past_lessons:  # D30: a long run teaches only its first lessons
-                learning_cols, pi_cols = self._learn(
-                    x_d, x_h, silent, hue, e_before, sensor, contact_col, angle, innate, turn, res
-                )
-        if learn and p.pi_map_rate > 0.0:
-            # (9) at a small rate: the map orders itself by distance. Columns that ran PI
-            # learning this iteration already took their (9) step.
-            rate = self._map_rate
-            if pi_cols.size:
-                rate = rate.copy()
-                rate[pi_cols] = 0.0
-            if self._compiled:
-                compiled.map_update(self._pi_w, x_d, self._h, rate, res.pi_win)
-            else:
-                rep.pi_map_update(self._pi_w, x_d, res.pi_win, rate, self._h)
+        if innate > 0:
+            turn = reflex.attraction_turn(angle, self._mag)
+        else:
+            # contacts in this run of consecutive repulsive contacts, this one included
+            self._run = self._run + 1 if self._since == 1 else 1
+            past_lessons = 0 < p.contact_run_lessons < self._run
+            self._reflex_dir = reflex.repulsion_direction(
+                angle, obs.distance, self._reflex_dir, self._since, p.reflex_hold
+            )
+            self._since = 0
+            turn = self._reflex_dir * self._mag
+        touch = _Touch(sensor, contact_col, angle, innate, turn)
+        none = np.zeros(0, dtype=np.int64)
+        if learn and innate > 0 and self._keep_prev and self._steps > 0:
+            # The world removed the captured target before this observation: learn from the
+            # last one, in which the touched target was still seen (D22).
+            l_d, l_h, l_s = self._inputs(self._prev_distance, self._prev_hue)
+            if p.ci_fill == "seen":
+                l_h = _fill_unseen(l_h, self._prev_hue[self._windows])
+            cols = self._learn(l_d, l_h, l_s, self._prev_hue, e_before, touch, res)
+        elif learn and not past_lessons:  # D30: a long run teaches only its first lessons
+            cols = self._learn(obs.x_d, obs.x_h, obs.silent, obs.hue, e_before, touch, res)
+        else:
+            cols = none, none
+        return turn, contact_col, cols[0], cols[1]
 
-        if self._keep_prev:
-            self._prev_distance = distance.copy()
-            self._prev_hue = hue.copy()
-        self._steps += 1
-        self._last = res
-        self._last_turn = turn
-        self._last_reflex = innate != 0
-        self._last_contact_col = contact_col
-        self._last_learning_cols = learning_cols
-        return turn
+    def _map_step(self, x_d: FloatArray, pi_win: IntArray, pi_cols: IntArray) -> None:
+        """(9) at a small rate: the map orders itself by distance. Columns that ran PI learning
+        this iteration (`pi_cols`) already took their (9) step."""
+        rate = self._map_rate
+        if pi_cols.size:
+            rate = rate.copy()
+            rate[pi_cols] = 0.0
+        if self._compiled:
+            compiled.map_update(self._pi_w, x_d, self._h, rate, pi_win)
+        else:
+            rep.pi_map_update(self._pi_w, x_d, pi_win, rate, self._h)
 
     # ------------------------------------------------------------------ learning (III-D)
-    def _learn(
+    def _learning_columns(
         self,
         x_d: FloatArray,
-        x_h: FloatArray,
         silent: NDArray[np.bool_],
         hue: FloatArray,
-        e_before: FloatArray,
         sensor: int,
-        contact_col: int,
-        contact_angle: float,
-        behaviour: int,
-        reflex_turn: float,
-        reasoning: _Reasoning,
-    ) -> tuple[IntArray, IntArray]:
-        """Contact learning PI, CI, AR or RR, actuator; returns (colour columns, PI columns)."""
+        contact_cols: IntArray,
+    ) -> tuple[IntArray, IntArray, IntArray]:
+        """(colour, near, PI) columns that learn from a contact at `sensor` (column
+        contact_cols[0]), by colour_learning, pi_learning and repel_credit."""
         p = self.params
-        q = p.columns
-        contact_cols = np.array([contact_col], dtype=np.int64)
+        contact_col = int(contact_cols[0])
         # Colour-learning columns: the contact column, plus (colour_learning = "hue") every
         # column whose centre sensor sees the touched hue. A silent column has no colour input.
         touched = float(hue[sensor])
@@ -423,6 +458,27 @@ class Brain:
             pi_cols = near_cols
         else:
             pi_cols = contact_cols
+        return colour_cols, near_cols, pi_cols
+
+    def _learn(
+        self,
+        x_d: FloatArray,
+        x_h: FloatArray,
+        silent: NDArray[np.bool_],
+        hue: FloatArray,
+        e_before: FloatArray,
+        touch: _Touch,
+        reasoning: _Reasoning,
+    ) -> tuple[IntArray, IntArray]:
+        """Contact learning PI, CI, AR or RR, actuator; returns (colour columns, PI columns)."""
+        sensor, contact_col, contact_angle = touch.sensor, touch.column, touch.angle
+        behaviour, reflex_turn = touch.behaviour, touch.turn
+        p = self.params
+        q = p.columns
+        contact_cols = np.array([contact_col], dtype=np.int64)
+        colour_cols, near_cols, pi_cols = self._learning_columns(
+            x_d, silent, hue, sensor, contact_cols
+        )
 
         u_before = self._pi_u[pi_cols].copy() if p.ablation != "none" else None
         pi_win = (cl.pi_learn if self._compiled else rep.pi_learn)(
@@ -488,7 +544,11 @@ class Brain:
 
     def _quiet_state(self) -> cq.QuietState:
         """The current state arrays (built per call: checkpoints and capture_input replace them)."""
-        return cq.QuietState(
+        return cq.QuietState(*self._quiet_state_args())
+
+    def _quiet_state_args(self) -> tuple[FloatArray, ...]:
+        # `QuietState`'s fields as a plain tuple, built directly: quiet_args runs every step.
+        return (
             self._pi_w,
             self._pi_u,
             self._pi_e,
@@ -505,7 +565,7 @@ class Brain:
         """The arguments of `compiled_quiet.quiet_step` after (distance, hue, contact):
         `QuietWiring` (the packed parameters for `learn`), `QuietState` and `QuietBuffers`, each
         as a plain tuple (see `colornav.brain.compiled_quiet`)."""
-        return self._qwiring[bool(learn)], tuple(self._quiet_state()), self._qbuf_args
+        return self._qwiring[bool(learn)], self._quiet_state_args(), self._qbuf_args
 
     def quiet_done(self, count: int, turn: float) -> None:
         """Book `count` quiet iterations run by the compiled kernel, the last returning `turn`
