@@ -86,6 +86,8 @@ LEARNING_ONLY = frozenset(
         "reflex_hold",
         "contact_run_lessons",
         "actuator_budget",
+        "surprise_turn",
+        "u_depression",
     }
 )
 """BrainParams fields that act only on contact iterations (innate != 0)."""

@@ -189,6 +189,7 @@ class Brain:
 
         self._last: _Reasoning | _Buffered | None = None
         self._last_turn = 0.0
+        self._learned_turn = 0.0  # eq. (7)'s turn of the last iteration (surprise_turn)
         self._last_reflex = False
         self._last_contact_col = -1
         self._last_learning_cols = np.zeros(0, dtype=np.int64)
@@ -329,6 +330,7 @@ class Brain:
 
         turn = res.turn
         past_lessons = False
+        eta = p.eta
         contact_col = -1
         learning_cols = np.zeros(0, dtype=np.int64)
         pi_cols = learning_cols
@@ -349,6 +351,10 @@ class Brain:
                 )
                 self._since = 0
                 turn = self._reflex_dir * self._mag
+                if p.surprise_turn > 0.0:
+                    # A contact the learned turn was already avoiding teaches little (surprise).
+                    away = self._learned_turn * self._reflex_dir / self.max_turn
+                    eta *= min(max(1.0 - away / p.surprise_turn, 0.0), 1.0)
             if learn and innate > 0 and self._keep_prev and self._steps > 0:
                 # The world removed the captured target before this observation: learn from the
                 # last one, in which the touched target was still seen (D22).
@@ -367,10 +373,22 @@ class Brain:
                     innate,
                     turn,
                     res,
+                    eta,
                 )
-            elif learn and not past_lessons:  # D30: a long run teaches only its first lessons
+            elif learn and not past_lessons and eta > 0.0:  # D30: a run teaches its first lessons
                 learning_cols, pi_cols = self._learn(
-                    x_d, x_h, silent, hue, e_before, sensor, contact_col, angle, innate, turn, res
+                    x_d,
+                    x_h,
+                    silent,
+                    hue,
+                    e_before,
+                    sensor,
+                    contact_col,
+                    angle,
+                    innate,
+                    turn,
+                    res,
+                    eta,
                 )
         if learn and p.pi_map_rate > 0.0:
             # (9) at a small rate: the map orders itself by distance. Columns that ran PI
@@ -391,6 +409,7 @@ class Brain:
         self._steps += 1
         self._last = res
         self._last_turn = turn
+        self._learned_turn = res.turn
         self._last_reflex = innate != 0
         self._last_contact_col = contact_col
         self._last_learning_cols = learning_cols
@@ -410,6 +429,7 @@ class Brain:
         behaviour: int,
         reflex_turn: float,
         reasoning: _Reasoning,
+        eta: float,
     ) -> tuple[IntArray, IntArray]:
         """Contact learning PI, CI, AR or RR, actuator; returns (colour columns, PI columns)."""
         p = self.params
@@ -440,8 +460,12 @@ class Brain:
 
         u_before = self._pi_u[pi_cols].copy() if p.ablation != "none" else None
         pi_win = (cl.pi_learn if self._compiled else rep.pi_learn)(
-            self._pi_w, self._pi_u, self._pi_e, e_before, x_d, pi_cols, p.eta, self._h
+            self._pi_w, self._pi_u, self._pi_e, e_before, x_d, pi_cols, eta, self._h
         )  # (8)-(10)
+        if p.u_depression > 0.0:
+            # Heterosynaptic depression: u falls for neurons far from the winner in the map.
+            far = 1.0 - self._h[pi_win]
+            self._pi_u[pi_cols] -= eta * p.u_depression * far * self._pi_u[pi_cols]
         if u_before is not None and p.ablation == "proximity_frozen":
             self._pi_u[pi_cols] = u_before  # ablation: (10) off
         elif u_before is not None and p.ablation == "proximity_flat":
@@ -454,13 +478,13 @@ class Brain:
                 self._ci_m,
                 x_h,
                 colour_cols,
-                p.eta,
+                eta,
                 p.ci_acceptance_distance,
                 p.ci_empty,
             )  # (11)-(12)
             assoc = self._ar_w if behaviour > 0 else self._rr_w
             assoc_learn = cl.association_learn if self._compiled else rep.association_learn
-            assoc_learn(assoc, colour_cols, ci_win, p.eta)  # (13)
+            assoc_learn(assoc, colour_cols, ci_win, eta)  # (13)
 
         # (14): the innate repertoire imposes the activation y_j of the actuator neurons.
         if p.actuator_inputs == "after_learning":
@@ -487,7 +511,7 @@ class Brain:
         )
         y = act.teacher(self.directions, targets, p.teacher, p.bump_width)
         act_learn = cl.actuator_learn if self._compiled else act.actuator_learn
-        act_learn(self._act_w, inputs, outputs[inputs], y, p.eta)  # (14)
+        act_learn(self._act_w, inputs, outputs[inputs], y, eta)  # (14)
         if p.actuator_budget > 0.0:
             # D29: many columns taught the same direction otherwise saturate eq. (6) on both
             # sides at once, and eq. (7) averages the saturated extremes to no turn at all.
@@ -533,6 +557,7 @@ class Brain:
         self._steps += count
         self._last = _IN_BUFFERS
         self._last_turn = turn
+        self._learned_turn = turn
         self._last_reflex = False
         self._last_contact_col = -1
         self._last_learning_cols = np.zeros(0, dtype=np.int64)
@@ -640,6 +665,8 @@ class Brain:
             out["prev_hue"] = self._prev_hue.copy()
         if self.params.contact_run_lessons > 0:
             out["run_length"] = np.array(self._run, dtype=np.int64)
+        if self.params.surprise_turn > 0.0:
+            out["learned_turn"] = np.array(self._learned_turn, dtype=np.float64)
         return out
 
     def load_state_dict(self, state: dict[str, NDArray[np.generic]]) -> None:
@@ -662,6 +689,8 @@ class Brain:
             self._prev_hue = new["prev_hue"].astype(f64, copy=True)
         if self.params.contact_run_lessons > 0:
             self._run = int(new["run_length"])
+        if self.params.surprise_turn > 0.0:
+            self._learned_turn = float(new["learned_turn"])
         self._last = None
 
     def config_hash(self) -> str:

@@ -206,6 +206,24 @@ class BrainParams(BaseModel):
         "weights from the AR inputs, and separately from the RR inputs, are scaled down to sum "
         "at most this (0: no bound, the paper's eq. 14 alone) (D29)",
     )
+    surprise_turn: float = Field(
+        0.0,
+        ge=0,
+        le=1,
+        description="lifelong extension, surprise-gated learning: a repulsive contact teaches "
+        "(8)-(14) at eta g, g = 1 - a / surprise_turn clipped to [0, 1], where a is the learned "
+        "turn (eq. 7) of the iteration before, away from the contact side, as a fraction of "
+        "max_turn: a contact the learned behaviour was already avoiding teaches little "
+        "(0: off, every contact at eta)",
+    )
+    u_depression: float = Field(
+        0.0,
+        ge=0,
+        le=1,
+        description="lifelong extension, heterosynaptic depression of eq. (10): after the "
+        "potentiation, every neuron j of a learning column loses eta kappa (1 - h(i, j)) u_j, "
+        "so u falls for prototypes far (in the map) from the contact winner (0: off)",
+    )
     actuator_inputs: Literal["after_learning", "reasoning"] = Field(
         "after_learning",
         description="AR/RR outputs x_i used in eq. (14): recomputed after PI/CI/AR/RR learned "

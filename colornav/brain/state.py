@@ -42,6 +42,9 @@ def state_spec(
     if params.contact_run_lessons > 0:
         # Contacts so far in the current run of consecutive repulsive contacts (D30).
         spec["run_length"] = ((), _I64)
+    if params.surprise_turn > 0.0:
+        # The learned turn (eq. 7) of the last iteration: what gates the next contact's lesson.
+        spec["learned_turn"] = ((), _F64)
     return spec
 
 
@@ -59,6 +62,7 @@ def _ranges(params: BrainParams) -> dict[str, tuple[float, float]]:
         "steps": (0.0, np.inf),
         "prev_distance": (0.0, 1.0),
         "run_length": (0.0, np.inf),
+        "learned_turn": (-180.0, 180.0),
     }
 
 

@@ -1,0 +1,134 @@
+"""Lifelong-learning extensions of the brain (issue 16): surprise-gated lessons, u depression."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from colornav.brain import Brain, BrainParams
+
+N = 67
+WALL = 0.667
+MAX_TURN = 15.0
+
+
+def pressed(sensor: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A wall filling the view at distance 0.05, touched at `sensor`."""
+    contact = np.zeros(N)
+    contact[sensor] = 1.0
+    return np.full(N, 0.05), np.full(N, WALL), contact
+
+
+def steered(p: BrainParams, side: float) -> Brain:
+    """A brain whose actuator turns the learned turn (eq. 7) to `side` (+1 left, -1 right) at
+    full strength whenever RR of any column is active, so its pre-contact turn is known."""
+    b = Brain(p, N, MAX_TURN, np.random.default_rng(0))
+    state = b.state_dict()
+    act = np.zeros_like(state["act_w"])
+    j = int(np.argmax(b.directions)) if side > 0 else int(np.argmin(b.directions))
+    act[j, p.columns :] = 1.0  # every RR input drives the extreme neuron of that side
+    state["act_w"] = act
+    state["rr_w"] = np.ones_like(state["rr_w"])
+    state["pi_u"] = np.ones_like(state["pi_u"])
+    b.load_state_dict(state)
+    return b
+
+
+def lesson(b: Brain, sensor: int) -> dict[str, np.ndarray]:
+    """The weights after one quiet iteration (the wall in view) and a contact at `sensor`."""
+    d, h, _ = pressed(sensor)
+    b.step(d, h, np.zeros(N), 0)
+    b.step(*pressed(sensor), -1)
+    return b.state_dict()
+
+
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_surprise_gate_scales_every_rule_like_a_smaller_eta(side: float) -> None:
+    # A contact on the right (sensor 10) makes the reflex turn left (+1). A brain that was
+    # already turning left at full max_turn (side +1: a = 1, g = 0) learns nothing; one that was
+    # turning right, towards the wall (side -1: a = -1, g = 1), takes the full lesson of eta.
+    gated = steered(BrainParams(surprise_turn=1.0), side)
+    d, h, _ = pressed(10)
+    learned = gated.step(d, h, np.zeros(N), 0)
+    assert learned == pytest.approx(side * MAX_TURN)
+    turn = gated.step(*pressed(10), -1)
+    away = learned * np.sign(turn) / MAX_TURN  # +1: was turning away, -1: towards
+    g = min(max(1.0 - away / 1.0, 0.0), 1.0)
+    plain = steered(BrainParams(eta=0.4 * g if g > 0 else 0.4), side)
+    ref = lesson(plain, 10) if g > 0 else None
+    got = gated.state_dict()
+    for key in ("pi_w", "pi_u", "ci_w", "ci_m", "rr_w", "act_w"):
+        if g == 1.0:
+            assert ref is not None
+            np.testing.assert_array_equal(got[key], ref[key], err_msg=key)
+        else:
+            assert g == 0.0
+            untouched = steered(BrainParams(surprise_turn=1.0), side).state_dict()
+            np.testing.assert_array_equal(got[key], untouched[key], err_msg=key)
+
+
+def test_surprise_gate_half_lesson_equals_half_eta() -> None:
+    # Hand-worked: learned turn 7.5 deg away (a = 0.5) with surprise_turn 1 gives g = 0.5, so the
+    # lesson is the one of eta 0.2. Set the learned turn through the checkpointed state.
+    p = BrainParams(surprise_turn=1.0)
+    gated = Brain(p, N, MAX_TURN, np.random.default_rng(3))
+    plain = Brain(BrainParams(eta=0.2), N, MAX_TURN, np.random.default_rng(3))
+    state = gated.state_dict()
+    # The reflex for a contact at sensor 10 (right side) turns left: +1.
+    state["learned_turn"] = np.array(7.5)
+    gated.load_state_dict(state)
+    turn = gated.step(*pressed(10), -1)
+    assert turn > 0
+    plain.step(*pressed(10), -1)
+    a, b = gated.state_dict(), plain.state_dict()
+    for key in ("pi_w", "pi_u", "pi_e", "ci_w", "ci_m", "rr_w", "act_w"):
+        np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+
+
+def test_surprise_gate_off_by_default_and_in_literal() -> None:
+    assert BrainParams(preset="literal").surprise_turn == 0.0
+    assert (
+        "learned_turn"
+        not in Brain(
+            BrainParams(surprise_turn=0.0), N, MAX_TURN, np.random.default_rng(0)
+        ).state_dict()
+    )
+
+
+def test_learned_turn_is_checkpointed() -> None:
+    p = BrainParams(surprise_turn=0.5)
+    a = steered(p, 1.0)
+    d, h, _ = pressed(10)
+    a.step(d, h, np.zeros(N), 0)
+    b = Brain(p, N, MAX_TURN, np.random.default_rng(9))
+    b.load_state_dict(a.state_dict())
+    assert float(b.state_dict()["learned_turn"]) == pytest.approx(MAX_TURN)
+    a.step(*pressed(10), -1)
+    b.step(*pressed(10), -1)
+    for k, v in a.state_dict().items():
+        np.testing.assert_array_equal(v, b.state_dict()[k], err_msg=k)
+
+
+def test_u_depression_hand_worked() -> None:
+    # u0 = 0.5, e before the contact = e0 = 0.06 for every neuron; after eq. (10)
+    # u' = 0.5 + eta h (1 - 0.5) 0.06 / 3, then u'' = u' - eta kappa (1 - h) u'.
+    kappa, eta = 0.5, 0.4
+    p = BrainParams(u0=0.5, u_depression=kappa, eta=eta, pi_learning="contact")
+    b = Brain(p, N, MAX_TURN, np.random.default_rng(0))
+    b.step(*pressed(33), -1)
+    trace = b.last
+    assert trace is not None
+    col = trace.contact_column
+    w = b.pi_weights[col]
+    # the PI winner of the contact column: the prototype nearest the contact window (all 0.05)
+    x = np.full(p.window, 0.05)
+    before = Brain(BrainParams(u0=0.5, eta=eta), N, MAX_TURN, np.random.default_rng(0))
+    i = int(np.argmin(((before.pi_weights[col] - x) ** 2).sum(axis=1)))
+    hrow = np.exp(-((np.arange(p.neurons) - i) ** 2) / p.neurons)
+    u1 = 0.5 + eta * hrow * 0.5 * 0.06 / 3.0
+    u2 = u1 - eta * kappa * (1.0 - hrow) * u1
+    np.testing.assert_allclose(b.pi_u[col], u2, rtol=0, atol=1e-15)
+    assert w.shape == (p.neurons, p.window)
+    # other columns are untouched
+    others = np.delete(np.arange(p.columns), col)
+    np.testing.assert_array_equal(b.pi_u[others], 0.5)
