@@ -90,13 +90,15 @@ class _Observed:
 @dataclass(frozen=True)
 class _Touch:
     """The contact being learned from: its sensor, column and angle, the innate behaviour
-    (+1 attraction, -1 repulsion) and the reflex turn."""
+    (+1 attraction, -1 repulsion), the reflex turn and the lesson's learning rate (eta, or less
+    under surprise_turn)."""
 
     sensor: int
     column: int
     angle: float
     behaviour: int
     turn: float
+    eta: float
 
 
 class _Buffered:
@@ -209,6 +211,7 @@ class Brain:
 
         self._last: _Reasoning | _Buffered | None = None
         self._last_turn = 0.0
+        self._learned_turn = 0.0  # eq. (7)'s turn of the last iteration (surprise_turn)
         self._last_reflex = False
         self._last_contact_col = -1
         self._last_learning_cols = np.zeros(0, dtype=np.int64)
@@ -336,6 +339,7 @@ class Brain:
         self._steps += 1
         self._last = res
         self._last_turn = turn
+        self._learned_turn = res.turn
         self._last_reflex = innate != 0
         self._last_contact_col = contact_col
         self._last_learning_cols = learning_cols
@@ -385,6 +389,7 @@ class Brain:
         contact_col = int(self._sensor_column[sensor])
         angle = float(self._sensor_angles[sensor])
         past_lessons = False
+        eta = p.eta
         if innate > 0:
             turn = reflex.attraction_turn(angle, self._mag)
         else:
@@ -396,7 +401,11 @@ class Brain:
             )
             self._since = 0
             turn = self._reflex_dir * self._mag
-        touch = _Touch(sensor, contact_col, angle, innate, turn)
+            if p.surprise_turn > 0.0:
+                # Surprise gate: a contact the learned turn was already avoiding teaches little.
+                away = self._learned_turn * self._reflex_dir / self.max_turn
+                eta *= min(max(1.0 - away / p.surprise_turn, 0.0), 1.0)
+        touch = _Touch(sensor, contact_col, angle, innate, turn, eta)
         none = np.zeros(0, dtype=np.int64)
         if learn and innate > 0 and self._keep_prev and self._steps > 0:
             # The world removed the captured target before this observation: learn from the
@@ -405,7 +414,7 @@ class Brain:
             if p.ci_fill == "seen":
                 l_h = _fill_unseen(l_h, self._prev_hue[self._windows])
             cols = self._learn(l_d, l_h, l_s, self._prev_hue, e_before, touch, res)
-        elif learn and not past_lessons:  # D30: a long run teaches only its first lessons
+        elif learn and not past_lessons and eta > 0.0:  # D30: a run teaches its first lessons
             cols = self._learn(obs.x_d, obs.x_h, obs.silent, obs.hue, e_before, touch, res)
         else:
             cols = none, none
@@ -482,8 +491,12 @@ class Brain:
 
         u_before = self._pi_u[pi_cols].copy() if p.ablation != "none" else None
         pi_win = (cl.pi_learn if self._compiled else rep.pi_learn)(
-            self._pi_w, self._pi_u, self._pi_e, e_before, x_d, pi_cols, p.eta, self._h
+            self._pi_w, self._pi_u, self._pi_e, e_before, x_d, pi_cols, touch.eta, self._h
         )  # (8)-(10)
+        if p.u_depression > 0.0:
+            # Heterosynaptic depression: u falls for neurons far from the winner in the map.
+            far = 1.0 - self._h[pi_win]
+            self._pi_u[pi_cols] -= touch.eta * p.u_depression * far * self._pi_u[pi_cols]
         if u_before is not None and p.ablation == "proximity_frozen":
             self._pi_u[pi_cols] = u_before  # ablation: (10) off
         elif u_before is not None and p.ablation == "proximity_flat":
@@ -496,13 +509,13 @@ class Brain:
                 self._ci_m,
                 x_h,
                 colour_cols,
-                p.eta,
+                touch.eta,
                 p.ci_acceptance_distance,
                 p.ci_empty,
             )  # (11)-(12)
             assoc = self._ar_w if behaviour > 0 else self._rr_w
             assoc_learn = cl.association_learn if self._compiled else rep.association_learn
-            assoc_learn(assoc, colour_cols, ci_win, p.eta)  # (13)
+            assoc_learn(assoc, colour_cols, ci_win, touch.eta)  # (13)
 
         # (14): the innate repertoire imposes the activation y_j of the actuator neurons.
         if p.actuator_inputs == "after_learning":
@@ -529,7 +542,7 @@ class Brain:
         )
         y = act.teacher(self.directions, targets, p.teacher, p.bump_width)
         act_learn = cl.actuator_learn if self._compiled else act.actuator_learn
-        act_learn(self._act_w, inputs, outputs[inputs], y, p.eta)  # (14)
+        act_learn(self._act_w, inputs, outputs[inputs], y, touch.eta)  # (14)
         if p.actuator_budget > 0.0:
             # D29: many columns taught the same direction otherwise saturate eq. (6) on both
             # sides at once, and eq. (7) averages the saturated extremes to no turn at all.
@@ -574,6 +587,7 @@ class Brain:
         self._steps += count
         self._last = _IN_BUFFERS
         self._last_turn = turn
+        self._learned_turn = turn
         self._last_reflex = False
         self._last_contact_col = -1
         self._last_learning_cols = np.zeros(0, dtype=np.int64)
@@ -682,6 +696,8 @@ class Brain:
             out["prev_hue"] = self._prev_hue.copy()
         if self.params.contact_run_lessons > 0:
             out["run_length"] = np.array(self._run, dtype=np.int64)
+        if self.params.surprise_turn > 0.0:
+            out["learned_turn"] = np.array(self._learned_turn, dtype=np.float64)
         return out
 
     def load_state_dict(self, state: dict[str, NDArray[np.generic]]) -> None:
@@ -704,6 +720,8 @@ class Brain:
             self._prev_hue = new["prev_hue"].astype(f64, copy=True)
         if self.params.contact_run_lessons > 0:
             self._run = int(new["run_length"])
+        if self.params.surprise_turn > 0.0:
+            self._learned_turn = float(new["learned_turn"])
         self._last = None
 
     def config_hash(self) -> str:
