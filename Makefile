@@ -62,7 +62,7 @@ reproduce: $(STAMP)
 reliability: $(STAMP)
 	rm -f results/reliability/figures.jsonl
 	COLORNAV_RELIABILITY=full COLORNAV_RELIABILITY_REPORT=results/reliability/figures.jsonl \
-		$(BIN)/python -m pytest -q tests/test_reliability_*.py
+		$(BIN)/python -m pytest -q tests/reliability/
 
 # One 10-million-iteration run (not in CI): memory must stay flat and metrics.csv must grow as it
 # goes. LONG_RUN_ITERATIONS=1000000 for a shorter check.

@@ -3,7 +3,7 @@
 `World(..., kernel=...)` and `EdgeGrid(..., kernel=...)` take "numba" or "numpy"; `None` reads the
 environment variable `COLORNAV_KERNEL` (default "numba"). The brain reads the same variable. numba
 is a core dependency; without it the default falls back to "numpy". Both kernels give the same
-results (tests/test_fastpath.py); "numpy" is the readable reference and the test oracle.
+results (tests/world/test_kernels.py); "numpy" is the readable reference and the test oracle.
 """
 
 from __future__ import annotations

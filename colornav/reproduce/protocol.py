@@ -61,7 +61,7 @@ def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[s
 
     Quiet iterations (no contact pending) run in compiled spans (`colornav.run.fastloop`) when the
     brain and the world have the compiled path; contact iterations, and every iteration of any
-    other configuration, run step by step. Both give the same bits (tests/test_fastloop.py).
+    other configuration, run step by step. Both give the same bits (tests/run/test_fastloop.py).
     """
     world.reset()
     poses = np.empty((iterations + 1, 3), dtype=np.float64)

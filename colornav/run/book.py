@@ -6,7 +6,7 @@ A span runs iterations back to back in one numba call until the next boundary at
 writes something (a metrics window row, a progress tick, a checkpoint, the end of the pass) or
 until a contact or the brain hands back; its quiet iterations are booked with the same bits as
 one at a time (behaviour 0, no event, `Tally.add_steps`), the iteration that touched something
-exactly as a step-by-step one. tests/test_train_spans.py compares whole run folders both ways.
+exactly as a step-by-step one. tests/run/test_spans.py compares whole run folders both ways.
 """
 
 from __future__ import annotations

@@ -10,7 +10,7 @@ Read `_loop` top to bottom: it is the whole experiment. Per iteration (architect
 Between two contacts those three calls need no Python: when the brain and the world have the
 compiled path (`colornav.run.fastloop.available`), such quiet iterations run back to back in one
 compiled call up to the next window row, progress tick, checkpoint or the pass's end, with the
-same bits (colornav.run.book books both kinds; tests/test_train_spans.py).
+same bits (colornav.run.book books both kinds; tests/run/test_spans.py).
 
 Everything else is bookkeeping that a researcher can trace: metrics.csv (a row per window and per
 pass), events.csv (a row per contact step), one trajectory .npz per pass, periodic checkpoints of

@@ -2,8 +2,8 @@
 
 The NumPy code in `colornav.world.sensors` and `colornav.world.contact` is the reference: these
 kernels evaluate the same per-edge formulas, operation for operation, in the same order, so they
-return bit-identical results (tests/test_fastpath.py checks it). What they do differently is only
-how they find the edges:
+return bit-identical results (tests/world/test_kernels.py checks it). What they do differently is
+only how they find the edges:
 
 - `march`: each ray walks the grid cell by cell from the robot outwards (a DDA) and stops at the
   first cell boundary beyond its nearest hit, so a ray tests only the edges near its path up to

@@ -2,7 +2,7 @@
 at any speed up to its radius per iteration, in corners, along walls, against slivers, seams,
 targets touching obstacles and gaps a hair narrower than the robot.
 
-The property test drives random adversarial worlds (tests/reliability_worlds.py) with four
+The property test drives random adversarial worlds (tests/helpers/worlds.py) with four
 drivers (random turns, straight ahead, hugging the nearest object, full-lock zigzag) and checks,
 with shapely as the oracle, that the whole swept path of every step keeps the disc clear of every
 live object (not just its end point: that is what catches tunnelling), that the disc stays in the
@@ -19,13 +19,14 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from reliability_helpers import SCENARIOS, record, size
-from reliability_worlds import random_scenario
 from shapely.geometry import LineString, Point
 
 from colornav.conventions import CONTACT_TOL
 from colornav.scenario import ClassSpec, RobotSpec, ScenarioError, StageSpec, parse_scenario
 from colornav.world.arena import World
+from tests.helpers import SCENARIOS
+from tests.helpers.reliability import record, size
+from tests.helpers.worlds import random_scenario
 
 STEPS = size(300, 2000)
 WORLDS = size(60, 600)

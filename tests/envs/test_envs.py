@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import warnings
-from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -14,8 +13,8 @@ import colornav.envs
 from colornav.conventions import NO_HUE
 from colornav.envs import ENV_ID, ColorNavEnv
 from colornav.scenario import parse_scenario
+from tests.helpers import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "scenarios" / "tiny.yaml"
 
 # Two stages: a corridor with two targets straight ahead, then an empty box (no targets).

@@ -6,7 +6,6 @@ import math
 
 import pytest
 from pydantic import ValidationError
-from scenario_helpers import BASE, edit, one_problem, parse, problems
 
 from colornav.scenario import (
     ObjectSpec,
@@ -18,6 +17,7 @@ from colornav.scenario import (
     scenario_to_dict,
     validate_data,
 )
+from tests.helpers.scenario import BASE, edit, one_problem, parse, problems
 
 
 def test_base_is_valid_and_has_the_papers_defaults() -> None:

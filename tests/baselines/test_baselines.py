@@ -27,8 +27,8 @@ from colornav.envs import ColorNavEnv
 from colornav.run import rundir
 from colornav.run.training import train
 from colornav.scenario import Scenario, parse_scenario
+from tests.helpers import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "scenarios" / "tiny.yaml"
 
 # A closed ring corridor without targets: episodes never terminate early, so a baseline run's

@@ -17,10 +17,10 @@ from colornav.scenario import ClassSpec, RobotSpec, StageSpec, load_scenario
 from colornav.world import kernels
 from colornav.world.arena import World
 from colornav.world.sensors import EdgeGrid, cast_rays, sensor_offsets
+from tests.helpers import ROOT
 
 pytestmark = pytest.mark.skipif(not kernels.HAVE_NUMBA, reason="numba not installed")
 
-ROOT = Path(__file__).resolve().parents[1]
 SEEDS = st.integers(min_value=0, max_value=2**32 - 1)
 CLASSES = {
     "wall": ClassSpec(hue=0.667, behaviour="repulsive"),

@@ -20,7 +20,6 @@ from typing import Any
 
 import numpy as np
 import pytest
-from reliability_helpers import SCENARIOS, assert_clean_refusal, folder_bytes, record, size
 from typer.testing import CliRunner
 
 from colornav.cli.main import app
@@ -29,6 +28,8 @@ from colornav.scenario import parse_scenario
 from colornav.store import npz
 from colornav.store.npz import load_npz
 from colornav.world.arena import World
+from tests.helpers import SCENARIOS
+from tests.helpers.reliability import assert_clean_refusal, folder_bytes, record, size
 
 TINY = (SCENARIOS / "tiny.yaml").read_text(encoding="utf-8")
 TWO_PASSES = TINY.replace("iterations: 200", "iterations: 120\n    repeat: 2")

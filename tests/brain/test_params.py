@@ -7,6 +7,7 @@ import pytest
 from pydantic import ValidationError
 
 from colornav.brain import PRESETS, Brain, BrainParams, config_hash, preset_params, switch_preset
+from tests.helpers import ROOT
 
 
 def test_literal_preset_is_the_paper() -> None:
@@ -107,8 +108,7 @@ def test_switch_preset_keeps_only_explicit_changes() -> None:
 
 
 def test_every_field_is_documented_in_model_md() -> None:
-    from pathlib import Path
 
-    doc = (Path(__file__).resolve().parents[1] / "docs" / "model.md").read_text(encoding="utf-8")
+    doc = (ROOT / "docs" / "model.md").read_text(encoding="utf-8")
     missing = [k for k in BrainParams.model_fields if f"| `{k}` |" not in doc]
     assert not missing, f"docs/model.md parameter table lacks {missing}"

@@ -1,6 +1,6 @@
 """Numerical robustness: no NaN or inf ever enters the brain, and its invariants hold on every
 iteration of long episodes in random, adversarial worlds with brain parameters anywhere in their
-documented ranges (tests/reliability_worlds.py).
+documented ranges (tests/helpers/worlds.py).
 
 Every iteration checks: the observation is finite (distance in [0, 1], hue NO_HUE or in [0, 1],
 contact one-hot or empty); the turn is finite and within max_turn; AR/RR outputs and actuator
@@ -17,8 +17,6 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from reliability_helpers import record, size
-from reliability_worlds import random_scenario
 
 from colornav.brain import Brain, BrainParams
 from colornav.brain import actuator as act
@@ -26,6 +24,8 @@ from colornav.brain import repertoires as rep
 from colornav.conventions import NO_HUE
 from colornav.run.training import new_brain, new_world, seed_streams
 from colornav.scenario import Scenario
+from tests.helpers.reliability import record, size
+from tests.helpers.worlds import random_scenario
 
 EPISODES = size(25, 400)
 ITERATIONS = size(400, 3000)

@@ -23,10 +23,11 @@ from colornav.cli.main import app
 from colornav.plotting.sweep import median_ci, plot_sweep
 from colornav.run import rundir
 from colornav.sweep import FAULT_ENV, SweepError, build_jobs, parse_seeds, parse_set, run_jobs
+from tests.helpers import ROOT
 
 pytest.importorskip("distributed")
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = ROOT
 
 SCENARIO = """\
 name: swp

@@ -20,9 +20,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from reliability_helpers import (
-    ROOT,
-    SCENARIOS,
+
+from colornav.run import rundir
+from colornav.scenario import load_scenario
+from colornav.store.npz import load_npz
+from tests.helpers import ROOT, SCENARIOS
+from tests.helpers.reliability import (
     assert_clean_refusal,
     assert_same_results,
     env,
@@ -30,10 +33,6 @@ from reliability_helpers import (
     run_colornav,
     size,
 )
-
-from colornav.run import rundir
-from colornav.scenario import load_scenario
-from colornav.store.npz import load_npz
 
 KILL_POINTS = size(12, 100)
 

@@ -12,7 +12,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from run_helpers import (
+
+from colornav.run import rundir
+from colornav.run.evaluate import KEYS
+from colornav.run.state import unpack_json
+from tests.helpers.run import (
     CORRIDOR,
     CORRIDOR_CELLS,
     MULTI,
@@ -24,19 +28,10 @@ from run_helpers import (
     write,
 )
 
-from colornav.run import rundir
-from colornav.run.evaluate import KEYS
-from colornav.run.state import unpack_json
-
 # MULTI scaled x6: passes of 7800, 7800 and 10200 iterations (25800 in all), a checkpoint every
 # 4000: long enough that a run is caught between two checkpoints however fast its loop is.
 SCALE, EVERY, TOTAL = 6, 4000, 25800
 LONG = ("--iterations-scale", str(SCALE), "--checkpoint-every", str(EVERY), "--window", "300")
-
-
-@pytest.fixture(scope="module")
-def multi_yaml(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    return write(tmp_path_factory.mktemp("scen"), "multi", MULTI)
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+from tests.helpers import ROOT
 
 # Two stages, several passes, obstacles and targets: every path of the loop (window rows, pass
 # ends, stage changes, captures, collisions) is exercised in ~5000 iterations.

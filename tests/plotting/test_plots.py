@@ -9,19 +9,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
-from run_helpers import MULTI
 
 from colornav.plotting.animate import animate_pass, frame_rows
 from colornav.plotting.runs import PlotError, choose_passes, plot_run
 from colornav.run import rundir, training
-from colornav.scenario import parse_scenario
+from colornav.scenario import Scenario
 
 
 @pytest.fixture(scope="module")
-def run(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    s = parse_scenario(MULTI, "multi.yaml")
+def run(tmp_path_factory: pytest.TempPathFactory, multi: Scenario) -> Path:
     out = tmp_path_factory.mktemp("plots") / "run"
-    return training.train(s, None, out, iterations_scale=0.3, checkpoint_every=0)
+    return training.train(multi, None, out, iterations_scale=0.3, checkpoint_every=0)
 
 
 def test_plot_writes_every_figure(run: Path, tmp_path: Path) -> None:
@@ -41,8 +39,8 @@ def test_plot_writes_every_figure(run: Path, tmp_path: Path) -> None:
     assert plot_run(run)[0].parent == run / "plots"
 
 
-def test_pass_choice() -> None:
-    s = parse_scenario(MULTI, "multi.yaml")
+def test_pass_choice(multi: Scenario) -> None:
+    s = multi
     assert choose_passes(s, []) == {"box": [1, 2], "open": [1]}
     assert choose_passes(s, [(None, 2)]) == {"box": [2]}
     assert choose_passes(s, [("open", 1), ("box", 1)]) == {"open": [1], "box": [1]}

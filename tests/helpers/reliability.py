@@ -1,4 +1,4 @@
-"""Shared helpers of the reliability tests (tests/test_reliability_*.py).
+"""Shared helpers of the reliability tests (tests/reliability/).
 
 Sizes: every loop has a CI size and a full size; `COLORNAV_RELIABILITY=full` (set by
 `make reliability`) selects the full ones. Figures: when `COLORNAV_RELIABILITY_REPORT` names a
@@ -24,9 +24,8 @@ import numpy as np
 
 from colornav.run import rundir
 from colornav.store.npz import load_npz
+from tests.helpers import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
-SCENARIOS = ROOT / "scenarios"
 FULL = os.environ.get("COLORNAV_RELIABILITY") == "full"
 
 

@@ -12,11 +12,11 @@ from typing import Any
 
 import numpy as np
 import pytest
-from run_helpers import ROOT, assert_same_run
 
 from colornav.jit import HAVE_NUMBA
 from colornav.run import fastloop, rundir, training
 from colornav.scenario import load_scenario
+from tests.helpers.run import ROOT, assert_same_run
 
 pytestmark = pytest.mark.skipif(not HAVE_NUMBA, reason="numba not installed")
 

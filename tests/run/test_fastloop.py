@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -21,10 +20,9 @@ from colornav.run import fastloop
 from colornav.run.state import Tally, cell_of
 from colornav.scenario import Scenario, StageSpec, load_scenario
 from colornav.world.arena import World
+from tests.helpers import SCENARIOS
 
 pytestmark = pytest.mark.skipif(not HAVE_NUMBA, reason="numba not installed")
-
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 
 
 def _short(stage: StageSpec, iterations: int, walls: bool = True) -> StageSpec:

@@ -8,13 +8,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from run_helpers import (
-    CORRIDOR,
-    CORRIDOR_CELLS,
-    CORRIDOR_FIRST_CONTACT,
-    MULTI,
-    assert_same_run,
-)
 
 from colornav.brain.checkpoint import load_brain
 from colornav.run import rundir, training
@@ -23,11 +16,12 @@ from colornav.run.evaluate import KEYS, evaluate
 from colornav.scenario import Scenario, parse_scenario
 from colornav.store import npz
 from colornav.store.npz import CheckpointError, load_npz
-
-
-@pytest.fixture(scope="module")
-def multi() -> Scenario:
-    return parse_scenario(MULTI, "multi.yaml")
+from tests.helpers.run import (
+    CORRIDOR,
+    CORRIDOR_CELLS,
+    CORRIDOR_FIRST_CONTACT,
+    assert_same_run,
+)
 
 
 @pytest.fixture(scope="module")

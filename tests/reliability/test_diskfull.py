@@ -18,18 +18,18 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from reliability_helpers import (
-    SCENARIOS,
-    assert_clean_refusal,
-    assert_same_results,
-    record,
-    run_colornav,
-)
 from typer.testing import CliRunner
 
 from colornav.cli.main import app
 from colornav.run import rundir
 from colornav.store.npz import load_npz
+from tests.helpers import SCENARIOS
+from tests.helpers.reliability import (
+    assert_clean_refusal,
+    assert_same_results,
+    record,
+    run_colornav,
+)
 
 SCENARIO = (
     (SCENARIOS / "tiny.yaml")

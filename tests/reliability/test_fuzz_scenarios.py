@@ -24,13 +24,14 @@ import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from reliability_helpers import SCENARIOS, assert_clean_refusal, record, run_colornav, size
 from typer.testing import CliRunner
 
 from colornav.cli.main import app
 from colornav.run.training import new_brain, new_world, seed_streams
 from colornav.scenario import ScenarioError, load_scenario
 from colornav.scenario.yamlsafe import MAX_BYTES, read_yaml
+from tests.helpers import SCENARIOS
+from tests.helpers.reliability import assert_clean_refusal, record, run_colornav, size
 
 SEED_FILES = sorted(SCENARIOS.glob("*.yaml"))
 SEED_TREES = [read_yaml(p.read_text(encoding="utf-8")).data for p in SEED_FILES]

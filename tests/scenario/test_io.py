@@ -7,7 +7,6 @@ import math
 from pathlib import Path
 
 import pytest
-from scenario_helpers import BASE, edit, parse
 from typer.testing import CliRunner
 
 from colornav.cli.main import app
@@ -21,8 +20,9 @@ from colornav.scenario import (
     scenario_hash,
     scenario_to_dict,
 )
+from tests.helpers import SCENARIOS
+from tests.helpers.scenario import BASE, edit, parse
 
-SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 SHIPPED = sorted(SCENARIOS.glob("*.yaml"))
 
 

@@ -6,10 +6,10 @@ import time
 from pathlib import Path
 
 import pytest
-from scenario_helpers import BASE, edit, one_problem, problems
 
 from colornav.scenario import ScenarioError, load_scenario
 from colornav.scenario.yamlsafe import MAX_BYTES, MAX_NODES, read_yaml
+from tests.helpers.scenario import BASE, edit, one_problem, problems
 
 
 @pytest.mark.parametrize("text", ["", "\n\n", "# only a comment\n", "---\n"])

@@ -1,0 +1,1 @@
+"""Tests of the command line (colornav.cli) as real processes."""

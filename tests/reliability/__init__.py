@@ -1,0 +1,1 @@
+"""The reliability tests (make reliability runs them at full size; tests/helpers/reliability.py)."""
