@@ -233,6 +233,22 @@ def progress_bar(enabled: bool) -> Iterator[Any]:
         yield p
 
 
+def _run_state_of(
+    ckpt: Path, state: dict[str, Any] | None, s_hash: str, seed: int
+) -> dict[str, Any]:
+    """The run state of checkpoint `ckpt`, refused unless it belongs to this run folder."""
+    if state is None:
+        raise rundir.RunDirError(f"{ckpt}: a bare brain checkpoint, not a run checkpoint")
+    if state["scenario_hash"] != s_hash:
+        raise rundir.RunDirError(
+            f"{ckpt}: trained on another scenario than {rundir.CONFIG} now holds; "
+            "refusing to resume"
+        )
+    if int(state["seed"]) != seed:
+        raise rundir.RunDirError(f"{ckpt}: seed {state['seed']} but {rundir.META} says {seed}")
+    return state
+
+
 def rebuild(run_dir: Path) -> Run:
     """The Run of an incomplete run folder, exactly as it was at its newest checkpoint."""
 
@@ -275,16 +291,7 @@ def rebuild(run_dir: Path) -> Run:
             events=rundir.CsvLog(events_path, rundir.EVENTS_COLUMNS),
         )
     ck = read_checkpoint(ckpt, scenario, rng=brain_rng)
-    state = ck.state
-    if state is None:
-        raise rundir.RunDirError(f"{ckpt}: a bare brain checkpoint, not a run checkpoint")
-    if state["scenario_hash"] != s_hash:
-        raise rundir.RunDirError(
-            f"{ckpt}: trained on another scenario than {rundir.CONFIG} now holds; "
-            "refusing to resume"
-        )
-    if int(state["seed"]) != seed:
-        raise rundir.RunDirError(f"{ckpt}: seed {state['seed']} but {rundir.META} says {seed}")
+    state = _run_state_of(ckpt, ck.state, s_hash, seed)
     # Everything that can refuse the checkpoint is checked before the first write (the cuts of
     # the logs and the pose spool), so a refused resume leaves the folder exactly as it was.
     try:

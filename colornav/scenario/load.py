@@ -195,6 +195,44 @@ def _read_text(text: str, source: str, base: FsPath, stack: tuple[str, ...], via
     return doc
 
 
+def _curriculum_lines(lines: Lines) -> tuple[dict[int, list[tuple[Path, Where]]], Lines]:
+    """`lines` split: those of each curriculum item (by index, paths relative to the item), and
+    the rest."""
+    by_item: dict[int, list[tuple[Path, Where]]] = {}
+    rest: Lines = {}
+    for p, w in lines.items():
+        if len(p) >= 2 and p[0] == "curriculum" and isinstance(p[1], int):
+            by_item.setdefault(p[1], []).append((p[2:], w))
+        else:
+            rest[p] = w
+    return by_item, rest
+
+
+def _unknown_include_keys(
+    item: dict[str, Any], here: Path, lines: Lines, source: str
+) -> list[tuple[Where, Path, str]]:
+    """A problem for each key of the include entry `item` (at `here`) other than `include`."""
+    found: list[tuple[Where, Path, str]] = []
+    for key in item:
+        if key != "include":
+            w, loc = locate(here + (key,), lines, source)
+            found.append(
+                (w, loc[:-1], f"unknown key '{key}': an include entry has only 'include: FILE'")
+            )
+    return found
+
+
+def _merge_included_classes(merged: dict[str, Any], sub: _Doc, kept: Lines) -> None:
+    """Add the classes of the included `sub` that `merged` lacks, with their line numbers (the
+    including file wins where both define a class)."""
+    for name, spec in sub.data["classes"].items():
+        if name not in merged:
+            merged[name] = spec
+            for sp, sw in sub.lines.items():
+                if sp[:2] == ("classes", name):
+                    kept[sp] = sw
+
+
 def _resolve_includes(
     doc: _Doc, source: str, base: FsPath, stack: tuple[str, ...], via: str
 ) -> None:
@@ -204,13 +242,7 @@ def _resolve_includes(
     a class, the including file wins (so a file can reuse geometry with other colours).
     """
     data, lines = doc.data, doc.lines
-    by_item: dict[int, list[tuple[Path, Where]]] = {}
-    kept: Lines = {}
-    for p, w in lines.items():
-        if len(p) >= 2 and p[0] == "curriculum" and isinstance(p[1], int):
-            by_item.setdefault(p[1], []).append((p[2:], w))
-        else:
-            kept[p] = w
+    by_item, kept = _curriculum_lines(lines)
     classes = data.get("classes")
     merged_classes = dict(classes) if isinstance(classes, dict) else classes
     curriculum: list[Any] = []
@@ -229,12 +261,7 @@ def _resolve_includes(
             add(item, by_item.get(i, []))
             continue
         where, _ = locate(here + ("include",), lines, source)
-        for key in item:
-            if key != "include":
-                w, loc = locate(here + (key,), lines, source)
-                local.append(
-                    (w, loc[:-1], f"unknown key '{key}': an include entry has only 'include: FILE'")
-                )
+        local.extend(_unknown_include_keys(item, here, lines, source))
         target = item["include"]
         if not isinstance(target, str) or not target.strip():
             local.append((where, where.local, f"expected a file path, got {target!r}"))
@@ -261,19 +288,11 @@ def _resolve_includes(
         except ScenarioError as exc:
             failed.extend(exc.problems)
             continue
-        sub_items: dict[int, list[tuple[Path, Where]]] = {}
-        for sp, sw in sub.lines.items():
-            if len(sp) >= 2 and sp[0] == "curriculum" and isinstance(sp[1], int):
-                sub_items.setdefault(sp[1], []).append((sp[2:], sw))
+        sub_items, _ = _curriculum_lines(sub.lines)
         for k, stage in enumerate(sub.data["curriculum"]):
             add(stage, sub_items.get(k, []))
         if isinstance(merged_classes, dict):
-            for name, spec in sub.data["classes"].items():
-                if name not in merged_classes:
-                    merged_classes[name] = spec
-                    for sp, sw in sub.lines.items():
-                        if sp[:2] == ("classes", name):
-                            kept[sp] = sw
+            _merge_included_classes(merged_classes, sub, kept)
         if len(curriculum) > MAX_STAGES:
             local.append((where, where.local, f"more than {MAX_STAGES} stages after includes"))
             break

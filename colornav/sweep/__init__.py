@@ -154,6 +154,35 @@ def _first_problem(exc: Exception) -> str:
     return problems[0] if problems else str(exc)
 
 
+def _read_scenario(path: Path | str) -> Any:
+    try:
+        return load_scenario(path)
+    except ScenarioError as exc:
+        raise SweepError(_first_problem(exc)) from None
+
+
+def _check_setting(s: Any, setting: tuple[tuple[str, Value], ...], where: str) -> None:
+    """Refuse (SweepError) a setting that scenario `s` (read from `where`) cannot take."""
+    for path, value in setting:  # one by one first, so the message names the culprit
+        try:
+            changed = apply_overrides(s, {path: value})
+        except ScenarioError as exc:
+            raise SweepError(f"{_first_problem(exc)} ({where})") from None
+        if path == "brain.preset" and changed.brain != switch_preset(s.brain, value):
+            # A resolved brain block lists every field, so an override of the preset name
+            # alone would relabel the runs without changing a parameter.
+            raise SweepError(
+                f"--set brain.preset={value}: the override would rename the preset without "
+                f"changing its parameters ({where}); sweep the parameters themselves, or "
+                "give one scenario file per preset"
+            )
+    try:
+        apply_overrides(s, dict(setting))
+    except ScenarioError as exc:
+        combo = " ".join(f"{p}={v}" for p, v in setting)
+        raise SweepError(f"{_first_problem(exc)} ({where}, with {combo})") from None
+
+
 def build_jobs(
     scenarios: Sequence[Path | str],
     seeds: Sequence[int],
@@ -177,44 +206,18 @@ def build_jobs(
         tuple(zip(paths, combo, strict=True)) for combo in itertools.product(*(v for _, v in sets))
     ]
 
-    def read(path: Path | str) -> Any:
-        try:
-            return load_scenario(path)
-        except ScenarioError as exc:
-            raise SweepError(_first_problem(exc)) from None
-
-    def check(s: Any, setting: tuple[tuple[str, Value], ...], where: str) -> None:
-        for path, value in setting:  # one by one first, so the message names the culprit
-            try:
-                changed = apply_overrides(s, {path: value})
-            except ScenarioError as exc:
-                raise SweepError(f"{_first_problem(exc)} ({where})") from None
-            if path == "brain.preset" and changed.brain != switch_preset(s.brain, value):
-                # A resolved brain block lists every field, so an override of the preset name
-                # alone would relabel the runs without changing a parameter.
-                raise SweepError(
-                    f"--set brain.preset={value}: the override would rename the preset without "
-                    f"changing its parameters ({where}); sweep the parameters themselves, or "
-                    "give one scenario file per preset"
-                )
-        try:
-            apply_overrides(s, dict(setting))
-        except ScenarioError as exc:
-            combo = " ".join(f"{p}={v}" for p, v in setting)
-            raise SweepError(f"{_first_problem(exc)} ({where}, with {combo})") from None
-
     ev = None
     if eval_scenario is not None:
-        ev = read(eval_scenario)
+        ev = _read_scenario(eval_scenario)
         for setting in settings:
             agent = tuple(o for o in setting if o[0].startswith(AGENT_PREFIXES))
-            check(ev, agent, str(eval_scenario))
+            _check_setting(ev, agent, str(eval_scenario))
 
     jobs = []
     for src in scenarios:
-        s = read(src)
+        s = _read_scenario(src)
         for setting in settings:
-            check(s, setting, str(src))
+            _check_setting(s, setting, str(src))
             for seed in seeds:
                 ev_src = None if eval_scenario is None else str(eval_scenario)
                 jobs.append(make_job(s, seed, out_dir, setting, str(src), ev, ev_src))

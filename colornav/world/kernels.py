@@ -33,8 +33,34 @@ def _cell_range(lo: float, x0: float, cell: float, n: int) -> int:
     return min(max(c, 0), n - 1)
 
 
+@jit_inline
+def _slab(
+    o: float, d: float, inv: float, lo: float, hi: float, t0: float, t1: float
+) -> tuple[float, float, bool]:
+    """One axis of the slab clip of a ray (origin `o`, direction `d`, `inv` = 1/d or 0) to the
+    grid's [lo, hi]: the interval (t0, t1) narrowed, and False when the ray runs parallel to the
+    axis outside the slab."""
+    if d != 0.0:
+        ta = (lo - o) * inv
+        tb = (hi - o) * inv
+        return max(t0, min(ta, tb)), min(t1, max(ta, tb)), True
+    return t0, t1, not (o < lo or o > hi)
+
+
+@jit_inline
+def _cell_exit(o: float, d: float, inv: float, lo: float, ci: int, cell: float) -> float:
+    """Distance at which the ray leaves cell `ci` along one axis (inf when parallel to it)."""
+    if d > 0.0:
+        return (lo + (ci + 1) * cell - o) * inv
+    if d < 0.0:
+        return (lo + ci * cell - o) * inv
+    return math.inf
+
+
+# The kernels below take flat scalars and arrays: what a nopython call is handed by the NumPy
+# world and by fastloop's compiled spans (grouping them is fastloop's refactor, issue 13 item 4).
 @_jit
-def march(
+def march(  # noqa: PLR0913 -- numba kernel, flat arguments (see above)
     ox: float,
     oy: float,
     cos: np.ndarray,
@@ -78,42 +104,17 @@ def march(
         inv_c = 1.0 / c if c != 0.0 else 0.0
         inv_s = 1.0 / sn if sn != 0.0 else 0.0
         # Clip the ray segment [0, max_dist] to the grid's box (slab method).
-        t0 = 0.0
-        t1 = max_dist
-        inside = True
-        if c != 0.0:
-            ta = (x0 - ox) * inv_c
-            tb = (gx1 - ox) * inv_c
-            t0 = max(t0, min(ta, tb))
-            t1 = min(t1, max(ta, tb))
-        elif ox < x0 or ox > gx1:
-            inside = False
-        if sn != 0.0:
-            ta = (y0 - oy) * inv_s
-            tb = (gy1 - oy) * inv_s
-            t0 = max(t0, min(ta, tb))
-            t1 = min(t1, max(ta, tb))
-        elif oy < y0 or oy > gy1:
-            inside = False
-        if inside and t0 <= t1:
+        t0, t1, inside_x = _slab(ox, c, inv_c, x0, gx1, 0.0, max_dist)
+        t0, t1, inside_y = _slab(oy, sn, inv_s, y0, gy1, t0, t1)
+        if inside_x and inside_y and t0 <= t1:
             cx = min(max(math.floor((ox + t0 * c - x0) * inv_cell), 0), nx - 1)
             cy = min(max(math.floor((oy + t0 * sn - y0) * inv_cell), 0), ny - 1)
             sx = 1 if c > 0.0 else -1
             sy = 1 if sn > 0.0 else -1
             # Distances at which the ray leaves the current cell through its x / y side, and
             # their increments per cell (incremental DDA).
-            if c > 0.0:
-                tx = (x0 + (cx + 1) * cell - ox) * inv_c
-            elif c < 0.0:
-                tx = (x0 + cx * cell - ox) * inv_c
-            else:
-                tx = math.inf
-            if sn > 0.0:
-                ty = (y0 + (cy + 1) * cell - oy) * inv_s
-            elif sn < 0.0:
-                ty = (y0 + cy * cell - oy) * inv_s
-            else:
-                ty = math.inf
+            tx = _cell_exit(ox, c, inv_c, x0, cx, cell)
+            ty = _cell_exit(oy, sn, inv_s, y0, cy, cell)
             dtx = cell * abs(inv_c) if c != 0.0 else math.inf
             dty = cell * abs(inv_s) if sn != 0.0 else math.inf
             while True:
@@ -168,7 +169,7 @@ def march(
 
 
 @_jit
-def sense(
+def sense(  # noqa: PLR0913 -- numba kernel, flat arguments (see above march)
     ox: float,
     oy: float,
     ch: float,
@@ -291,8 +292,28 @@ def _swept(
     return min(t_best, t_end)
 
 
+@jit_inline
+def _barrier_time(
+    x: float, y: float, dx: float, dy: float, radius: float, barrier: np.ndarray
+) -> float:
+    """How far the disc at (x, y) moves along (dx, dy) before it touches the box (0, 0)-(w, h)
+    with (w, h) = barrier[:2] from inside (0 when already there)."""
+    w = barrier[0]
+    h = barrier[1]
+    tb = math.inf
+    if dx > 0.0:
+        tb = min(tb, (w - radius - x) / dx)
+    elif dx < 0.0:
+        tb = min(tb, (x - radius) / -dx)
+    if dy > 0.0:
+        tb = min(tb, (h - radius - y) / dy)
+    elif dy < 0.0:
+        tb = min(tb, (y - radius) / -dy)
+    return max(tb, 0.0)
+
+
 @_jit
-def move(
+def move(  # noqa: PLR0913 -- numba kernel, flat arguments (see above march)
     x: float,
     y: float,
     dx: float,
@@ -349,18 +370,7 @@ def move(
                     n_cand += 1
                     t_free = min(t_free, _swept(x, y, dx, dy, radius, packed, k))
     if barrier[2] > 0.0:
-        w = barrier[0]
-        h = barrier[1]
-        tb = math.inf
-        if dx > 0.0:
-            tb = min(tb, (w - radius - x) / dx)
-        elif dx < 0.0:
-            tb = min(tb, (x - radius) / -dx)
-        if dy > 0.0:
-            tb = min(tb, (h - radius - y) / dy)
-        elif dy < 0.0:
-            tb = min(tb, (y - radius) / -dy)
-        t_free = min(t_free, max(tb, 0.0))
+        t_free = min(t_free, _barrier_time(x, y, dx, dy, radius, barrier))
     moved = min(speed, t_free - contact_eps)
     if moved < contact_eps:
         moved = 0.0
