@@ -236,7 +236,7 @@ class ObjectSpec(_Spec):
 
 
 def _explain(poly: Polygon) -> str:
-    why = explain_validity(poly)  # e.g. "Self-intersection[5 5]"
+    why: str = explain_validity(poly)  # e.g. "Self-intersection[5 5]"
     if "[" in why:
         what, where = why.split("[", 1)
         coords = where.rstrip("]").split()

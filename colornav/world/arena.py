@@ -115,10 +115,10 @@ class World:
         self._barrier = stage.world.walls is None
         st = stage.start
         self._start = np.array([float(st.x), float(st.y), wrap_deg(float(st.heading))])
-        self._pose = self._start.copy()
-        self._alive = np.ones(n_obj, dtype=bool)
+        self._pose: FloatArray = self._start.copy()
+        self._alive: NDArray[np.bool_] = np.ones(n_obj, dtype=bool)
         self._edge_active = np.ones(len(self.edges), dtype=bool)
-        self._touching = np.zeros(n_obj, dtype=bool)
+        self._touching: NDArray[np.bool_] = np.zeros(n_obj, dtype=bool)
         self._touch_dirty = True
         self._contact_sensor = -1
         self._tols = np.array([PARALLEL_TOL, ENDPOINT_TOL, ORIGIN_TOL])
@@ -176,17 +176,20 @@ class World:
     @property
     def pose(self) -> FloatArray:
         """Copy of (x, y, heading in degrees, wrapped to (-180, 180])."""
-        return self._pose.copy()
+        copy: FloatArray = self._pose.copy()  # typed: numpy's stubs give Any on 3.10
+        return copy
 
     @property
     def alive(self) -> NDArray[np.bool_]:
         """Copy of the per-object mask; False once an attractive object has been captured."""
-        return self._alive.copy()
+        copy: NDArray[np.bool_] = self._alive.copy()  # typed: numpy's stubs give Any on 3.10
+        return copy
 
     @property
     def touching(self) -> NDArray[np.bool_]:
         """Copy of the per-object mask of objects the disc touches now."""
-        return self._touching.copy()
+        copy: NDArray[np.bool_] = self._touching.copy()  # typed: numpy's stubs give Any on 3.10
+        return copy
 
     def reset(self) -> None:
         """Back to the stage as written: all objects alive, start pose, no contact episode."""

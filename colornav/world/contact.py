@@ -44,7 +44,8 @@ def swept_disc_hits(
         # c / (b + sqrt(disc)) is the smaller root b - sqrt(disc) without cancellation.
         t_end = np.where(c <= 0.0, 0.0, c / (b + np.sqrt(disc)))
         t_end = np.where((b > 0.0) & (disc >= 0.0), t_end, np.inf)
-    return np.minimum(t_best, t_end.min(axis=0))
+    hits: FloatArray = np.minimum(t_best, t_end.min(axis=0))
+    return hits
 
 
 def closest_points(
