@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import LineString, Point
 
@@ -76,7 +76,7 @@ def checked_step(world: World, turn: float) -> Any:
 @settings(
     max_examples=WORLDS,
     deadline=None,
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
+    suppress_health_check=[HealthCheck.too_slow],
 )
 @given(
     seed=st.integers(0, 2**32 - 1),
@@ -85,8 +85,7 @@ def checked_step(world: World, turn: float) -> Any:
 )
 def test_random_worlds_never_overlap_nor_tunnel(seed: int, driver: str, full_speed: bool) -> None:
     scenario = random_scenario(seed, STEPS)
-    if scenario is None:
-        return
+    assume(scenario is not None)  # no valid start pose or brain (1 seed in 6-7): draw another
     if full_speed:  # exactly one radius per iteration: the largest speed the physics allows
         robot = scenario.robot.model_copy(update={"speed": scenario.robot.radius})
         scenario = scenario.model_copy(update={"robot": robot})

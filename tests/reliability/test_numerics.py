@@ -15,7 +15,7 @@ from collections.abc import Iterator
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from colornav.brain import Brain, BrainParams
@@ -76,13 +76,12 @@ def run_episode(scenario: Scenario, seed: int, iterations: int) -> int:
 @settings(
     max_examples=EPISODES,
     deadline=None,
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
+    suppress_health_check=[HealthCheck.too_slow],
 )
 @given(seed=st.integers(0, 2**32 - 1))
 def test_long_random_episodes_keep_every_invariant(seed: int) -> None:
     scenario = random_scenario(seed, ITERATIONS)
-    if scenario is None:
-        return
+    assume(scenario is not None)  # no valid start pose or brain (1 seed in 6-7): draw another
     TOTAL["contacts"] += run_episode(scenario, seed, ITERATIONS)
     TOTAL["episodes"] += 1
     TOTAL["iterations"] += ITERATIONS
