@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
+from typing import Any
 
 import pytest
 
-from colornav.scenario import ScenarioError, load_scenario
+from colornav.scenario import ScenarioError, load_scenario, yamlsafe
 from colornav.scenario.yamlsafe import MAX_BYTES, MAX_NODES, read_yaml
 from tests.helpers.scenario import BASE, edit, one_problem, problems
 
@@ -72,15 +72,34 @@ def test_python_tags_are_refused_and_never_run(tmp_path: Path) -> None:
         assert found == [f"x.yaml:1: name: unsupported YAML tag '{tag.split()[0]}'"]
 
 
-def test_billion_laughs_is_refused_quickly() -> None:
+def test_billion_laughs_is_refused_quickly(monkeypatch: pytest.MonkeyPatch) -> None:
     lines = ["a0: &a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol]"]
     for i in range(1, 10):
         refs = ", ".join([f"*a{i - 1}"] * 9)
         lines.append(f"a{i}: &a{i} [{refs}]")
     text = "\n".join(lines) + "\nname: t\n"
-    t0 = time.perf_counter()
+    # "Quickly" without a clock: the work is counted. The document writes 113 node references
+    # (the root, 11 keys and 11 values, 10 lists of 9 items); expanded, it would hold more than
+    # 9**10 values. The sizing must visit each reference at most once (it is memoised on the
+    # shared alias nodes) and nothing may be built from the document.
+    calls = {"sized": 0, "built": 0}
+    sized, built = yamlsafe._expanded_size, yamlsafe._Walker.value
+
+    def counted_size(*args: Any) -> int:
+        calls["sized"] += 1
+        if calls["sized"] > 113:  # fail here rather than run for hours
+            raise AssertionError("a node reference was sized twice: the expansion is not linear")
+        return sized(*args)
+
+    def counted_value(*args: Any) -> Any:
+        calls["built"] += 1
+        return built(*args)
+
+    monkeypatch.setattr(yamlsafe, "_expanded_size", counted_size)
+    monkeypatch.setattr(yamlsafe._Walker, "value", counted_value)
     found = problems(text)
-    assert time.perf_counter() - t0 < 0.5
+    assert 0 < calls["sized"] <= 113
+    assert calls["built"] == 0
     assert found == [
         f"x.yaml:1: document expands to more than {MAX_NODES} values after aliases "
         "(alias bomb?); refusing to expand it"
