@@ -2,7 +2,7 @@
 
 Each returns what its NumPy function in `repertoires` / `actuator` returns and leaves the same
 arrays behind, bit for bit, calling the same equations (`colornav.brain.equations`, inlined);
-`Brain._learn` calls them when the kernel is numba, and tests/test_fastpath_brain.py checks them
+`Brain._learn` calls them when the kernel is numba, and tests/brain/test_compiled.py checks them
 against the NumPy functions.
 
 - `pi_learn` (8)-(10): the winners are decided by `compiled.learning_winner` (a near-tie falls

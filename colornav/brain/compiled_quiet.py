@@ -16,7 +16,7 @@ NumPy step for that iteration.
 Only options listed in QUIET_OPTIONS (with the values given there) may change a quiet
 iteration; the Brain uses this kernel only when its parameters take those values
 (`quiet_supported`), every other combination keeps the step-by-step code. LEARNING_ONLY lists
-the fields that act only on contact iterations; tests/test_fastpath_quiet.py fails when a new
+the fields that act only on contact iterations; tests/brain/test_compiled_quiet.py fails when a new
 BrainParams field is in neither, so it has to be classified before the kernel can be trusted.
 """
 

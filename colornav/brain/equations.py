@@ -12,7 +12,7 @@ numba inlines. Three kinds of definition:
 - a loop that NumPy vectorises and numba runs element by element (eqs. 2/4 distances, 3, 6, 7,
   11) has its two forms side by side, the compiled one named `..._jit`, with one signature
   (or, for a per-column kernel form, the column index `c` added) and a test that they agree
-  (tests/test_fastpath_brain.py, tests/test_fastpath_quiet.py);
+  (tests/brain/test_compiled.py, tests/brain/test_compiled_quiet.py);
 - an output that is a gather (eqs. 1, 4) keeps its full NumPy form here; the network and the
   kernels use the winner-only shortcut that eq. (5)'s sums document.
 

@@ -61,8 +61,9 @@ def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[s
     """One pass from the stage's start: the paper's loop, with everything the claims need.
 
     The iterations run through `colornav.run.driver` (quiet ones in compiled spans when the
-    brain and the world have the compiled path; the same bits either way, tests/test_fastloop.py),
-    the whole pass into one trace: the reactive-capture test looks back along it.
+    brain and the world have the compiled path; the same bits either way,
+    tests/run/test_fastloop.py), the whole pass into one trace: the reactive-capture test looks
+    back along it.
     """
     world.reset()
     bits = np.left_shift(np.int64(1), np.arange(brain.params.columns, dtype=np.int64))

@@ -5,7 +5,7 @@ events.csv rows, the cursor.
 The loop runs up to the next boundary at which it writes something (a metrics window row, a
 progress tick, a checkpoint, the end of the pass), so a trace never crosses one; its iterations
 are booked with the same bits whichever way the driver ran them (a compiled span or step by
-step; `Tally.add_steps` counts as `Tally.add` one at a time). tests/test_train_spans.py compares
+step; `Tally.add_steps` counts as `Tally.add` one at a time). tests/run/test_spans.py compares
 whole run folders both ways.
 """
 

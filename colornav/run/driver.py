@@ -11,8 +11,8 @@ One iteration (architecture.md; equations (1)-(14) run inside `brain.step`):
 poses, turns, distances moved, behaviours, the AR bits, and the StepResult of every iteration that
 touched something. Between two contacts those three calls need no Python: when the brain and the
 world have the compiled path (`fastloop.available`), quiet stretches run back to back in one
-compiled call (`fastloop.run_quiet`) with the same bits as step by step (tests/test_fastloop.py,
-tests/test_train_spans.py).
+compiled call (`fastloop.run_quiet`) with the same bits as step by step (tests/run/test_fastloop.py,
+tests/run/test_spans.py).
 
 Who drives what:
 - `train` (colornav.run.training) runs up to its next boundary (a metrics window row, a progress

@@ -15,7 +15,7 @@ AR-active bits) into the caller's arrays. It hands back to Python:
 - at the end of the span asked for.
 
 So a pass gives exactly the trajectory, weights and counts of the step-by-step loop
-(tests/test_fastloop.py compares them on shipped scenarios, with learning on and off).
+(tests/run/test_fastloop.py compares them on shipped scenarios, with learning on and off).
 """
 
 from __future__ import annotations

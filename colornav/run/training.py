@@ -10,7 +10,7 @@ Read `_loop` top to bottom: it is the whole experiment. Per iteration (architect
 `colornav.run.driver.Driver` runs those iterations, up to the next window row, progress tick,
 checkpoint or the pass's end; between two contacts it runs quiet iterations back to back in one
 compiled call when the brain and the world have the compiled path, with the same bits
-(colornav.run.book books them; tests/test_train_spans.py).
+(colornav.run.book books them; tests/run/test_spans.py).
 
 Everything else is bookkeeping that a researcher can trace: metrics.csv (a row per window and per
 pass), events.csv (a row per contact step), one trajectory .npz per pass, periodic checkpoints of
