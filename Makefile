@@ -55,7 +55,7 @@ bench-reproduce: $(STAMP)
 
 # The paper's claims over 20 seeds (resumable: a rerun skips finished jobs).
 reproduce: $(STAMP)
-	$(BIN)/colornav reproduce --seeds 20 --out results/reproduce
+	$(BIN)/colornav reproduce --out results/reproduce
 
 # The reliability tests at full size (3000 fuzzed scenarios, 100 SIGKILL points, ...); their
 # figures go to results/reliability/figures.jsonl (docs/reliability.md quotes them).

@@ -18,8 +18,14 @@ from typer.testing import CliRunner
 
 from colornav.cli.main import app
 from colornav.reproduce.claims import bootstrap, contacts_before_seeking, reactive_capture
+from colornav.reproduce.plan import load_protocol
 
-KEYS = ["ci_high", "ci_low", "id", "metric", "passed", "statement", "threshold", "value"]
+KEYS = sorted(
+    ["ci_high", "ci_low", "id", "metric", "passed", "statement", "threshold", "value"]
+    + ["direction", "verdict", "nulls", "references", "group", "paper", "variant", "test", "seeds"]
+)
+NULL_KEYS = ["ci_high", "ci_low", "label", "name", "p", "paired_test", "value", "verdict"]
+TOP = ["claims", "colornav_version", "git", "protocol", "seed_list", "seed_set", "seeds"]
 
 
 @pytest.fixture(scope="module")
@@ -34,8 +40,15 @@ def run(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def test_claims_json_schema(run: Path) -> None:
     data = json.loads((run / "claims.json").read_text())
-    assert sorted(data) == ["claims", "colornav_version", "seeds"]
-    assert data["seeds"] == 2
+    assert sorted(data) == TOP
+    # --seeds 2: the first two tuning seeds, never confirmation seeds
+    assert data["seeds"] == 2 and data["seed_list"] == [0, 1] and data["seed_set"] == "tuning[:2]"
+    shipped = load_protocol()
+    assert data["protocol"] == {
+        "path": "scenarios/reproduce/protocol.yaml",
+        "sha256": shipped.sha256,
+    }
+    assert isinstance(data["git"]["dirty"], bool) and len(data["git"]["commit"]) == 40
     ids = [c["id"] for c in data["claims"]]
     for want in ("1a", "1b", "1c", "2", "3a", "3b", "4", "4-swapped", "6a", "6a-distance", "6b"):
         assert want in ids
@@ -43,20 +56,37 @@ def test_claims_json_schema(run: Path) -> None:
     for c in data["claims"]:
         assert sorted(c) == KEYS
         assert isinstance(c["passed"], bool)
+        assert c["verdict"] in ("pass", "fail", "inconclusive")
+        assert c["passed"] == (c["verdict"] == "pass")
+        assert c["seeds"] == [0, 1]
+        for n in c["nulls"] + c["references"]:
+            assert sorted(n) == NULL_KEYS and n["verdict"] in ("pass", "fail", "inconclusive")
         assert isinstance(c["threshold"], float)
         if c["value"] is not None:
             assert c["ci_low"] is None or c["ci_low"] <= c["value"] + 1e-12
             assert c["ci_high"] is None or c["value"] <= c["ci_high"] + 1e-12
+    # every claim of the trained brain has its nulls beside it
+    by_id = {c["id"]: c for c in data["claims"]}
+    assert {n["name"] for n in by_id["4"]["nulls"]} == {"no-colour", "literal"}
+    assert {n["name"] for n in by_id["5-near-left"]["nulls"]} == {
+        "control",
+        "no-colour",
+        "u-frozen",
+        "literal",
+    }
     lit = json.loads((run / "claims_literal.json").read_text())
-    assert sorted(lit) == ["claims", "colornav_version", "seeds"]
+    assert sorted(lit) == TOP
 
 
 def test_report_sections_and_figures(run: Path) -> None:
     text = (run / "report.md").read_text()
     data = json.loads((run / "claims.json").read_text())
     for c in data["claims"]:
-        verdict = "PASS" if c["passed"] else "FAIL"
-        assert f"### Claim {c['id']}: {verdict}" in text
+        assert f"### Claim {c['id']}: {c['verdict'].upper()}" in text
+        for n in c["nulls"]:
+            assert f"- Null `{n['name']}`" in text
+    assert "Seeds: tuning[:2] (2 seeds: 0..1)" in text
+    assert "| claim | median [95% CI] | threshold | verdict | nulls [95% CI] |" in text
     assert "Quick mode" in text and "literal" in text and "Wall time" in text
     figs = [line.split("](")[1].rstrip(")") for line in text.splitlines() if line.startswith("![")]
     assert len(figs) >= len(data["claims"]) + 3
@@ -106,7 +136,7 @@ def test_contacts_before_seeking_and_bootstrap() -> None:
     assert contacts_before_seeking(passes) == 3.0
     assert math.isinf(contacts_before_seeking([{"reactive": [False]}]))
     med, lo, hi = bootstrap([1.0, 2.0, 3.0, 4.0, 100.0], rng=np.random.default_rng(1))
-    assert med == 3.0 and lo <= med <= hi
+    assert (med, lo, hi) == (3.0, 1.0, 100.0)  # worked out in tests/test_claimset.py
     assert bootstrap([2.0, 2.0]) == (2.0, 2.0, 2.0)
 
 
@@ -125,3 +155,30 @@ def test_reactive_capture_counts_only_turns_made_while_attraction_is_active() ->
     assert not reactive_capture(poses, turns, contact, n - 1, target, 0.5, 10.0, (right, angles))
     every = np.full(n, (1 << 25) - 1, dtype=np.int64)
     assert reactive_capture(poses, turns, contact, n - 1, target, 0.5, 10.0, (every, angles))
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--seeds", "many"], "--seeds many: expected tuning, confirmation, START:STOP or N"),
+        (["--seeds", "5:5"], "--seeds 5:5: empty range"),
+        (["--seeds", "41"], "--seeds 41: N must be 1..40 (the tuning set)"),
+    ],
+)
+def test_bad_seeds_are_one_line_exit_2(tmp_path: Path, args: list[str], message: str) -> None:
+    res = CliRunner().invoke(app, ["reproduce", *args, "--out", str(tmp_path / "o"), "-q"])
+    assert res.exit_code == 2
+    assert res.output.strip() == f"reproduce: {message}"
+    assert not (tmp_path / "o").exists()  # nothing written
+
+
+def test_bad_protocol_is_file_line_field_message(tmp_path: Path) -> None:
+    text = load_protocol().path
+    bad = tmp_path / "protocol.yaml"
+    src = Path(text).read_text().replace('direction: "<="', 'direction: "<"', 1)
+    bad.write_text(src)
+    line = next(i for i, t in enumerate(src.splitlines(), 1) if 'direction: "<"' in t)
+    res = CliRunner().invoke(app, ["reproduce", "--protocol", str(bad), "-q"])
+    assert res.exit_code == 2
+    assert res.output.strip().startswith(f"{bad}:{line}: claims[0].direction: ")
+    assert "Traceback" not in res.output

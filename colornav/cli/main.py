@@ -131,7 +131,11 @@ def plot_sweep(
 
 @app.command()
 def reproduce(
-    seeds: int = typer.Option(20, help="Seeds per variant (0..N-1)."),
+    seeds: str = typer.Option(
+        "confirmation",
+        help="confirmation (the protocol's reported set), tuning, START:STOP, or N (the first "
+        "N tuning seeds).",
+    ),
     out: Path = typer.Option(Path("results/reproduce"), help="Output folder (resumable)."),
     quick: bool = typer.Option(False, help="Every stage at a tenth of its length (smoke test)."),
     preset: str = typer.Option("default", help="Brain preset of the main variant."),
@@ -141,12 +145,16 @@ def reproduce(
         [], "--set", help="brain.FIELD=VALUE: change the main brain (repeatable)."
     ),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+    protocol: Path | None = typer.Option(
+        None, help="Protocol file [default: scenarios/reproduce/protocol.yaml]."
+    ),
 ) -> None:
     """Run every claim of the paper over SEEDS seeds against the untrained control, with
     ablations and the literal preset; write OUT/report.md, OUT/claims.json and figures."""
     import yaml
 
     # lazy: its figures import matplotlib: ~0.7 s of start-up
+    from colornav.reproduce.plan import ProtocolError
     from colornav.reproduce.study import reproduce as run
 
     if preset not in ("default", "literal"):
@@ -162,7 +170,9 @@ def reproduce(
     except Exception as exc:  # pydantic's message names the field
         fail(f"--set: {str(exc).splitlines()[0]}: {' '.join(sets)}")
     try:
-        path = run(seeds, out, quick, workers, preset, scheduler, not quiet, brain)
+        path = run(seeds, out, quick, workers, preset, scheduler, not quiet, brain, protocol)
+    except ProtocolError as exc:
+        fail(exc.problems[0] if len(exc.problems) == 1 else "\n".join(exc.problems))
     except ValueError as exc:
         fail(f"reproduce: {exc}")
     typer.echo(str(path))

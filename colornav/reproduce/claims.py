@@ -29,20 +29,25 @@ Definitions used throughout (docs/reproduction.md repeats them):
 - **discrimination** (claims 4, 6b): the trained brain's ratio (captures + 1) / (collisions + 1)
   over the control's; a seed whose brain touches nothing in the test counts as 1 (no evidence:
   the control's own ratio; `discrimination_ratio`).
-- Every claim's value is the median over seeds (a share of seeds for claim 5), with a 95%
-  percentile bootstrap interval over seeds from a seeded Generator.
+- Every claim's value is the median over seeds (a share of seeds for claim 5, a pooled share of
+  (seed, arrangement) outcomes for 6a), with a 95% percentile bootstrap interval over seeds
+  (`scipy.stats.bootstrap`, a seed's outcomes resampled together) from a seeded Generator. The
+  verdict is three-way by the interval (`verdict`): pass when it lies wholly on the claim's
+  side of the threshold, fail when wholly on the other side, inconclusive otherwise.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import shapely
 from numpy.typing import NDArray
+from scipy import stats
 from shapely.geometry.base import BaseGeometry
 
 APPROACH_RADII = 3.0
@@ -50,8 +55,22 @@ AR_ANGLE_TOL = 12.0  # degrees: about 1.5 column spacings (25 columns over 180 d
 TURN_MIN = 5.0  # degrees: a third of the paper's 15-degree maximum turn per iteration
 BOOTSTRAP_RESAMPLES = 4000
 BOOTSTRAP_SEED = 20240605
+CONFIDENCE = 0.95
+PASS, FAIL, INCONCLUSIVE = "pass", "fail", "inconclusive"
 
 FloatArray = NDArray[np.float64]
+
+
+class Resampling(NamedTuple):
+    """How every interval is computed (the protocol's `bootstrap` block)."""
+
+    resamples: int = BOOTSTRAP_RESAMPLES
+    seed: int = BOOTSTRAP_SEED
+    confidence: float = CONFIDENCE
+
+    def rng(self) -> np.random.Generator:
+        """A fresh Generator per interval: the same values always give the same interval."""
+        return np.random.default_rng(self.seed)
 
 
 # --------------------------------------------------------------------------- per-capture metric
@@ -138,27 +157,174 @@ def discrimination_ratio(
 
 def bootstrap(
     values: Sequence[float],
-    stat: Callable[[FloatArray], float] = lambda v: float(np.median(v)),
+    stat: Callable[..., Any] | None = None,
     rng: np.random.Generator | None = None,
     resamples: int = BOOTSTRAP_RESAMPLES,
+    confidence: float = CONFIDENCE,
 ) -> tuple[float, float, float]:
-    """(statistic, 2.5th, 97.5th percentile) of `stat` over seeds resampled with replacement."""
+    """(statistic, low, high): `stat` with its percentile bootstrap interval over seeds.
+
+    `scipy.stats.bootstrap(method="percentile")`: `resamples` resamples of the seeds with
+    replacement, the interval between the (1 - confidence) / 2 and (1 + confidence) / 2
+    quantiles of the resampled statistic (2.5th and 97.5th at 95%). The Generator is explicit
+    (default: one seeded with BOOTSTRAP_SEED), so the same values give the same interval. One
+    value: a degenerate interval (every resample is that value). `stat` defaults to the
+    median; `median` and `share` take an `axis`, so scipy evaluates them on all resamples at
+    once (the same draws and the same numbers as one resample at a time).
+    """
+    fn: Callable[..., Any] = median if stat is None else stat
+    vectorized = fn in (median, share)
     v = np.asarray(values, dtype=np.float64)
     if v.size == 0:
         return (math.nan, math.nan, math.nan)
+    point = float(fn(v))
+    if v.size == 1:
+        return (point, point, point)
     rng = rng if rng is not None else np.random.default_rng(BOOTSTRAP_SEED)
-    idx = rng.integers(0, v.size, size=(resamples, v.size))
-    boot = np.array([stat(v[i]) for i in idx])
-    with np.errstate(invalid="ignore"):
-        lo, hi = np.percentile(boot, [2.5, 97.5])
-    return (stat(v), float(lo), float(hi))
+    with np.errstate(invalid="ignore"), warnings.catch_warnings():
+        # inf per-seed values (claim 3a: no seeking) make numpy warn inside the resampling
+        warnings.simplefilter("ignore", RuntimeWarning)
+        res = stats.bootstrap(
+            (v,),
+            fn if vectorized else lambda x: float(fn(x)),
+            n_resamples=resamples,
+            confidence_level=confidence,
+            method="percentile",
+            vectorized=vectorized,
+            rng=rng,
+        )
+    ci = res.confidence_interval
+    return (point, float(ci.low), float(ci.high))
 
 
-def share(v: FloatArray) -> float:
-    return float(np.mean(v))
+def pooled_share(
+    groups: Sequence[Sequence[float]],
+    rng: np.random.Generator | None = None,
+    resamples: int = BOOTSTRAP_RESAMPLES,
+    confidence: float = CONFIDENCE,
+) -> tuple[float, float, float]:
+    """(share, low, high) of 1s among all outcomes, resampling whole seeds (clusters).
+
+    `groups[i]` are seed i's 0/1 outcomes (e.g. one per spatial arrangement). The share is the
+    pooled one (successes / outcomes over all seeds), and the bootstrap resamples seeds with
+    all their outcomes together (a paired bootstrap of (successes, outcomes) per seed): the
+    arrangements of one seed share its brain, so they are not independent samples. Seeds
+    without any outcome carry no information about the share and are left out.
+    """
+    kept = [np.asarray(g, dtype=np.float64) for g in groups if len(g)]
+    if not kept:
+        return (math.nan, math.nan, math.nan)
+    hits = np.array([g.sum() for g in kept])
+    trials = np.array([float(g.size) for g in kept])
+    point = float(hits.sum() / trials.sum())
+    if len(kept) == 1:
+        return (point, point, point)
+    res = stats.bootstrap(
+        (hits, trials),
+        lambda h, n, axis=-1: np.sum(h, axis=axis) / np.sum(n, axis=axis),
+        paired=True,
+        n_resamples=resamples,
+        confidence_level=confidence,
+        method="percentile",
+        vectorized=True,
+        rng=rng if rng is not None else np.random.default_rng(BOOTSTRAP_SEED),
+    )
+    ci = res.confidence_interval
+    return (point, float(ci.low), float(ci.high))
+
+
+def verdict(low: float, high: float, threshold: float, direction: str) -> str:
+    """ "pass" when the whole interval lies on the claim's side of the threshold, "fail" when it
+    lies wholly on the other side, "inconclusive" otherwise (and when nothing was measured).
+
+    The claim's side includes the threshold itself: "<= 0.25" passes with an interval ending at
+    0.25, and fails only when the interval starts above it.
+    """
+    if math.isnan(low) or math.isnan(high):
+        return INCONCLUSIVE
+    if direction == "<=":
+        if high <= threshold:
+            return PASS
+        return FAIL if low > threshold else INCONCLUSIVE
+    if direction == ">=":
+        if low >= threshold:
+            return PASS
+        return FAIL if high < threshold else INCONCLUSIVE
+    raise ValueError(f"direction must be '<=' or '>=', got {direction!r}")
+
+
+def paired_test(a: Sequence[float], b: Sequence[float]) -> tuple[str, float]:
+    """(test name, two-sided p) comparing a claim's per-seed values with a null's, seed by seed.
+
+    0/1 outcomes: the exact McNemar test (`scipy.stats.binomtest` on the discordant seeds);
+    otherwise the Wilcoxon signed-rank test (`scipy.stats.wilcoxon`) on the differences, seeds
+    with equal values dropped (a seed where both are inf counts as equal). p = 1 when no seed
+    differs.
+    """
+    x, y = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    binary = bool(np.isin(x, (0.0, 1.0)).all() and np.isin(y, (0.0, 1.0)).all())
+    if binary:
+        up, down = int(np.sum(x > y)), int(np.sum(x < y))
+        p = stats.binomtest(up, up + down, 0.5).pvalue if up + down else 1.0
+        return ("mcnemar-exact", float(p))
+    same = (x == y) | (np.isnan(x) & np.isnan(y))
+    x, y = x[~same], y[~same]
+    if x.size == 0:
+        return ("wilcoxon", 1.0)
+    # Differences involving inf rank above every finite one: replace them by a finite stand-in
+    # larger than any finite difference, with their sign (wilcoxon only uses ranks and signs).
+    d = x - y
+    finite = np.abs(d[np.isfinite(d)])
+    big = (finite.max() if finite.size else 1.0) * 2.0 + 1.0
+    d = np.where(np.isfinite(d), d, np.sign(d) * big)
+    d = d[~np.isnan(d)]
+    if d.size == 0:
+        return ("wilcoxon", 1.0)
+    return ("wilcoxon", float(stats.wilcoxon(d).pvalue))
+
+
+def median(v: FloatArray, axis: int = -1) -> Any:
+    """The median along `axis` (a float for one sample, an array for a batch of resamples)."""
+    return np.median(v, axis=axis)
+
+
+def share(v: FloatArray, axis: int = -1) -> Any:
+    """The share of 1s (the mean) along `axis`."""
+    return np.mean(v, axis=axis)
 
 
 # --------------------------------------------------------------------------- claims
+
+
+@dataclass
+class Null:
+    """A claim's metric measured on a brain lacking the ability (or on a reference brain)."""
+
+    name: str
+    label: str
+    value: float
+    ci_low: float
+    ci_high: float
+    verdict: str
+    per_seed: list[float]
+    test: str = ""
+    p: float = math.nan
+
+    def public(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "label": self.label,
+            "value": _num(self.value),
+            "ci_low": _num(self.ci_low),
+            "ci_high": _num(self.ci_high),
+            "verdict": self.verdict,
+            "paired_test": self.test,
+            "p": _num(self.p),
+        }
+
+
+def _num(x: float) -> float | None:
+    return x if math.isfinite(x) else None
 
 
 @dataclass
@@ -172,27 +338,62 @@ class Claim:
     ci_low: float
     ci_high: float
     threshold: float
-    passed: bool
+    verdict: str  # "pass", "fail" or "inconclusive" (`verdict`)
     direction: str  # "<=" or ">="
     per_seed: list[float] = field(default_factory=list)
     extra: dict[str, Any] = field(default_factory=dict)
+    nulls: list[Null] = field(default_factory=list)
+    references: list[Null] = field(default_factory=list)
+    info: dict[str, Any] = field(default_factory=dict)  # the protocol's fields (paper, worlds)
+
+    def value_side(self) -> bool:
+        """Whether the point estimate (not the interval) lies on the claim's side."""
+        if not math.isfinite(self.value):
+            return False
+        return (
+            self.value <= self.threshold if self.direction == "<=" else self.value >= self.threshold
+        )
+
+    @property
+    def passed(self) -> bool:
+        """claims.json's older boolean: True exactly when the verdict is "pass"."""
+        return self.verdict == PASS
 
     def public(self) -> dict[str, Any]:
-        """The claims.json entry (issue 5's keys; non-finite numbers as null)."""
-
-        def num(x: float) -> float | None:
-            return x if math.isfinite(x) else None
-
+        """The claims.json entry (issue 5's keys, issue 15's verdict and nulls; non-finite
+        numbers as null)."""
         return {
             "id": self.id,
             "statement": self.statement,
             "metric": self.metric,
-            "value": num(self.value),
-            "ci_low": num(self.ci_low),
-            "ci_high": num(self.ci_high),
+            "value": _num(self.value),
+            "ci_low": _num(self.ci_low),
+            "ci_high": _num(self.ci_high),
             "threshold": self.threshold,
+            "direction": self.direction,
+            "verdict": self.verdict,
             "passed": self.passed,
+            "nulls": [n.public() for n in self.nulls],
+            "references": [n.public() for n in self.references],
+            **self.info,
         }
+
+
+def estimate(
+    per_seed: Sequence[float],
+    stat: Callable[[FloatArray], float] | None = None,
+    groups: Sequence[Sequence[float]] | None = None,
+    how: Resampling = Resampling(),
+) -> tuple[float, float, float]:
+    """The statistic and its interval: pooled over `groups` (one list per seed) when given,
+    else `stat` (default: the median) of the per-seed values."""
+    if groups is not None:
+        return pooled_share(groups, how.rng(), how.resamples, how.confidence)
+    if stat is None:
+        return bootstrap(
+            per_seed, rng=how.rng(), resamples=how.resamples, confidence=how.confidence
+        )
+    return bootstrap(per_seed, stat, how.rng(), how.resamples, how.confidence)
 
 
 def make_claim(
@@ -204,10 +405,11 @@ def make_claim(
     direction: str,
     stat: Callable[[FloatArray], float] | None = None,
     extra: dict[str, Any] | None = None,
+    groups: Sequence[Sequence[float]] | None = None,
+    how: Resampling = Resampling(),
 ) -> Claim:
-    """Bootstrap the per-seed values and compare the statistic with the threshold."""
-    value, lo, hi = bootstrap(per_seed, stat) if stat else bootstrap(per_seed)
-    ok = value <= threshold if direction == "<=" else value >= threshold
+    """Bootstrap the per-seed values and judge the interval against the threshold (`verdict`)."""
+    value, lo, hi = estimate(per_seed, stat, groups, how)
     return Claim(
         cid,
         statement,
@@ -216,7 +418,7 @@ def make_claim(
         lo,
         hi,
         threshold,
-        bool(ok and math.isfinite(value)),
+        verdict(lo, hi, threshold, direction),
         direction,
         [float(x) for x in per_seed],
         extra or {},

@@ -1,322 +1,332 @@
-"""The claims of issue 5 as verdicts: claims 1-5 of a variant, the swapped-hue and ablation claims.
+"""The protocol's claims as verdicts, each beside its nulls (issues 5 and 15).
 
 `colornav.reproduce.claims` defines the per-seed metrics (`seed_metrics`), the statistics and
-`Claim`; this module says which metric each claim of issue 5 uses, its threshold and direction, and
-which variant of `colornav.reproduce` it reads (main, swapped, u-frozen, no-proximity, no-colour).
+`Claim`; `colornav.reproduce.plan` reads the protocol (which claim reads which metric of which
+variant, its threshold, direction and nulls). This module computes each metric by name
+(`METRICS`), builds the claims of a protocol from the job records (`evaluate_claims`) and measures
+every claim's metric on its nulls and references with the same statistic and verdict rule, with
+a paired test against the claim's own per-seed values (same seeds).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
-from colornav.reproduce.claims import Claim, make_claim, seed_metrics, share
+import numpy as np
 
-NEAR_FIRST = 0.8
-CHANCE = 0.5
-TOWARDS_CHANCE = 0.65  # claim 6a: at most 15 points above chance
-TOWARDS_CONTROL = 2.0  # claim 6b: discrimination within a factor 2 of the control's
+from colornav.reproduce.claims import (
+    Claim,
+    Null,
+    Resampling,
+    estimate,
+    make_claim,
+    paired_test,
+    seed_metrics,
+    share,
+    verdict,
+)
+from colornav.reproduce.plan import CONTROL, METRIC_NEEDS, PER_STAGE, ClaimSpec, LoadedProtocol
+
+CONTROL_LABEL = "untrained control (the same seed's initial brain, learning off)"
+
+Metrics = Sequence[dict[str, Any]]  # per-seed metrics of one variant, sorted by seed
 
 
-def _metrics(records: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
-    return [seed_metrics(r) for r in sorted(records, key=lambda r: r["seed"])]
+@dataclass
+class Series:
+    """One claim's data from one variant: per-seed values (or per-seed 0/1 outcome groups)."""
+
+    seeds: list[int]
+    per_seed: list[float]
+    groups: list[list[float]] | None = None  # pooled metrics: one list of outcomes per seed
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def by_seed(self) -> dict[int, float]:
+        """One number per seed for paired tests (a group's mean; nan for an empty group)."""
+        if self.groups is None:
+            return dict(zip(self.seeds, self.per_seed, strict=True))
+        return {
+            s: (float(np.mean(g)) if g else math.nan)
+            for s, g in zip(self.seeds, self.groups, strict=True)
+        }
 
 
-def _col(ms: Sequence[dict[str, Any]], key: str) -> list[float]:
-    return [float(m[key]) for m in ms if key in m]
+def _col(ms: Metrics, key: str) -> Series:
+    rows = [m for m in ms if key in m]
+    return Series([m["seed"] for m in rows], [float(m[key]) for m in rows])
 
 
-def _spatial(ms: Sequence[dict[str, Any]], who: str, kind: str) -> dict[str, list[float]]:
-    out: dict[str, list[float]] = {}
+def _with(s: Series, **extra: Any) -> Series:
+    s.extra = extra
+    return s
+
+
+def _cols(ms: Metrics, *keys: str) -> list[float]:
+    return [float(m[k]) for m in ms for k in keys if k in m]
+
+
+def _coverage_ratio(ms: Metrics) -> Series:
+    vals = [
+        m["last_pass_coverage"] / m["first_pass_coverage"] if m["first_pass_coverage"] else 0.0
+        for m in ms
+    ]
+    return Series(
+        [m["seed"] for m in ms],
+        vals,
+        extra={"first": _cols(ms, "first_pass_coverage"), "last": _cols(ms, "last_pass_coverage")},
+    )
+
+
+def _discrimination_extra(ms: Metrics) -> dict[str, Any]:
+    return {
+        "trained": _cols(ms, "discrimination_trained"),
+        "control": _cols(ms, "discrimination_control"),
+        "contacts (trained)": _cols(ms, "discrimination_contacts"),
+    }
+
+
+def _stages(ms: Metrics, kind: str) -> list[str]:
+    out: set[str] = set()
     for m in ms:
-        for k, v in m.get("spatial", {}).items():
-            if k.startswith("kind:") and v == kind:
-                out.setdefault(k[5:], []).append(m["spatial"][f"{who}:{k[5:]}"])
+        out.update(
+            k[5:] for k, v in m.get("spatial", {}).items() if k.startswith("kind:") and v == kind
+        )
+    return sorted(out)
+
+
+def _spatial(ms: Metrics, who: str, kind: str) -> dict[str, list[float]]:
+    return {
+        st: [m["spatial"][f"{who}:{st}"] for m in ms if f"{who}:{st}" in m.get("spatial", {})]
+        for st in _stages(ms, kind)
+    }
+
+
+def _per_stage(kind: str) -> Callable[[Metrics], dict[str, Series]]:
+    def fn(ms: Metrics) -> dict[str, Series]:
+        out = {}
+        for st in _stages(ms, kind):
+            rows = [m for m in ms if f"trained:{st}" in m.get("spatial", {})]
+            out[st] = Series(
+                [m["seed"] for m in rows],
+                [float(m["spatial"][f"trained:{st}"]) for m in rows],
+                extra={"control": [float(m["spatial"][f"control:{st}"]) for m in rows]},
+            )
+        return out
+
+    return fn
+
+
+def _pairs(captured_only: bool) -> Callable[[Metrics], Series]:
+    """Per seed, its two-target arrangements' 1/0 (first capture was the nearer target); with
+    `captured_only`, only the arrangements in which anything was captured."""
+
+    def fn(ms: Metrics) -> Series:
+        groups = []
+        for m in ms:
+            sp, anyc = m.get("spatial", {}), m.get("spatial_any", {})
+            stages = sorted(
+                k[5:] for k, v in sp.items() if k.startswith("kind:") and v == "nearest-first"
+            )
+            groups.append(
+                [sp[f"trained:{st}"] for st in stages if anyc.get(st) or not captured_only]
+            )
+        pairs_any = [
+            float(m["spatial_any"][k[5:]])
+            for m in ms
+            for k, v in m.get("spatial", {}).items()
+            if k.startswith("kind:") and v == "nearest-first"
+        ]
+        return Series(
+            [m["seed"] for m in ms],
+            [x for g in groups for x in g],
+            groups,
+            extra={"pairs with any capture": pairs_any, "alone": _spatial(ms, "trained", "alone")},
+        )
+
+    return fn
+
+
+# name -> per-seed values of a variant (METRIC_NEEDS in colornav.reproduce.plan says what part
+# of the record each reads and which statistic summarises it)
+METRICS: dict[str, Callable[[Metrics], Any]] = {
+    "last_over_first": lambda ms: _with(
+        _col(ms, "last_over_first"),
+        first=_cols(ms, "first_pass_collisions_per_1000"),
+        last=_cols(ms, "last_pass_collisions_per_1000"),
+    ),
+    "last_pass_collisions": lambda ms: _col(ms, "last_pass_collisions_per_1000"),
+    "coverage_ratio": _coverage_ratio,
+    "contacts_before_seeking": lambda ms: _col(ms, "contacts_before_seeking"),
+    "transfer_ratio": lambda ms: _with(
+        _col(ms, "transfer_ratio"),
+        trained=_cols(ms, "transfer_trained_collisions_per_1000"),
+        control=_cols(ms, "transfer_control_collisions_per_1000"),
+    ),
+    "capture_ratio": lambda ms: _with(
+        _col(ms, "capture_ratio"),
+        trained=_cols(ms, "targets_trained_captures_per_1000"),
+        control=_cols(ms, "targets_control_captures_per_1000"),
+        **{"count ratio": _cols(ms, "capture_count_ratio")},
+    ),
+    "discrimination_ratio": lambda ms: _with(
+        _col(ms, "discrimination_ratio"), **_discrimination_extra(ms)
+    ),
+    "nearest_first": _per_stage("nearest-first"),
+    "alone_captured": _per_stage("alone"),
+    "nearest_first_pairs": _pairs(captured_only=False),
+    "nearest_first_captured_pairs": _pairs(captured_only=True),
+}
+STATS: dict[str, Callable[[Any], float] | None] = {"median": None, "share": share, "pooled": None}
+
+
+# --------------------------------------------------------------------------- records -> metrics
+
+
+def metrics_of(records: Sequence[dict[str, Any]], who: str = "trained") -> list[dict[str, Any]]:
+    """Per-seed metrics of one variant's records, sorted by seed; `who="control"` measures the
+    untrained control in the trained brain's place (its test rows; it has no training)."""
+    out = []
+    for r in sorted(records, key=lambda r: r["seed"]):
+        if who == "control":
+            tests = {
+                role: [{**e, "trained": e["control"]} for e in entries]
+                for role, entries in r["tests"].items()
+            }
+            r = {**r, "tests": tests}
+        out.append({**seed_metrics(r), "seed": r["seed"]})
     return out
 
 
-DISCRIMINATION_METRIC = (
-    "median over seeds of [(captures+1)/(collisions+1)] trained / the same for the control "
-    "(1 for a seed that touches nothing)"
-)
-
-
-def _discrimination_extra(ms: Sequence[dict[str, Any]]) -> dict[str, Any]:
-    return {
-        "trained": _col(ms, "discrimination_trained"),
-        "control": _col(ms, "discrimination_control"),
-        "contacts (trained)": _col(ms, "discrimination_contacts"),
-    }
-
-
-def claims_of(ms: Sequence[dict[str, Any]], prefix: str = "") -> list[Claim]:
-    """Claims 1-5 (and 4's discrimination) of one variant's per-seed metrics."""
-    cs: list[Claim] = []
+def _series(spec: ClaimSpec, ms: Metrics) -> dict[str | None, Series]:
+    """{stage: Series} of a per-stage metric, {None: Series} of the others; {} without data."""
     if not ms:
-        return cs
+        return {}
+    got = METRICS[spec.metric](ms)
+    if spec.metric in PER_STAGE:
+        return {str(k): v for k, v in got.items()}
+    return {None: got}
 
-    def add(cid: str, *args: Any, **kw: Any) -> None:
-        cs.append(make_claim(prefix + cid, *args, **kw))
 
-    add(
-        "1a",
-        "Obstacle avoidance is learned: last corridor pass has at most 25% of the first pass's "
-        "collisions per 1000 iterations",
-        "median over seeds of (collisions/1000, last pass) / (collisions/1000, first pass)",
-        _col(ms, "last_over_first"),
-        0.25,
-        "<=",
-        extra={
-            "first": _col(ms, "first_pass_collisions_per_1000"),
-            "last": _col(ms, "last_pass_collisions_per_1000"),
-        },
+def _claim_id(spec: ClaimSpec, stage: str | None) -> str:
+    return spec.id if stage is None else f"{spec.group}-{stage}"
+
+
+def _measure(spec: ClaimSpec, s: Series, how: Resampling) -> tuple[float, float, float, str]:
+    stat = STATS[METRIC_NEEDS[spec.metric][1]]
+    value, lo, hi = estimate(s.per_seed, stat, s.groups, how)
+    return value, lo, hi, verdict(lo, hi, spec.threshold, spec.direction)
+
+
+def _beside(
+    spec: ClaimSpec,
+    stage: str | None,
+    own: Series,
+    name: str,
+    label: str,
+    ms: Metrics,
+    how: Resampling,
+) -> Null | None:
+    """The claim's metric on another brain (a null or a reference), paired with the claim's."""
+    s = _series(spec, ms).get(stage)
+    if s is None or not s.per_seed:
+        return None
+    value, lo, hi, v = _measure(spec, s, how)
+    a, b = own.by_seed(), s.by_seed()
+    common = [k for k in a if k in b and not (math.isnan(a[k]) or math.isnan(b[k]))]
+    test, p = (
+        paired_test([a[k] for k in common], [b[k] for k in common]) if common else ("", math.nan)
     )
-    add(
-        "1b",
-        "The last corridor pass has at most 2 collisions per 1000 iterations",
-        "median over seeds of collisions per 1000 iterations in the last corridor pass",
-        _col(ms, "last_pass_collisions_per_1000"),
-        2.0,
-        "<=",
-    )
-    add(
-        "1c",
-        "The robot keeps travelling through the corridors (no circling in place): the last "
-        "pass visits at least half as large a share of the free area as the first pass",
-        "median over seeds of coverage(last pass) / coverage(first pass), coverage = "
-        "cells_visited / free cells (cells one robot diameter wide)",
-        [
-            m["last_pass_coverage"] / m["first_pass_coverage"] if m["first_pass_coverage"] else 0.0
-            for m in ms
-        ],
-        0.5,
-        ">=",
-        extra={
-            "first": _col(ms, "first_pass_coverage"),
-            "last": _col(ms, "last_pass_coverage"),
-        },
-    )
-    if "transfer_ratio" in ms[0]:
-        add(
-            "2",
-            "Generalisation: in the unseen transfer rooms, learning off, the trained brain has at "
-            "most 50% of the control's collisions per 1000 iterations",
-            "median over seeds of (collisions trained + 1) / (collisions control + 1) in "
-            "transfer.yaml",
-            _col(ms, "transfer_ratio"),
-            0.5,
-            "<=",
-            extra={
-                "trained": _col(ms, "transfer_trained_collisions_per_1000"),
-                "control": _col(ms, "transfer_control_collisions_per_1000"),
-            },
-        )
-    add(
-        "3a",
-        "Reactive target seeking appears after at most 3 attractive contacts",
-        "median over seeds of the attractive contacts during training before the first "
-        "reactive capture",
-        _col(ms, "contacts_before_seeking"),
-        3.0,
-        "<=",
-    )
-    if "capture_ratio" in ms[0]:
-        add(
-            "3b",
-            "After training, learning off, captures per 1000 iterations are at least 3x the "
-            "control's (targets world)",
-            "median over seeds of [(captures + 1) per iteration with a target left] trained / "
-            "the same for the control",
-            _col(ms, "capture_ratio"),
-            3.0,
-            ">=",
-            extra={
-                "trained": _col(ms, "targets_trained_captures_per_1000"),
-                "control": _col(ms, "targets_control_captures_per_1000"),
-                "count ratio": _col(ms, "capture_count_ratio"),
-            },
-        )
-        add(
-            "4",
-            "Object discrimination by hue: the ratio of attractive to repulsive contacts is at "
-            "least 5x the control's (targets world, learning off)",
-            DISCRIMINATION_METRIC,
-            _col(ms, "discrimination_ratio"),
-            5.0,
-            ">=",
-            extra=_discrimination_extra(ms),
-        )
-    for stage, v in _spatial(ms, "trained", "nearest-first").items():
-        add(
-            f"5-{stage}",
-            f"Spatial discrimination ({stage}): the closer target is captured first in at least "
-            "80% of seeds (chance 50%)",
-            "share of seeds whose first capture (learning off) is the target nearest the start",
-            v,
-            NEAR_FIRST,
-            ">=",
-            stat=share,
-            extra={"control": _spatial(ms, "control", "nearest-first")[stage]},
-        )
-    for stage, v in _spatial(ms, "trained", "alone").items():
-        add(
-            f"5-{stage}",
-            f"Spatial discrimination ({stage}): the far target alone, at the same place, is "
-            "captured in at least 80% of seeds (a choice, not blindness)",
-            "share of seeds capturing the lone target (learning off)",
-            v,
-            NEAR_FIRST,
-            ">=",
-            stat=share,
-            extra={"control": _spatial(ms, "control", "alone")[stage]},
-        )
-    return cs
+    return Null(name, label, value, lo, hi, v, [float(x) for x in s.per_seed], test, p)
 
 
-def swapped_claims(ms: Sequence[dict[str, Any]]) -> list[Claim]:
-    """Claim 4's second half: the swapped-hue curriculum learns to the same thresholds."""
-    if not ms:
-        return []
-    return [
-        make_claim(
-            "4-swapped",
-            "With the hue meanings swapped (swapped.yaml), discrimination is learned to the same "
-            "threshold (at least 5x the control's attractive/repulsive contact ratio)",
-            "as claim 4, in the swapped targets world",
-            _col(ms, "discrimination_ratio"),
-            5.0,
-            ">=",
-            extra=_discrimination_extra(ms),
-        ),
-        make_claim(
-            "3b-swapped",
-            "With the hue meanings swapped, captures per 1000 iterations are at least 3x the "
-            "control's",
-            "as claim 3b, in the swapped targets world",
-            _col(ms, "capture_ratio"),
-            3.0,
-            ">=",
-            extra={
-                "trained": _col(ms, "targets_trained_captures_per_1000"),
-                "control": _col(ms, "targets_control_captures_per_1000"),
-            },
-        ),
-    ]
+@dataclass
+class Sources:
+    """Per-seed metrics by variant (trained brain) and of each variant's control, computed once."""
+
+    records: dict[str, list[dict[str, Any]]]
+    labels: dict[str, str]
+    cache: dict[tuple[str, str], list[dict[str, Any]]] = field(default_factory=dict)
+
+    def get(self, variant: str, who: str = "trained") -> list[dict[str, Any]]:
+        key = (variant, who)
+        if key not in self.cache:
+            self.cache[key] = metrics_of(self.records.get(variant, []), who)
+        return self.cache[key]
 
 
-def _nearest_first_pairs(ms: Sequence[dict[str, Any]], captured_only: bool) -> list[float]:
-    """1/0 per (seed, two-target arrangement): the first capture was the nearer target; with
-    `captured_only`, only the pairs in which anything was captured."""
-    return [
-        m["spatial"][f"trained:{k[5:]}"]
-        for m in ms
-        for k, v in m.get("spatial", {}).items()
-        if k.startswith("kind:")
-        and v == "nearest-first"
-        and (m["spatial_any"][k[5:]] or not captured_only)
-    ]
-
-
-def _any_capture_pairs(ms: Sequence[dict[str, Any]]) -> list[float]:
-    return [
-        float(m["spatial_any"][k[5:]])
-        for m in ms
-        for k, v in m.get("spatial", {}).items()
-        if k.startswith("kind:") and v == "nearest-first"
-    ]
-
-
-def ablation_claims(
-    u_frozen: Sequence[dict[str, Any]],
-    no_proximity: Sequence[dict[str, Any]],
-    no_colour: Sequence[dict[str, Any]],
+def claims_of_spec(
+    spec: ClaimSpec, src: Sources, how: Resampling, variant: str | None = None, beside: bool = True
 ) -> list[Claim]:
-    """Claim 6: each ablation moves its claim towards chance / the control.
-
-    6a is the issue's ablation (PI proximity learning off: u frozen at u(0)), measured as claim
-    5 measures it (a seed that captures nothing has not taken the nearer target first).
-    6a-distance takes only the distance out of attraction (AR reads its column's mean u, D28)
-    and asks whether the preference survives among the pairs with a capture: it tells whether
-    u's distance gradient, rather than the nearer target's larger image, carries the choice.
-    """
-    cs = []
-
-    def preference(cid: str, statement: str, metric: str, ms: Sequence[Any], only: bool) -> None:
-        cs.append(
-            make_claim(
-                cid,
-                statement,
-                f"{metric}; passes at <= {TOWARDS_CHANCE} (chance {CHANCE})",
-                _nearest_first_pairs(ms, captured_only=only),
-                TOWARDS_CHANCE,
-                "<=",
-                stat=share,
-                extra={
-                    "pairs with any capture": _any_capture_pairs(ms),
-                    "alone": _spatial(ms, "trained", "alone"),
-                },
-            )
+    """The claim(s) of one protocol entry (one per stage for a per-stage metric), with nulls."""
+    own_variant = variant or spec.variant
+    out = []
+    for stage, s in sorted(_series(spec, src.get(own_variant)).items(), key=lambda kv: kv[0] or ""):
+        c = make_claim(
+            _claim_id(spec, stage),
+            spec.statement.replace("{stage}", stage or ""),
+            spec.description,
+            s.per_seed,
+            spec.threshold,
+            spec.direction,
+            stat=STATS[METRIC_NEEDS[spec.metric][1]],
+            extra=s.extra,
+            groups=s.groups,
+            how=how,
         )
-
-    if u_frozen:
-        preference(
-            "6a",
-            "With PI proximity learning off (u frozen at u(0); eq. 10 off), the closer-first "
-            "preference of claim 5 falls towards chance",
-            "share of (seed, arrangement) pairs whose first capture (learning off) is the "
-            "nearer target, as in claim 5 (no capture counts as not nearer-first)",
-            u_frozen,
-            False,
-        )
-    if no_proximity:
-        preference(
-            "6a-distance",
-            "With only the distance taken out of attraction (ablation proximity_ar: AR takes "
-            "its column's mean u, docs/model.md D28), the closer-first preference falls "
-            "towards chance, i.e. the learned proximity code, not the nearer target's larger "
-            "image, carries it",
-            "share of nearest-first captures among the (seed, arrangement) pairs with a "
-            "capture, ablated brain",
-            no_proximity,
-            True,
-        )
-    if no_colour:
-        cs.append(
-            make_claim(
-                "6b",
-                "With CI/AR/RR learning off, the hue discrimination of claim 4 falls to the "
-                "control",
-                f"as claim 4 for the ablated brain; passes at <= {TOWARDS_CONTROL} (control: 1)",
-                _col(no_colour, "discrimination_ratio"),
-                TOWARDS_CONTROL,
-                "<=",
-                extra=_discrimination_extra(no_colour),
-            )
-        )
-    return cs
+        c.info = {
+            "group": spec.group,
+            "paper": spec.paper,
+            "variant": own_variant,
+            "test": spec.test,
+            "seeds": s.seeds,
+        }
+        if beside:
+            for name in spec.nulls:
+                ms = src.get(spec.variant, "control") if name == CONTROL else src.get(name)
+                label = CONTROL_LABEL if name == CONTROL else src.labels.get(name, name)
+                n = _beside(spec, stage, s, name, label, ms, how)
+                if n is not None:
+                    c.nulls.append(n)
+            for name in spec.references:
+                n = _beside(spec, stage, s, name, src.labels.get(name, name), src.get(name), how)
+                if n is not None:
+                    c.references.append(n)
+        out.append(c)
+    return out
 
 
-def evaluate_claims(records: dict[str, list[dict[str, Any]]]) -> dict[str, list[Claim]]:
-    """{"main": claims 1-6, "literal": claims 1-5 of the literal preset} from the job records."""
-    main = _metrics(records.get("main", []))
-    out = {
-        "main": [
-            *claims_of(main),
-            *swapped_claims(_metrics(records.get("swapped", []))),
-            *ablation_claims(
-                _metrics(records.get("u-frozen", [])),
-                _metrics(records.get("no-proximity", [])),
-                _metrics(records.get("no-colour", [])),
-            ),
-        ]
-    }
-    if records.get("literal"):
-        out["literal"] = claims_of(_metrics(records["literal"]))
-    order = ["1a", "1b", "1c", "2", "3a", "3b", "3b-swapped", "4", "4-swapped", "5", "6a", "6b"]
+def evaluate_claims(
+    records: dict[str, list[dict[str, Any]]],
+    protocol: LoadedProtocol,
+    labels: dict[str, str] | None = None,
+) -> dict[str, list[Claim]]:
+    """{"main": every claim of the protocol with its nulls, "literal" (the protocol's
+    side_by_side variant): the claims of `main` re-measured on it} from the job records."""
+    p = protocol.spec
+    how = Resampling(p.bootstrap.resamples, p.bootstrap.seed, p.bootstrap.confidence)
+    src = Sources(records, labels or {k: v.label for k, v in p.variants.items()})
+    # A per-stage entry's claims sit together at the group's first per-stage entry, sorted by
+    # id (as the report has always listed claim 5's stages); the others keep the file's order.
+    first: dict[str, int] = {}
+    for i, spec in enumerate(p.claims):
+        if spec.metric in PER_STAGE:
+            first.setdefault(spec.group, i)
 
-    def key(c: Claim) -> tuple[int, str]:
-        base = c.id if c.id in order else c.id.split("-")[0]
-        return (order.index(base) if base in order else len(order), c.id)
+    def ranked(spec: ClaimSpec, i: int, cs: list[Claim]) -> list[tuple[int, str, Claim]]:
+        per_stage = spec.metric in PER_STAGE
+        return [(first[spec.group] if per_stage else i, c.id if per_stage else "", c) for c in cs]
 
-    out["main"].sort(key=key)
+    main: list[tuple[int, str, Claim]] = []
+    side: list[tuple[int, str, Claim]] = []
+    for i, spec in enumerate(p.claims):
+        main += ranked(spec, i, claims_of_spec(spec, src, how))
+        if p.side_by_side and records.get(p.side_by_side) and spec.variant == "main":
+            cs = claims_of_spec(spec, src, how, variant=p.side_by_side, beside=False)
+            side += ranked(spec, i, cs)
+    out = {"main": [c for *_, c in sorted(main, key=lambda t: t[:2])]}
+    if side:
+        out["literal"] = [c for *_, c in sorted(side, key=lambda t: t[:2])]
     return out

@@ -171,7 +171,7 @@ def claim_figure(out: Path, claim: Claim, colour: tuple[float, float, float]) ->
         if ax is axes[0]:
             ax.axhline(claim.threshold, ls="--", color="k", lw=0.8)
             ax.set_ylabel(textwrap.fill(claim.metric, 45), fontsize=6)
-            ax.set_title(f"{claim.id}: {'PASS' if claim.passed else 'FAIL'}", fontsize=9)
+            ax.set_title(f"{claim.id}: {claim.verdict.upper()}", fontsize=9)
         else:
             ax.set_title("per seed (median, 95% CI)", fontsize=8)
     path = save_figure(fig, out / FIGURES / f"claim_{safe_name(claim.id)}.png")

@@ -1,8 +1,12 @@
 """The reproduction's report: `report.md` (one section per claim) and `claims.json`.
 
-`claims.json` follows issue 5 exactly: `{"claims": [{"id", "statement", "metric", "value",
-"ci_low", "ci_high", "threshold", "passed"}], "seeds", "colornav_version"}`; the literal
-preset's claims go into `claims_literal.json` with the same schema.
+`claims.json`: `{"claims": [...], "seeds", "seed_set", "seed_list", "protocol": {"path",
+"sha256"}, "git": {"commit", "dirty"}, "colornav_version"}`. Each claim has issue 5's keys ("id",
+"statement", "metric", "value", "ci_low", "ci_high", "threshold", "passed") and issue 15's:
+"direction", "verdict" (pass / fail / inconclusive by the interval; "passed" is kept, true
+exactly when the verdict is pass), "nulls" and "references" (`{"name", "label", "value",
+"ci_low", "ci_high", "verdict", "paired_test", "p"}`), and the protocol's "group", "paper",
+"variant", "test" and "seeds". The literal preset's claims go into `claims_literal.json`.
 """
 
 from __future__ import annotations
@@ -17,21 +21,6 @@ from colornav import __version__
 from colornav.reproduce.claims import APPROACH_RADII, TURN_MIN, Claim
 from colornav.run import rundir
 from colornav.store import atomic
-
-PAPER = {
-    "1": '"After several collisions (Fig. 6 (a)), the robot develops a more efficient trajectory '
-    "(Fig. 6 (b)) where it drives suitably the vehicle inside large corridors ... Fig. 6(c) shows "
-    'a trajectory with only two collisions."',
-    "2": '"... evidence the generalization capacity for navigation in distinct environments."',
-    "3": '"The robot needs touching two or three times each target until it reactively seeks '
-    'them."',
-    "4": '"... it learns to discriminate distinct classes of objects (attractive and '
-    'repulsive)"; no colour is special.',
-    "5": '"The trajectory exhibited at Fig. 7 (b) indicates that the robot behavior prioritises '
-    'the closest object ... (d) ... indicates the preference for the closest object."',
-    "6": '"... neuron models with inner dynamics provide the learning of spatial proximity '
-    'concept, which makes possible ... prioritising the attractive closest objects."',
-}
 
 INTERPRET = {
     "1a": ("collisions fall as the paper's Fig. 6 a-c shows", "collisions do not fall enough"),
@@ -84,29 +73,48 @@ def _base(cid: str) -> str:
     return cid.split("-")[0]
 
 
-def claims_json(claims: list[Claim], seeds: int) -> dict[str, Any]:
-
+def claims_json(claims: list[Claim], meta: dict[str, Any]) -> dict[str, Any]:
+    git = meta.get("git") or {}
     return {
         "claims": [c.public() for c in claims],
-        "seeds": seeds,
+        "seeds": int(meta["seeds"]),
+        "seed_set": meta.get("seed_set"),
+        "seed_list": meta.get("seed_list"),
+        "protocol": meta.get("protocol"),
+        "git": {"commit": git.get("commit"), "dirty": git.get("dirty")},
         "colornav_version": __version__,
     }
 
 
+MARK = {"pass": "PASS", "fail": "**FAIL**", "inconclusive": "*inconclusive*"}
+
+
+def _ci(x: Any) -> str:
+    return f"{_fmt(x.value)} [{_fmt(x.ci_low)}, {_fmt(x.ci_high)}]"
+
+
+def _nulls_cell(c: Claim) -> str:
+    """The nulls in one table cell; a null that passes is flagged (the metric cannot tell)."""
+    parts = []
+    for n in c.nulls:
+        flag = " **passes!**" if n.verdict == "pass" else ""
+        parts.append(f"{n.name} {_ci(n)}{flag}")
+    return "; ".join(parts) if parts else "-"
+
+
 def _row(c: Claim) -> str:
-    mark = "PASS" if c.passed else "**FAIL**"
     return (
-        f"| {c.id} | {_fmt(c.value)} [{_fmt(c.ci_low)}, {_fmt(c.ci_high)}] | {c.direction} "
-        f"{_fmt(c.threshold)} | {mark} |"
+        f"| {c.id} | {_ci(c)} | {c.direction} {_fmt(c.threshold)} | {MARK[c.verdict]} | "
+        f"{_nulls_cell(c)} |"
     )
 
 
 def _section(c: Claim, figs: dict[str, Any], seeds: int) -> list[str]:
     good, bad = INTERPRET.get(c.id, INTERPRET.get(_base(c.id), ("holds", "does not hold")))
     lines = [
-        f"### Claim {c.id}: {'PASS' if c.passed else 'FAIL'}",
+        f"### Claim {c.id}: {c.verdict.upper()}",
         "",
-        f"*Paper:* {PAPER.get(_base(c.id)[0], '')}",
+        f"*Paper:* {c.info.get('paper', '')}",
         "",
         f"*Claim:* {c.statement}.",
         "",
@@ -114,9 +122,23 @@ def _section(c: Claim, figs: dict[str, Any], seeds: int) -> list[str]:
         "",
         f"*Result:* **{_fmt(c.value)}** (95% bootstrap interval {_fmt(c.ci_low)} to "
         f"{_fmt(c.ci_high)}), threshold {c.direction} {_fmt(c.threshold)}: "
-        f"**{'PASS' if c.passed else 'FAIL'}**.",
+        f"**{c.verdict.upper()}** (pass: the whole interval on the claim's side; fail: wholly "
+        "on the other side; otherwise inconclusive).",
         "",
     ]
+    for kind, rows in (("Null", c.nulls), ("Reference", c.references)):
+        for n in rows:
+            warn = (
+                " — **a null passes: this metric cannot tell the ability apart**"
+                if kind == "Null" and n.verdict == "pass"
+                else ""
+            )
+            lines.append(
+                f"- {kind} `{n.name}` ({n.label}): {_ci(n)}, {n.verdict}; paired "
+                f"{n.test} p = {_fmt(n.p)}{warn}"
+            )
+    if c.nulls or c.references:
+        lines.append("")
     for k, v in c.extra.items():
         if isinstance(v, list) and v and isinstance(v[0], float):
             lines.append(
@@ -131,7 +153,12 @@ def _section(c: Claim, figs: dict[str, Any], seeds: int) -> list[str]:
         verdict = (
             "not measurable: no seed produced the events this metric needs (for 6a: the "
             "ablated brain captured nothing in the two-target arrangements), so the claim "
-            "counts as failed"
+            "is inconclusive"
+        )
+    elif c.verdict == "inconclusive":
+        verdict = (
+            "the interval straddles the threshold: more seeds, or a sharper metric, are "
+            f"needed (point estimate: {good if c.value_side() else bad})"
         )
     else:
         verdict = good if c.passed else bad
@@ -157,18 +184,22 @@ def write_report(
     """Write claims.json, claims_literal.json and report.md into `out`; return report.md."""
 
     seeds = int(meta["seeds"])
-    atomic.atomic_write_json(out / "claims.json", claims_json(claims["main"], seeds))
-    if "literal" in claims:
-        atomic.atomic_write_json(out / "claims_literal.json", claims_json(claims["literal"], seeds))
     git = rundir.git_revision() or {}
+    meta = {**meta, "git": git}
+    atomic.atomic_write_json(out / "claims.json", claims_json(claims["main"], meta))
+    if "literal" in claims:
+        atomic.atomic_write_json(out / "claims_literal.json", claims_json(claims["literal"], meta))
     main = claims["main"]
-    passed = sum(c.passed for c in main)
+    counts = {v: sum(c.verdict == v for c in main) for v in ("pass", "inconclusive", "fail")}
+    broken = [c.id for c in main if any(n.verdict == "pass" for n in c.nulls)]
+    proto = meta.get("protocol") or {}
     lines = [
         "# colornav reproduction report",
         "",
         f"colornav {__version__}, git {git.get('commit', 'unknown')}"
         f"{' (dirty)' if git.get('dirty') else ''}; written {rundir.timestamp()}.",
-        f"Command: `colornav reproduce --seeds {seeds}{' --quick' if meta['quick'] else ''}"
+        f"Command: `colornav reproduce --seeds {meta.get('seeds_arg', seeds)}"
+        f"{' --quick' if meta['quick'] else ''}"
         f"{'' if meta['preset'] == 'default' else ' --preset ' + meta['preset']}"
         f"{''.join(f' --set brain.{k}={v}' for k, v in meta.get('brain', {}).items())}`. "
         f"Wall time {meta['wall_s']:.0f} s for {meta['computed_jobs']} of {meta['jobs']} jobs "
@@ -182,9 +213,22 @@ def write_report(
             else ""
         ),
         "",
-        f"**{passed} of {len(main)} claims pass** for the {meta['preset']} brain.",
+        f"Seeds: {meta.get('seed_set', seeds)} ({seeds} seeds: "
+        f"{_seed_span(meta.get('seed_list') or [])}); protocol `{proto.get('path')}` "
+        f"(sha256 {str(proto.get('sha256'))[:12]}).",
+        "",
+        f"**{counts['pass']} of {len(main)} claims pass, {counts['inconclusive']} are "
+        f"inconclusive, {counts['fail']} fail** for the {meta['preset']} brain (by the 95% "
+        "interval).",
         "",
     ]
+    if broken:
+        lines += [
+            f"**A null passes in {len(broken)} claim(s): {', '.join(broken)}.** A brain that "
+            "lacks the ability meets the threshold: these metrics cannot tell the ability "
+            "apart, whatever the trained brain's verdict.",
+            "",
+        ]
     if meta["quick"]:
         lines += [
             "**Quick mode: every stage at a tenth of its length. The numbers below are a "
@@ -193,7 +237,10 @@ def write_report(
         ]
     if meta["failed"]:
         lines += ["**Failed jobs:** " + "; ".join(meta["failed"]), ""]
-    lines += ["| claim | median [95% CI] | threshold | verdict |", "|---|---|---|---|"]
+    lines += [
+        "| claim | median [95% CI] | threshold | verdict | nulls [95% CI] |",
+        "|---|---|---|---|---|",
+    ]
     lines += [_row(c) for c in main]
     if "literal" in claims:
         lines += [
@@ -208,9 +255,7 @@ def write_report(
             lc = lit.get(c.id)
             if lc is not None:
                 lines.append(
-                    f"| {c.id} | {_fmt(c.value)} {'PASS' if c.passed else 'FAIL'} | "
-                    f"{_fmt(lc.value)} [{_fmt(lc.ci_low)}, {_fmt(lc.ci_high)}] "
-                    f"{'PASS' if lc.passed else 'FAIL'} |"
+                    f"| {c.id} | {_fmt(c.value)} {MARK[c.verdict]} | {_ci(lc)} {MARK[lc.verdict]} |"
                 )
     lines += ["", "## Setup", ""] + _setup(specs, meta)
     lines += ["", "## Claims", ""]
@@ -224,6 +269,14 @@ def write_report(
     path = out / "report.md"
     atomic.atomic_write_text(path, "\n".join(lines) + "\n")
     return path
+
+
+def _seed_span(seeds: list[int]) -> str:
+    if not seeds:
+        return "none"
+    if seeds == list(range(seeds[0], seeds[-1] + 1)):
+        return f"{seeds[0]}..{seeds[-1]}"
+    return ", ".join(str(s) for s in seeds)
 
 
 def _setup(specs: dict[str, Any], meta: dict[str, Any]) -> list[str]:
@@ -252,9 +305,16 @@ def _setup(specs: dict[str, Any], meta: dict[str, Any]) -> list[str]:
         "12 degrees of its bearing) was active, so that turns made to avoid walls are not "
         "taken for seeking. "
         "'Attractive contacts before seeking' counts captures before the first reactive one.",
-        "- **Intervals**: median over seeds (share of seeds for claim 5, of (seed, "
-        "arrangement) pairs for 6a) with a 95% "
-        "percentile bootstrap interval over seeds (4000 resamples, seeded Generator).",
+        "- **Intervals and verdicts**: median over seeds (share of seeds for claim 5; for 6a "
+        "and 6a-distance the pooled share of (seed, arrangement) pairs, a seed's arrangements "
+        "resampled together) with a 95% percentile bootstrap interval over seeds "
+        "(`scipy.stats.bootstrap`, the protocol's resamples and seeded Generator). A claim "
+        "passes when the whole interval lies on its side of the threshold, fails when it lies "
+        "wholly on the other side, and is inconclusive otherwise.",
+        "- **Nulls**: each claim's metric measured, with the same statistic and rule, on brains "
+        "that lack the ability (the protocol's `nulls`: the untrained control, the ablations, "
+        "the literal preset); paired by seed with the claim's values (Wilcoxon signed-rank; "
+        "exact McNemar for 0/1 outcomes).",
         f"- **Stage repeats in training**: {meta['repeats']} (others as in the scenario files).",
         "- **Variants**: " + "; ".join(f"`{k}`: {v}" for k, v in meta["variants"].items()),
     ]

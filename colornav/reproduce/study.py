@@ -7,8 +7,9 @@ curriculum and its tests (`VARIANTS`); each (variant, seed) is one job of the sw
 so a rerun skips finished jobs. The claims are then computed from the records
 (`colornav.reproduce.claims`), and `report.md`, `claims.json` and the figures are written into OUT.
 
-Training curricula are the shipped scenarios with the repeat counts of `Variant.repeats` (the
-reproduction's stage lengths, chosen to fit a few minutes on two cores; see docs/reproduction.md).
+The variants, their worlds, the stage repeats, the seed sets and the claims come from the
+pre-registered protocol (`colornav.reproduce.plan`, scenarios/reproduce/protocol.yaml); the
+repeats are the reproduction's stage lengths, chosen to fit a few minutes on two cores.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from typing import Any
 from colornav.brain.params import preset_params
 from colornav.reproduce.claimset import evaluate_claims
 from colornav.reproduce.figures import write_figures
+from colornav.reproduce.plan import LoadedProtocol, load_protocol, resolve_seeds
 from colornav.reproduce.protocol import run_protocol
 from colornav.reproduce.report import write_report
 from colornav.run import rundir
@@ -36,7 +38,7 @@ from colornav.sweep.job import JOB_JSON, RUNS, TMP, Job, make_job_id
 
 RECORD = "record.json"
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
-DEFAULT_SEEDS = 20
+DEFAULT_SEEDS = "confirmation"  # the protocol's confirmation set (--seeds tuning, A:B, N)
 QUICK_SCALE = 0.1  # --quick: every training and test stage at a tenth of its length
 
 
@@ -70,44 +72,35 @@ class Variant:
     test_stage: dict[str, str] = field(default_factory=dict)
 
 
-def variants(preset: str = "default", brain: dict[str, Any] | None = None) -> list[Variant]:
-    """The reproduction's variants: the main brain, its ablations, the swapped hues, literal.
+def variants(
+    preset: str = "default",
+    brain: dict[str, Any] | None = None,
+    protocol: LoadedProtocol | None = None,
+) -> list[Variant]:
+    """The protocol's variants: the main brain, its ablations, the swapped hues, literal.
 
-    `brain` (field: value) changes the main brain (and so its ablations and the swapped run);
-    the literal comparison keeps the paper's values.
+    `brain` (field: value) changes the main brain (and so every variant that inherits it: the
+    ablations and the swapped run); a variant with `inherit: false` (literal) keeps its own.
     """
+    plan = protocol or load_protocol()
+    p = plan.spec
+    base = Path(plan.path).parent  # the protocol names its worlds relative to its own folder
     main = {"preset": preset, **(brain or {})}
-    out = [
-        Variant("main", f"{preset} preset", main),
-        Variant(
-            "u-frozen",
-            "ablation: PI proximity learning off (u frozen at u(0), eq. 10 off)",
-            {**main, "ablation": "proximity_frozen"},
-            tests={"spatial": "spatial.yaml"},
-        ),
-        Variant(
-            "no-proximity",
-            "ablation: PI proximity off in attraction (AR takes its column's mean u; D28)",
-            {**main, "ablation": "proximity_ar"},
-            tests={"targets": "targets.yaml", "spatial": "spatial.yaml"},
-        ),
-        Variant(
-            "no-colour",
-            "ablation: CI/AR/RR learning off",
-            {**main, "ablation": "colour"},
-            tests={"targets": "targets.yaml", "spatial": "spatial.yaml"},
-        ),
-        Variant(
-            "swapped",
-            "hue meanings swapped (swapped.yaml)",
-            main,
-            train=("swapped.yaml",),
-            tests={"targets": "swapped.yaml"},
-            test_stage={"targets": "targets"},
-        ),
-    ]
-    if preset != "literal":
-        out.append(Variant("literal", "literal preset (the paper's values)", {"preset": "literal"}))
+    out = []
+    for name, v in p.variants.items():
+        if v.skip_when_preset is not None and v.skip_when_preset == preset:
+            continue
+        out.append(
+            Variant(
+                name,
+                v.label.replace("{preset}", preset),
+                {**main, **v.brain} if v.inherit else dict(v.brain),
+                train=tuple(str((base / f).resolve()) for f in v.train),
+                tests={role: str((base / f).resolve()) for role, f in v.tests.items()},
+                repeats=dict(p.repeats),
+                test_stage=dict(v.test_stage),
+            )
+        )
     return out
 
 
@@ -243,8 +236,17 @@ def read_records(jobs: list[Job]) -> dict[str, list[dict[str, Any]]]:
 # --------------------------------------------------------------------------- the command
 
 
+def _shown(path: Path) -> str:
+    """A path as recorded: relative to the source tree when inside it (no machine's folders)."""
+    root = SCENARIOS.parent
+    try:
+        return str(path.resolve().relative_to(root))
+    except ValueError:
+        return str(path)
+
+
 def reproduce(
-    seeds: int = DEFAULT_SEEDS,
+    seeds: str = DEFAULT_SEEDS,
     out: Path = Path("results/reproduce"),
     quick: bool = False,
     workers: int | None = None,
@@ -252,14 +254,19 @@ def reproduce(
     scheduler: str | None = None,
     progress: bool = True,
     brain: dict[str, Any] | None = None,
+    protocol: Path | None = None,
 ) -> Path:
-    """Run (or resume) the reproduction and write OUT/report.md; returns its path."""
+    """Run (or resume) the reproduction and write OUT/report.md; returns its path.
 
-    if seeds < 1:
-        raise ValueError("--seeds must be at least 1")
+    `seeds`: a seed set of the protocol (`confirmation`, `tuning`), `START:STOP`, or `N` (the
+    first N tuning seeds); `protocol`: the protocol file (default: the shipped one).
+    """
+
+    plan = load_protocol(protocol) if protocol is not None else load_protocol()
+    seed_label, seed_list = resolve_seeds(str(seeds), plan)
     out.mkdir(parents=True, exist_ok=True)
-    vs = variants(preset, brain)
-    jobs = make_jobs(vs, list(range(seeds)), out, quick)
+    vs = variants(preset, brain, plan)
+    jobs = make_jobs(vs, seed_list, out, quick)
     t0 = time.perf_counter()
     results = run_jobs(
         jobs, workers=workers, scheduler=scheduler, progress=progress, fn=run_reproduce_job
@@ -268,7 +275,7 @@ def reproduce(
     failed = [r for r in results if r.get("status") != "ok"]
     records = read_records(jobs)
     specs = {v.name: variant_spec(v, quick) for v in vs}
-    claims = evaluate_claims(records)
+    claims = evaluate_claims(records, plan, {v.name: v.label for v in vs})
     figures = write_figures(out, records, specs, claims)
     computed = sum(1 for r in results if not r.get("reused"))
     timing_path = out / "timing.json"
@@ -279,7 +286,11 @@ def reproduce(
     last_compute = rundir.read_json(timing_path) if timing_path.is_file() else None
     meta = {
         "last_compute": last_compute,
-        "seeds": seeds,
+        "seeds": len(seed_list),
+        "seed_list": seed_list,
+        "seed_set": seed_label,
+        "seeds_arg": str(seeds),
+        "protocol": {"path": _shown(Path(plan.path)), "sha256": plan.sha256},
         "quick": quick,
         "preset": preset,
         "brain": brain or {},

@@ -1,0 +1,101 @@
+"""The protocol file (colornav.reproduce.plan): bad input is one `FILE:LINE: field: message`
+per problem, and --seeds names the protocol's seed sets."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from colornav.reproduce.plan import PROTOCOL, ProtocolError, parse_protocol, resolve_seeds
+
+SHIPPED = PROTOCOL.read_text(encoding="utf-8")
+
+
+def _line_of(text: str, needle: str) -> int:
+    return next(i for i, t in enumerate(text.splitlines(), 1) if needle in t)
+
+
+def _problems(text: str) -> list[str]:
+    with pytest.raises(ProtocolError) as err:
+        parse_protocol(text, "p.yaml")
+    return err.value.problems
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "field", "message"),
+    [
+        (
+            "metric: last_over_first",
+            "metric: last_over_furst",
+            "claims[0].metric",
+            "unknown metric",
+        ),
+        ('confirmation: "100:140"', 'confirmation: "30:60"', "seeds.confirmation", "overlaps"),
+        ("nulls: [literal]", "nulls: [literall]", "claims[0].nulls[0]", "unknown variant"),
+        ("nulls: [literal]", "nulls: [control]", "claims[0].nulls[0]", "does not train"),
+        ("    test: training", "    test: transfer", "claims[0].test", "measured on 'training'"),
+        (
+            "    threshold: 0.25",
+            "    threshold: 0.25\n    thresold: 1",
+            "claims[0].thresold",
+            "unknown key",
+        ),
+        ("    threshold: 0.25", "    threshold: a quarter", "claims[0].threshold", "valid number"),
+        ('  tuning: "0:40"', '  tuning: "0-40"', "seeds.tuning", "should match pattern"),
+    ],
+)
+def test_a_bad_protocol_names_file_line_and_field(
+    old: str, new: str, field: str, message: str
+) -> None:
+    assert old in SHIPPED
+    text = SHIPPED.replace(old, new, 1)
+    line = _line_of(text, new.strip().splitlines()[-1])
+    (problem,) = _problems(text)
+    assert problem.startswith(f"p.yaml:{line}: {field}: "), problem
+    assert message in problem
+
+
+def test_yaml_errors_and_unsafe_tags_are_refused() -> None:
+    (problem,) = _problems("version: 1\nseeds: [\n")
+    assert problem.startswith("p.yaml:")
+    problems = _problems("version: !!python/object:os.system 1\n")
+    assert any("!!python/object" in p for p in problems)
+
+
+def test_seeds_argument() -> None:
+    from colornav.reproduce.plan import load_protocol
+
+    p = load_protocol()
+    assert resolve_seeds("confirmation", p) == ("confirmation", list(range(100, 140)))
+    assert resolve_seeds("tuning", p) == ("tuning", list(range(40)))
+    assert resolve_seeds("0:40", p) == ("0:40", list(range(40)))
+    assert resolve_seeds("3", p) == ("tuning[:3]", [0, 1, 2])
+    for bad in ("0", "41", "4:2", "x", "1,2"):
+        with pytest.raises(ValueError, match="--seeds"):
+            resolve_seeds(bad, p)
+
+
+def test_protocol_worlds_resolve_beside_the_file(tmp_path: Path) -> None:
+    from colornav.reproduce.plan import load_protocol
+    from colornav.reproduce.study import variants
+
+    vs = {v.name: v for v in variants(protocol=load_protocol())}
+    assert Path(vs["main"].train[0]) == PROTOCOL.parent.parent / "corridors.yaml"
+    assert vs["u-frozen"].brain == {"preset": "default", "ablation": "proximity_frozen"}
+    assert vs["literal"].brain == {"preset": "literal"}
+    assert "literal" not in {v.name for v in variants("literal", protocol=load_protocol())}
+    # a protocol elsewhere names its worlds relative to itself
+    (tmp_path / "w").mkdir()
+    (tmp_path / "w" / "p.yaml").write_text(SHIPPED)
+    with pytest.raises(ProtocolError) as err:
+        load_protocol(tmp_path / "w" / "p.yaml")
+    line = _line_of(SHIPPED, "train: [../corridors.yaml")
+    assert err.value.problems[0] == (
+        f"{tmp_path / 'w' / 'p.yaml'}:{line}: variants.main.train[0]: no scenario file "
+        "../corridors.yaml"
+    )
+    for f in PROTOCOL.parent.parent.glob("*.yaml"):
+        (tmp_path / f.name).write_text(f.read_text())
+    vs2 = variants(protocol=load_protocol(tmp_path / "w" / "p.yaml"))
+    assert Path(vs2[0].train[0]) == tmp_path / "corridors.yaml"
