@@ -84,8 +84,11 @@ def test_pooled_share_resamples_whole_seeds() -> None:
     # Binomial(20, 0.5) / 20: [0.3, 0.7], too narrow.
     groups = [[1.0, 1.0]] * 5 + [[0.0, 0.0]] * 5
     assert pooled_share(groups) == (0.5, 0.2, 0.8)
-    # seeds without an outcome carry no information and are left out
+    # seeds without an outcome carry no information and are left out: two seeds [1] and [0]
+    # resample to shares 1, 1/2, 0, so [0, 1]; eight empty seeds beside them change nothing
+    # (kept, a resample of only empty seeds would have no share at all)
     assert pooled_share([*groups, []]) == (0.5, 0.2, 0.8)
+    assert pooled_share([[1.0], [0.0]] + [[]] * 8) == (0.5, 0.0, 1.0)
     # the pooled share weighs outcomes, not seeds: (2 + 0) / (2 + 1)
     assert pooled_share([[1.0, 1.0], [0.0]])[0] == pytest.approx(2 / 3)
     assert all(math.isnan(x) for x in pooled_share([[], []]))
@@ -241,6 +244,14 @@ def test_seed_metrics_of_a_hand_made_record() -> None:
         "kind:far-alone": "alone",
     }
     assert m["spatial_any"] == {"near-left": True, "near-right": False, "far-alone": True}
+    # all 7 targets taken, the last at iteration 499: 500 iterations had a target left, so the
+    # rate ratio is (7 + 1) / 500 over the control's (1 + 1) / 1000 = 8 (count ratio 4)
+    r = _record()
+    times = [10, 20, 30, 40, 50, 60, 499]
+    r["tests"]["targets"][0]["trained"] = _row(captures=7, collisions=1, capture_iterations=times)
+    m = seed_metrics(r)
+    assert m["targets_trained_available_iterations"] == 500.0
+    assert m["capture_count_ratio"] == 4.0 and m["capture_ratio"] == pytest.approx(8.0)
 
 
 def test_discrimination_ratio_by_hand() -> None:
@@ -292,6 +303,9 @@ def test_shipped_protocol_registers_the_claims() -> None:
     assert (
         p.variants["literal"].brain == {"preset": "literal"} and not p.variants["literal"].inherit
     )
+    # the corridors-only null never meets a target in training
+    assert p.variants["corridors-only"].train == ["../corridors.yaml"]
+    assert p.variants["corridors-only"].brain == {} and p.variants["corridors-only"].inherit
     # every claim of the trained brain has at least one null
     assert all(c.nulls for c in p.claims if c.variant == "main")
     assert set(METRICS) == set(METRIC_NEEDS)
@@ -488,3 +502,33 @@ def test_protocol_hash_is_of_the_file() -> None:
     text = open(PROTOCOL.path, encoding="utf-8").read()
     assert PROTOCOL.sha256 == hashlib.sha256(text.encode()).hexdigest()
     assert isinstance(PROTOCOL, LoadedProtocol)
+
+
+def test_coverage_ratio_by_hand() -> None:
+    # 0.4 / 0.5 = 0.8; a first pass that covered nothing gives no ratio to keep: 0, not 1
+    ms = [
+        {"seed": 0, "first_pass_coverage": 0.5, "last_pass_coverage": 0.4},
+        {"seed": 1, "first_pass_coverage": 0.0, "last_pass_coverage": 0.3},
+    ]
+    s = METRICS["coverage_ratio"](ms)
+    assert s.per_seed == [pytest.approx(0.8), 0.0] and s.seeds == [0, 1]
+    assert s.extra == {"first": [0.5, 0.0], "last": [0.4, 0.3]}
+
+
+def test_a_null_without_the_events_is_shown_not_measurable() -> None:
+    # 6a-distance looks only at arrangements with a capture; a null that captured nothing is
+    # run but has nothing to measure: shown as nan and inconclusive, not left out
+    (spec,) = [c for c in PROTOCOL.spec.claims if c.id == "6a-distance"]
+    seeds = [
+        {"seed": s, **_spatial_seed({"near-left": True, "near-right": True}, {"far": True})}
+        for s in range(4)
+    ]
+    blind = [
+        {"seed": s, **_spatial_seed({"near-left": None, "near-right": None}, {"far": False})}
+        for s in range(4)
+    ]
+    (c,) = _claims(spec, seeds, no_colour=blind)
+    (n,) = [n for n in c.nulls if n.name == "no-colour"]
+    assert math.isnan(n.value) and n.verdict == INCONCLUSIVE
+    assert n.public()["value"] is None and n.test == ""
+    assert [n.name for n in c.nulls] == ["no-colour"]  # corridors-only was not run: left out

@@ -67,11 +67,12 @@ def test_claims_json_schema(run: Path) -> None:
             assert c["ci_high"] is None or c["value"] <= c["ci_high"] + 1e-12
     # every claim of the trained brain has its nulls beside it
     by_id = {c["id"]: c for c in data["claims"]}
-    assert {n["name"] for n in by_id["4"]["nulls"]} == {"no-colour", "literal"}
+    assert {n["name"] for n in by_id["4"]["nulls"]} == {"no-colour", "corridors-only", "literal"}
     assert {n["name"] for n in by_id["5-near-left"]["nulls"]} == {
         "control",
         "no-colour",
         "u-frozen",
+        "corridors-only",
         "literal",
     }
     lit = json.loads((run / "claims_literal.json").read_text())
@@ -86,6 +87,7 @@ def test_report_sections_and_figures(run: Path) -> None:
         for n in c["nulls"]:
             assert f"- Null `{n['name']}`" in text
     assert "Seeds: tuning[:2] (2 seeds: 0..1)" in text
+    assert "**Development run** (seeds tuning[:2])" in text
     assert "| claim | median [95% CI] | threshold | verdict | nulls [95% CI] |" in text
     assert "Quick mode" in text and "literal" in text and "Wall time" in text
     figs = [line.split("](")[1].rstrip(")") for line in text.splitlines() if line.startswith("![")]
@@ -100,7 +102,7 @@ def test_rerun_reuses_every_job(run: Path) -> None:
     res = CliRunner().invoke(app, args)
     assert res.exit_code == 0, res.output
     assert "Wall time" in (run / "report.md").read_text()
-    assert "0 of 12 jobs computed now" in (run / "report.md").read_text()
+    assert "0 of 14 jobs computed now" in (run / "report.md").read_text()
 
 
 def _straight(n: int, heading: float = 90.0) -> tuple[np.ndarray, np.ndarray]:

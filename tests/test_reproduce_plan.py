@@ -32,6 +32,7 @@ def _problems(text: str) -> list[str]:
             "unknown metric",
         ),
         ('confirmation: "100:140"', 'confirmation: "30:60"', "seeds.confirmation", "overlaps"),
+        ("retired: []", 'retired: ["120:130"]', "seeds.retired[0]", "reuses these retired"),
         ("nulls: [literal]", "nulls: [literall]", "claims[0].nulls[0]", "unknown variant"),
         ("nulls: [literal]", "nulls: [control]", "claims[0].nulls[0]", "does not train"),
         ("    test: training", "    test: transfer", "claims[0].test", "measured on 'training'"),
@@ -70,6 +71,7 @@ def test_seeds_argument() -> None:
     assert resolve_seeds("confirmation", p) == ("confirmation", list(range(100, 140)))
     assert resolve_seeds("tuning", p) == ("tuning", list(range(40)))
     assert resolve_seeds("0:40", p) == ("0:40", list(range(40)))
+    assert resolve_seeds("100:140", p) == ("confirmation", list(range(100, 140)))
     assert resolve_seeds("3", p) == ("tuning[:3]", [0, 1, 2])
     for bad in ("0", "41", "4:2", "x", "1,2"):
         with pytest.raises(ValueError, match="--seeds"):
@@ -99,3 +101,10 @@ def test_protocol_worlds_resolve_beside_the_file(tmp_path: Path) -> None:
         (tmp_path / f.name).write_text(f.read_text())
     vs2 = variants(protocol=load_protocol(tmp_path / "w" / "p.yaml"))
     assert Path(vs2[0].train[0]) == tmp_path / "corridors.yaml"
+
+
+def test_adjacent_seed_sets_do_not_overlap() -> None:
+    # half-open ranges: 0:40 and 40:80 share no seed
+    p = parse_protocol(SHIPPED.replace('confirmation: "100:140"', 'confirmation: "40:80"'), "p")
+    assert p.seed_set("confirmation") == list(range(40, 80))
+    assert p.seed_set("tuning")[-1] == 39

@@ -231,8 +231,10 @@ def _beside(
 ) -> Null | None:
     """The claim's metric on another brain (a null or a reference), paired with the claim's."""
     s = _series(spec, ms).get(stage)
-    if s is None or not s.per_seed:
+    if s is None:  # the brain was not run (or has no such stage): nothing to show
         return None
+    # run, but without the events the metric needs (e.g. no capture at all): shown as
+    # not measurable (nan, inconclusive), not left out
     value, lo, hi, v = _measure(spec, s, how)
     a, b = own.by_seed(), s.by_seed()
     common = [k for k in a if k in b and not (math.isnan(a[k]) or math.isnan(b[k]))]

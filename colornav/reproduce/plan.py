@@ -72,6 +72,9 @@ class _Model(BaseModel):
 class SeedSets(_Model):
     tuning: str = Field(pattern=_RANGE.pattern)
     confirmation: str = Field(pattern=_RANGE.pattern)
+    # confirmation sets of earlier confirmation runs: once a default changed after one, its
+    # seeds have been looked at, so the next confirmation must not reuse them
+    retired: list[str] = Field(default_factory=list)
 
 
 class BootstrapSpec(_Model):
@@ -143,6 +146,13 @@ def _cross_problems(p: Protocol) -> list[tuple[tuple[str | int, ...], str]]:
         out.append((("seeds", "confirmation"), "empty range"))
     if max(a, c) < min(b, d):
         out.append((("seeds", "confirmation"), "overlaps the tuning seeds"))
+    for i, text in enumerate(p.seeds.retired):
+        m = _RANGE.match(text)
+        if m is None:
+            out.append((("seeds", "retired", i), "expected START:STOP"))
+        elif max(int(m.group(1)), c) < min(int(m.group(2)), d):
+            msg = "the confirmation set reuses these retired seeds: take fresh ones"
+            out.append((("seeds", "retired", i), msg))
     if "main" not in p.variants:
         out.append((("variants",), "a variant named 'main' is required"))
     if p.side_by_side is not None and p.side_by_side not in p.variants:
@@ -243,7 +253,8 @@ def resolve_seeds(text: str, protocol: LoadedProtocol) -> tuple[str, list[int]]:
         a, b = int(m.group(1)), int(m.group(2))
         if a >= b:
             raise ValueError(f"--seeds {text}: empty range")
-        return f"{a}:{b}", list(range(a, b))
+        seeds = list(range(a, b))
+        return ("confirmation" if seeds == protocol.seed_set("confirmation") else t), seeds
     if t.isdigit():
         n = int(t)
         tuning = protocol.seed_set("tuning")

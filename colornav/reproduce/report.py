@@ -162,6 +162,11 @@ def _section(c: Claim, figs: dict[str, Any], seeds: int) -> list[str]:
         )
     else:
         verdict = good if c.passed else bad
+    if any(n.verdict == "pass" for n in c.nulls):
+        verdict += (
+            "; but a null that lacks the ability meets the threshold too, so the metric does "
+            "not measure the named ability"
+        )
     lines += ["", f"*Interpretation:* {verdict}.", ""]
     fig = figs.get(c.id) or figs.get(_base(c.id))
     if fig:
@@ -227,6 +232,12 @@ def write_report(
             f"**A null passes in {len(broken)} claim(s): {', '.join(broken)}.** A brain that "
             "lacks the ability meets the threshold: these metrics cannot tell the ability "
             "apart, whatever the trained brain's verdict.",
+            "",
+        ]
+    if meta.get("seed_set", "confirmation") != "confirmation":
+        lines += [
+            f"**Development run** (seeds {meta.get('seed_set')}): not the protocol's "
+            "confirmation seeds; verdicts to choose by, not to report.",
             "",
         ]
     if meta["quick"]:

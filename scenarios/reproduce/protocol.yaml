@@ -4,8 +4,9 @@
 # statistics, the brains (variants) with their training and test worlds (scenario files, by path
 # relative to this file), and per claim the paper's words, the metric, the threshold and direction and the
 # nulls. Choose anything on the tuning seeds; the confirmation seeds are for the reported run
-# only. If a default changes after a confirmation run, the next confirmation takes fresh seeds
-# (give the new set here and keep the old one in docs/reproduction.md's record).
+# only. If a default changes after a confirmation run, the next confirmation takes fresh seeds:
+# move the old set to seeds.retired (the loader refuses a confirmation that reuses one) and keep
+# both runs' claims.json in docs/reproduction.md's record.
 #
 # A verdict is "pass" when the whole 95% interval lies on the claim's side of the threshold,
 # "fail" when it lies wholly on the other side, "inconclusive" otherwise. A null is a brain that
@@ -17,6 +18,7 @@ version: 1
 seeds:
   tuning: "0:40"
   confirmation: "100:140"
+  retired: []  # earlier confirmation sets ("START:STOP"): the confirmation may not reuse them
 
 bootstrap:
   resamples: 4000
@@ -51,6 +53,10 @@ variants:
     label: "ablation: CI/AR/RR learning off"
     brain: {ablation: colour}
     train: [../corridors.yaml, ../targets.yaml]
+    tests: {targets: ../targets.yaml, spatial: ../spatial.yaml}
+  corridors-only:
+    label: "null: trained on the corridors only (never touched a target)"
+    train: [../corridors.yaml]
     tests: {targets: ../targets.yaml, spatial: ../spatial.yaml}
   swapped:
     label: "hue meanings swapped (swapped.yaml)"
@@ -155,7 +161,7 @@ claims:
     test: targets
     threshold: 3.0
     direction: ">="
-    nulls: [no-colour, literal]
+    nulls: [no-colour, corridors-only, literal]
   - id: "3b-swapped"
     group: "3"
     paper: *paper3
@@ -183,7 +189,7 @@ claims:
     test: targets
     threshold: 5.0
     direction: ">="
-    nulls: [no-colour, literal]
+    nulls: [no-colour, corridors-only, literal]
   - id: "4-swapped"
     group: "4"
     paper: *paper4
@@ -212,7 +218,7 @@ claims:
     test: spatial
     threshold: 0.8
     direction: ">="
-    nulls: [control, no-colour, u-frozen, literal]
+    nulls: [control, no-colour, u-frozen, corridors-only, literal]
   # one claim per one-target stage of the spatial world: 5-<stage>
   - id: "5-alone"
     group: "5"
@@ -226,7 +232,7 @@ claims:
     test: spatial
     threshold: 0.8
     direction: ">="
-    nulls: [control, no-colour, u-frozen, literal]
+    nulls: [control, no-colour, u-frozen, corridors-only, literal]
   - id: "6a"
     group: "6"
     paper: &paper6 >-
@@ -261,7 +267,7 @@ claims:
     test: spatial
     threshold: 0.65
     direction: "<="
-    nulls: [no-colour]
+    nulls: [no-colour, corridors-only]
     references: [main]
   - id: "6b"
     group: "6"
