@@ -18,6 +18,7 @@ from colornav.baselines.table import format_table
 from colornav.run.rundir import RunDirError, is_complete, read_json
 from colornav.run.training import command_line
 from colornav.scenario import ScenarioError, load_scenario
+from colornav.scenario.yamlsafe import read_yaml
 
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
@@ -30,18 +31,16 @@ def _fail(message: str) -> NoReturn:
 
 
 def _pairs(items: list[str], option: str) -> dict[str, Any]:
-    """KEY=VALUE items, values read as YAML scalars (safe loader): 0.01, 1024, true, text."""
-    import yaml
-
+    """KEY=VALUE items, values read as YAML through the project's loader: 0.01, 1024, true."""
     out: dict[str, Any] = {}
     for item in items:
         key, sep, text = item.partition("=")
         if not sep or not key.strip():
-            _fail(f"{option} {item}: expected KEY=VALUE")
-        try:
-            out[key.strip()] = yaml.safe_load(text)
-        except yaml.YAMLError:
-            _fail(f"{option} {item}: cannot read the value {text!r}")
+            _fail(f"{option} {item[:40]}: expected KEY=VALUE")
+        tree = read_yaml(text, value=True)
+        if tree.problems:
+            _fail(f"{option} {key.strip()[:40]}: {tree.problems[0][2]}")
+        out[key.strip()] = tree.data
     return out
 
 

@@ -14,7 +14,7 @@ from colornav.brain.params import preset_params
 from colornav.cli import baselines, runs
 from colornav.cli.sweeps import run_plot_sweep, run_sweep
 from colornav.run.training import command_line
-from colornav.scenario import ScenarioError, load_scenario
+from colornav.scenario import ScenarioError, load_scenario, parse_override
 
 app = typer.Typer(
     name="colornav",
@@ -144,8 +144,6 @@ def reproduce(
 ) -> None:
     """Run every claim of the paper over SEEDS seeds against the untrained control, with
     ablations and the literal preset; write OUT/report.md, OUT/claims.json and figures."""
-    import yaml
-
     # lazy: its figures import matplotlib: ~0.7 s of start-up
     from colornav.reproduce.study import reproduce as run
 
@@ -153,14 +151,17 @@ def reproduce(
         fail(f"--preset {preset}: unknown preset (default, literal)")
     brain: dict[str, object] = {}
     for item in sets:
-        key, eq, value = item.partition("=")
-        if not eq or not key.startswith("brain.") or len(key) <= 6:
-            fail(f"--set {item}: expected brain.FIELD=VALUE")
-        brain[key[6:]] = yaml.safe_load(value)
+        try:  # the project's loader: tags, huge numbers and bad YAML are one line, like train's
+            key, value = parse_override(item)
+        except ScenarioError as exc:
+            fail(exc.problems[0])
+        if not key.startswith("brain.") or len(key) <= 6:
+            fail(f"--set {item[:40]}: expected brain.FIELD=VALUE")
+        brain[key[6:]] = value
     try:
         preset_params(preset, **brain)
     except Exception as exc:  # pydantic's message names the field
-        fail(f"--set: {str(exc).splitlines()[0]}: {' '.join(sets)}")
+        fail(f"--set: {str(exc).splitlines()[0][:120]}")
     try:
         path = run(seeds, out, quick, workers, preset, scheduler, not quiet, brain)
     except ValueError as exc:

@@ -46,6 +46,11 @@ def scenario_hash(s: Scenario) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
+def _shown(text: str) -> str:
+    """User text as echoed in a problem line: at most 40 characters (a 1 MB path is not)."""
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
 _FIRST = re.compile(r"([A-Za-z0-9_-]+)")
 _NEXT = re.compile(r"\.([A-Za-z0-9_-]+)|\[([^\]]+)\]")
 
@@ -65,7 +70,7 @@ def parse_path(text: str) -> Path:
         m = _NEXT.match(text, pos)
         if m is None:
             raise ValueError(
-                f"bad path syntax at {text[pos:]!r} (use e.g. curriculum[0].iterations)"
+                f"bad path syntax at {_shown(text[pos:])!r} (use e.g. curriculum[0].iterations)"
             )
         if m.group(1) is not None:
             parts.append(m.group(1))
@@ -81,12 +86,12 @@ def parse_override(text: str) -> tuple[str, Any]:
     `true`, `null` and `"text"` work as in a file. Raises ScenarioError on a malformed item."""
     path, sep, raw = text.partition("=")
     if not sep or not path.strip():
-        raise ScenarioError([f"--set {text}: expected PATH=VALUE (e.g. brain.eta=0.2)"])
+        raise ScenarioError([f"--set {_shown(text)}: expected PATH=VALUE (e.g. brain.eta=0.2)"])
     tree = read_yaml(raw, value=True) if raw.strip() else None
     if tree is None:
-        raise ScenarioError([f"--set {path.strip()}: missing value after '='"])
+        raise ScenarioError([f"--set {_shown(path.strip())}: missing value after '='"])
     if tree.problems:
-        raise ScenarioError([f"--set {path.strip()}: {tree.problems[0][2]}"])
+        raise ScenarioError([f"--set {_shown(path.strip())}: {tree.problems[0][2]}"])
     return path.strip(), tree.data
 
 
@@ -116,7 +121,7 @@ def apply_overrides(s: Scenario, overrides: Mapping[str, Any]) -> Scenario:
             path = parse_path(text)
             _set(data, path, value)
         except ValueError as exc:
-            problems.append(f"--set {text}: {exc}")
+            problems.append(f"--set {_shown(text)}: {exc}")
             continue
         paths[text] = _resolved(data, path)
     if problems:
@@ -132,9 +137,9 @@ def apply_overrides(s: Scenario, overrides: Mapping[str, Any]) -> Scenario:
 def _attribute(path: Path, msg: str, paths: dict[str, Path]) -> str:
     for text, target in paths.items():
         if target[: len(path)] == path:  # the problem is at the override or above it
-            return f"--set {text}: {msg}"
+            return f"--set {_shown(text)}: {msg}"
         if path[: len(target)] == target:  # inside the value the override set
-            return f"--set {text}: {fmt_path(path[len(target) :])}: {msg}"
+            return f"--set {_shown(text)}: {fmt_path(path[len(target) :])}: {msg}"
     return f"--set: {fmt_path(path)}: {msg} (after the overrides)"
 
 
@@ -159,7 +164,8 @@ def _index_of(items: list[Any], name: str, at: list[str | int]) -> int:
             return i
     names = [str(it.get("name")) for it in items if isinstance(it, dict)]
     where = fmt_path(tuple(at)) or "list"
-    raise ValueError(f"no item named '{name}' in {where} (names: {', '.join(names)})")
+    shown = _shown(", ".join(names))
+    raise ValueError(f"no item named '{_shown(name)}' in {where} (names: {shown})")
 
 
 def _set(data: dict[str, Any], path: Path, value: Any) -> None:

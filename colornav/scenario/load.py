@@ -12,6 +12,7 @@ the YAML reader in `colornav.scenario.yamlsafe`, dumping and `--set` overrides i
 from __future__ import annotations
 
 import os
+import stat
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path as FsPath
@@ -20,7 +21,15 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from colornav.brain.params import BrainParams
-from colornav.scenario.errors import Lines, Where, cap, finish, locate, pydantic_problem
+from colornav.scenario.errors import (
+    Lines,
+    Where,
+    cap,
+    describe,
+    finish,
+    locate,
+    pydantic_problem,
+)
 from colornav.scenario.schema import (
     MAX_STAGES,
     ClassSpec,
@@ -32,15 +41,52 @@ from colornav.scenario.schema import (
     curriculum_problems,
     scenario_problems,
 )
-from colornav.scenario.yamlsafe import MAX_BYTES, read_yaml
+from colornav.scenario.yamlsafe import MAX_BYTES, MAX_NODES, read_yaml
 
 MAX_INCLUDE_DEPTH = 8
+# What an include (or any scenario file) may not be: kernel and device trees hold no scenarios,
+# and reading them leaks the machine's state into problem lines (`/proc/self/status`: "unknown
+# key 'CapBnd'") or never ends (`/dev/zero`). Only regular files are read, through a descriptor
+# opened without blocking (a FIFO swapped in after the check cannot hang the read).
+FORBIDDEN_ROOTS = ("/proc", "/sys", "/dev")
+MAX_SHOWN_PATH = 40  # characters of a user-written include path shown in a problem line
+
+
+@dataclass
+class _Doc:
+    data: Any
+    lines: Lines = field(default_factory=dict)
+
+
+@dataclass
+class _Budget:
+    """What one scenario may still read, over the top file and all its includes together: a
+    1 KB file including a 384 KB polygon 50 times must meet the same 5 MB / 1,000,000-value
+    limits as one file (polygon vertices are values, so their total is bounded too)."""
+
+    bytes_left: int = MAX_BYTES
+    values_left: int = MAX_NODES
+    # A file included again is charged again but not read nor validated again: (its validated
+    # doc, the bytes and values it cost with its own includes, the include chain it came by).
+    done: dict[str, tuple[_Doc, int, int, str]] = field(default_factory=dict)
+
+    def charge(self, n_bytes: int, n_values: int) -> str | None:
+        """Spend a file's share; why the scenario is then too big, or None."""
+        if n_bytes > self.bytes_left:
+            return f"the scenario with its includes is larger than {MAX_BYTES // (1024 * 1024)} MB"
+        if n_values > self.values_left:
+            return f"the scenario with its includes has more than {MAX_NODES} values"
+        self.bytes_left -= n_bytes
+        self.values_left -= n_values
+        return None
 
 
 def load_scenario(path: str | os.PathLike[str]) -> Scenario:
     """Read, resolve includes in, and validate one scenario file."""
     p = FsPath(path)
-    doc = _read_file(p, str(p), (_identity(p),), via="")
+    if "\0" in str(p):
+        raise ScenarioError([f"{_shown(str(p))}: the file name contains a NUL byte"])
+    doc = _read_file(p, str(p), (_identity(p),), via="", budget=_Budget())
     return validate_data(doc.data, doc.lines, str(p))
 
 
@@ -53,7 +99,7 @@ def parse_scenario(
         base = FsPath(source).parent if FsPath(source).is_file() else FsPath(".")
     else:
         base = FsPath(base_dir)
-    doc = _read_text(text, source, base, (), via="")
+    doc = _read_text(text, source, base, (), via="", budget=_Budget())
     return validate_data(doc.data, doc.lines, source)
 
 
@@ -148,55 +194,112 @@ def _lax_number_problems(model: type[BaseModel], data: Any, at: Path) -> list[tu
     return out
 
 
-@dataclass
-class _Doc:
-    data: Any
-    lines: Lines = field(default_factory=dict)
-
-
 def _identity(p: FsPath) -> str:
     try:
         return str(p.resolve())
-    except OSError:
+    except (OSError, RuntimeError):  # a symlink loop (RuntimeError before Python 3.13)
         return os.path.abspath(p)
 
 
-def _read_file(p: FsPath, source: str, stack: tuple[str, ...], via: str) -> _Doc:
+def _shown(text: str) -> str:
+    """A user-written path as shown in a problem line (a 1 MB include path is not echoed)."""
+    return text if len(text) <= MAX_SHOWN_PATH else text[: MAX_SHOWN_PATH - 3] + "..."
+
+
+def _forbidden(p: FsPath) -> bool:
+    resolved = _identity(p)
+    return any(resolved == r or resolved.startswith(r + os.sep) for r in FORBIDDEN_ROOTS)
+
+
+def _read_file(p: FsPath, source: str, stack: tuple[str, ...], via: str, budget: _Budget) -> _Doc:
     def fail(msg: str) -> ScenarioError:
         return ScenarioError([f"{source}: {msg}" + (f" (included from {via})" if via else "")])
 
+    if _forbidden(p):
+        raise fail(f"refusing to read a file under {', '.join(FORBIDDEN_ROOTS)}")
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
     try:
-        size = p.stat().st_size
-        if size > MAX_BYTES:
-            raise fail(f"file is larger than {MAX_BYTES // (1024 * 1024)} MB ({size} bytes)")
-        if not p.is_file():
-            raise fail("not a regular file")
-        raw = p.read_bytes()
+        fd = os.open(p, flags)
     except OSError as exc:
         raise fail(f"cannot read: {exc.strerror or exc}") from None
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            raise fail("not a regular file")
+        if info.st_size > MAX_BYTES:
+            raise fail(
+                f"file is larger than {MAX_BYTES // (1024 * 1024)} MB ({info.st_size} bytes)"
+            )
+        if info.st_size > budget.bytes_left:
+            raise fail(budget.charge(info.st_size, 0) or "")
+        with os.fdopen(os.dup(fd), "rb") as fh:
+            raw = fh.read(budget.bytes_left + 1)  # a file that grows meanwhile is still bounded
+    except OSError as exc:
+        raise fail(f"cannot read: {exc.strerror or exc}") from None
+    finally:
+        os.close(fd)
+    problem = budget.charge(len(raw), 0)
+    if problem is not None:
+        raise fail(problem)
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise fail(f"not UTF-8 text (byte {exc.start})") from None
-    return _read_text(text, source, p.parent, stack, via)
+    return _read_text(text, source, p.parent, stack, via, budget)
 
 
-def _read_text(text: str, source: str, base: FsPath, stack: tuple[str, ...], via: str) -> _Doc:
+def _read_text(
+    text: str, source: str, base: FsPath, stack: tuple[str, ...], via: str, budget: _Budget
+) -> _Doc:
     tree = read_yaml(text)
     lines = {p: Where(source, ln, p, via) for p, ln in tree.lines.items()}
     if tree.problems:
         raise ScenarioError(
             finish([(Where(source, ln, p, via), p, m) for p, ln, m in tree.problems])
         )
+    problem = budget.charge(0, tree.values)
+    if problem is not None:
+        raise ScenarioError([f"{source}: {problem}" + (f" (included from {via})" if via else "")])
     doc = _Doc(tree.data, lines)
     cur = doc.data.get("curriculum") if isinstance(doc.data, dict) else None
     if isinstance(cur, list) and any(isinstance(it, dict) and "include" in it for it in cur):
-        _resolve_includes(doc, source, base, stack, via)
+        _resolve_includes(doc, source, base, stack, via, budget)
     return doc
 
 
+def _include(
+    fpath: FsPath, target: str, base: FsPath, stack: tuple[str, ...], chain: str, budget: _Budget
+) -> _Doc:
+    """The validated doc of one include: read, or taken again from `budget.done` and charged."""
+    ident = stack[-1]
+    if ident in budget.done:
+        doc, n_bytes, n_values, first = budget.done[ident]
+        label = next(iter(doc.lines.values())).source if doc.lines else str(fpath)
+        problem = budget.charge(n_bytes, n_values)
+        if problem is not None:
+            raise ScenarioError([f"{label}: {problem} (included from {chain})"])
+
+        # Problem lines name this include, not the first one; the data is shared, not copied:
+        # nothing downstream mutates a stage (validation reads it, overrides work on a dump).
+        vias: dict[str, str] = {}
+        lines: Lines = {}
+        for p, w in doc.lines.items():
+            if w.via.endswith(first):
+                new = vias.setdefault(w.via, w.via[: len(w.via) - len(first)] + chain)
+                w = Where(w.source, w.line, w.local, new)
+            lines[p] = w
+        return _Doc(doc.data, lines)
+    label = str(fpath) if len(target) <= MAX_SHOWN_PATH else str(base / _shown(target))
+    before = (budget.bytes_left, budget.values_left)
+    sub = _read_file(fpath, label, stack, chain, budget)
+    validate_data(sub.data, sub.lines, label)
+    cost = (before[0] - budget.bytes_left, before[1] - budget.values_left)
+    budget.done[ident] = (sub, *cost, chain)
+    return sub
+
+
 def _resolve_includes(
-    doc: _Doc, source: str, base: FsPath, stack: tuple[str, ...], via: str
+    doc: _Doc, source: str, base: FsPath, stack: tuple[str, ...], via: str, budget: _Budget
 ) -> None:
     """Replace every `{include: FILE}` curriculum entry by FILE's (validated) curriculum.
 
@@ -233,11 +336,19 @@ def _resolve_includes(
             if key != "include":
                 w, loc = locate(here + (key,), lines, source)
                 local.append(
-                    (w, loc[:-1], f"unknown key '{key}': an include entry has only 'include: FILE'")
+                    (
+                        w,
+                        loc[:-1],
+                        f"unknown key '{_shown(str(key))}': an include entry has only "
+                        "'include: FILE'",
+                    )
                 )
         target = item["include"]
         if not isinstance(target, str) or not target.strip():
-            local.append((where, where.local, f"expected a file path, got {target!r}"))
+            local.append((where, where.local, f"expected a file path, got {describe(target)}"))
+            continue
+        if "\0" in target:
+            local.append((where, where.local, "the file path contains a NUL byte"))
             continue
         fpath = base / target
         ident = _identity(fpath)
@@ -247,7 +358,7 @@ def _resolve_includes(
                 (
                     where,
                     where.local,
-                    f"include cycle: '{target}' is already being "
+                    f"include cycle: '{_shown(target)}' is already being "
                     "included (a file may not include itself, directly or not)",
                 )
             )
@@ -256,10 +367,11 @@ def _resolve_includes(
             local.append((where, where.local, f"includes nested deeper than {MAX_INCLUDE_DEPTH}"))
             continue
         try:
-            sub = _read_file(fpath, str(fpath), stack + (ident,), chain)
-            validate_data(sub.data, sub.lines, str(fpath))
+            sub = _include(fpath, target, base, stack + (ident,), chain, budget)
         except ScenarioError as exc:
             failed.extend(exc.problems)
+            if any("with its includes" in line for line in exc.problems):
+                break  # the budget is spent: every further include would say the same
             continue
         sub_items: dict[int, list[tuple[Path, Where]]] = {}
         for sp, sw in sub.lines.items():

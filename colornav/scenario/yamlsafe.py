@@ -26,6 +26,8 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 MAX_BYTES = 5 * 1024 * 1024  # a scenario is a few KB; 5 MB leaves room for huge polygons
 MAX_NODES = 1_000_000  # expanded nodes (after aliases) in one document
 MAX_DEPTH = 64  # nesting levels; the schema needs fewer than 10
+MAX_NUMBER_CHARS = 100  # a number literal's length: every bound of the schema needs under 25
+SHOWN = 20  # characters of a value quoted in a problem line (user text is never echoed whole)
 
 Path = tuple[str | int, ...]
 
@@ -34,6 +36,7 @@ _SCALAR_TAGS = {_CORE + t for t in ("null", "bool", "int", "float", "str")}
 _SEQ_TAG = _CORE + "seq"
 _MAP_TAG = _CORE + "map"
 _MERGE_TAG = _CORE + "merge"
+_NULL_WORDS = ("", "~", "null", "Null", "NULL")
 
 
 # libyaml's C scanner/parser when PyYAML has it: the pure-Python one needs ~8 s and ~1 GB for a
@@ -59,6 +62,7 @@ class YamlTree:
     data: Any = None
     lines: dict[Path, int] = field(default_factory=dict)
     problems: list[tuple[Path, int, str]] = field(default_factory=list)
+    values: int = 0  # values after aliases: a scenario's includes share one budget of MAX_NODES
 
 
 def short_tag(tag: str) -> str:
@@ -133,6 +137,7 @@ def read_yaml(text: str, *, value: bool = False) -> YamlTree:
             )
         )
         return tree
+    tree.values = total
     tree.data = _Walker(loader, tree).value(root, ())
     return tree
 
@@ -204,8 +209,13 @@ def _expanded_size(node: Node, sizes: dict[int, int], active: set[int], depth: i
 
 
 def _describe(value: Any) -> str:
-    text = repr(value)
+    text = repr(value) if not isinstance(value, int) or abs(value) < 10**40 else "a huge integer"
     return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _quoted(text: str) -> str:
+    """User text as shown in a problem line: its first SHOWN characters, quoted."""
+    return repr(text[:SHOWN])
 
 
 class _Walker:
@@ -239,15 +249,17 @@ class _Walker:
         if node.tag not in _SCALAR_TAGS:
             self.problem(path, node, f"unsupported YAML tag '{short_tag(node.tag)}'")
             return None
-        try:
-            return self.loader.construct_object(node)
-        except (ValueError, yaml.YAMLError) as exc:  # e.g. an int of 10_000 digits
-            self.problem(
-                path,
-                node,
-                f"cannot read {node.value[:20]!r} as {short_tag(node.tag)}: {exc}".splitlines()[0],
-            )
-            return None
+        problem = _scalar_problem(node)
+        if problem is None:
+            try:
+                return self.loader.construct_object(node)
+            # PyYAML's constructors assume the resolver chose the tag: an explicit tag on text
+            # it does not fit (`!!bool maybe`, `!!int ''`, a sexagesimal float of 3,000 groups)
+            # raises whatever the conversion raises.
+            except (ValueError, OverflowError, KeyError, IndexError, yaml.YAMLError):
+                problem = f"cannot read {_quoted(node.value)} as {short_tag(node.tag)}"
+        self.problem(path, node, problem)
+        return None
 
     def mapping(self, node: MappingNode, path: Path) -> dict[str, Any]:
         # Merge keys first, so that explicit keys (which win, as YAML says) also own the lines.
@@ -263,7 +275,11 @@ class _Walker:
             if not isinstance(key_node, ScalarNode) or key_node.tag not in _SCALAR_TAGS:
                 self.problem(path, key_node, "mapping keys must be plain strings")
                 continue
-            key = self.loader.construct_object(key_node)
+            key_problem = _scalar_problem(key_node)
+            if key_problem is not None:
+                self.problem(path, key_node, f"key: {key_problem}")
+                continue
+            key = self.scalar(key_node, path)
             if not isinstance(key, str):
                 self.problem(
                     path,
@@ -273,7 +289,9 @@ class _Walker:
                 continue
             if key in seen:
                 self.problem(
-                    path + (key,), key_node, f"duplicate key '{key}' (first at line {seen[key]})"
+                    path + (key,),
+                    key_node,
+                    f"duplicate key {_quoted(key)} (first at line {seen[key]})",
                 )
                 continue
             seen[key] = _node_line(key_node)
@@ -300,3 +318,21 @@ class _Walker:
             if isinstance(data, dict):
                 result.update(data)
         return result
+
+
+def _scalar_problem(node: ScalarNode) -> str | None:
+    """Why a core-tagged scalar cannot be read, found before PyYAML's constructor sees it.
+
+    Numbers are bounded by length: Python refuses to print an int of more than 4,300 digits and a
+    hex int of 3,600 digits converts but cannot be shown, so every later message about it would
+    fail; no documented bound needs more than 25 characters. `!!null` takes only null's spellings.
+    """
+    tag, text = node.tag, node.value
+    if tag in (_CORE + "int", _CORE + "float") and len(text) > MAX_NUMBER_CHARS:
+        return (
+            f"cannot read {_quoted(text)} as {short_tag(tag)}: {len(text):,} characters long "
+            f"(a number has at most {MAX_NUMBER_CHARS})"
+        )
+    if tag == _CORE + "null" and text not in _NULL_WORDS:
+        return f"cannot read {_quoted(text)} as !!null"
+    return None
