@@ -94,8 +94,12 @@ def load_checkpoint(
         stored_n = int(data["brain/n_sensors"])
         stored_turn = float(data["brain/max_turn"])
         stored_fov = float(data["brain/fov"])
+    except RecursionError:  # `[[[[...` 100,000 deep: json gives up, no traceback
+        raise CheckpointError(
+            f"{path}: bad brain configuration: params_json nested too deeply"
+        ) from None
     except (ValueError, TypeError) as exc:
-        first = str(exc).splitlines()[0]
+        first = str(exc).splitlines()[0][:120]
         raise CheckpointError(f"{path}: bad brain configuration: {first}") from None
     if config_hash(stored_params, stored_n, stored_turn, stored_fov) != stored_hash:
         raise CheckpointError(f"{path}: config_hash does not match the stored parameters")

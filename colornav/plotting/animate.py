@@ -240,6 +240,7 @@ def animate_pass(
             yield np.asarray(canvas.buffer_rgba()).copy()
 
     out.parent.mkdir(parents=True, exist_ok=True)
+    atomic.check_target(out)  # before the frames are drawn: a FIFO or device is refused at once
     # Written to a temp file next to `out`; os.replace publishes the finished file whole.
     fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=suffix)
     os.close(fd)

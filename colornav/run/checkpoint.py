@@ -81,6 +81,8 @@ def _state_problem(text: str, scenario: Scenario) -> str | None:
     """Why the JSON `text` cannot be this scenario's run state, or None."""
     try:
         st = _RunState.model_validate_json(text)
+    except RecursionError:
+        return "nested too deeply"
     except ValidationError as exc:
         err = exc.errors()[0]
         where = ".".join(str(p) for p in err["loc"]) or "state"
@@ -146,7 +148,7 @@ def read_checkpoint(
     if RUN + "format" in raw:
         if str(raw[RUN + "format"]) != FORMAT:
             raise CheckpointError(
-                f"{path}: run checkpoint format {str(raw[RUN + 'format'])!r}, "
+                f"{path}: run checkpoint format {str(raw[RUN + 'format'])[:40]!r}, "
                 f"this colornav reads {FORMAT!r}"
             )
         try:
@@ -154,8 +156,10 @@ def read_checkpoint(
             state = unpack_json(raw[RUN + "state_json"])
         except ScenarioError as exc:
             raise CheckpointError(f"{path}: bad scenario inside: {exc.problems[0]}") from None
+        except RecursionError:  # `[[[[...` 100,000 deep: json gives up, no traceback
+            raise CheckpointError(f"{path}: bad run state: state_json nested too deeply") from None
         except (KeyError, ValueError) as exc:
-            raise CheckpointError(f"{path}: bad run state ({exc})") from None
+            raise CheckpointError(f"{path}: bad run state ({str(exc)[:120]})") from None
         problem = _state_problem(str(raw[RUN + "state_json"]), inner)
         if problem is not None:
             raise CheckpointError(f"{path}: bad run state: {problem}")

@@ -6,8 +6,10 @@ open() would have, and renames it over the target (os.replace).
 
 from __future__ import annotations
 
+import errno
 import json
 import os
+import stat
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -27,9 +29,26 @@ def make_readable(path: Path) -> None:
     os.chmod(path, 0o666 & ~_UMASK)
 
 
+def check_target(path: Path) -> None:
+    """Refuse to replace what is not a regular file: os.replace would put a file where a FIFO,
+    a socket or a device node was (as root, `--out /dev/full` replaced the device with a PNG), or
+    fail on a folder only after all the work. A symlink is replaced itself, never its target."""
+    try:
+        mode = os.lstat(path).st_mode
+    except FileNotFoundError:
+        return
+    except OSError:
+        return  # unreadable parent etc.: the write itself reports it, naming the file
+    if not (stat.S_ISREG(mode) or stat.S_ISLNK(mode)):
+        raise OSError(
+            errno.EEXIST, "exists and is not a regular file; refusing to replace it", str(path)
+        )
+
+
 def atomic_write_bytes(path: Path, data: bytes) -> None:
     """Write `data` to `path` so that readers see the old file or the new one, never a mix."""
     path = Path(path)
+    check_target(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as f:

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from colornav.store.atomic import atomic_write_bytes
+from colornav.store.atomic import atomic_write_bytes, check_target
 
 MAX_NPZ_BYTES = 1 << 30
 """Largest total unpacked size of the arrays `load_npz` reads (1 GiB, ~20 times the checkpoint of
@@ -21,6 +21,7 @@ the largest brain a scenario allows): a 2 MB zip bomb inflating to gigabytes is 
 
 
 Arrays = dict[str, NDArray[np.generic]]
+ARRAY_KINDS = "biufcSU"  # bool, ints, floats, complex, bytes and text: all a checkpoint holds
 
 
 class CheckpointError(Exception):
@@ -38,6 +39,7 @@ def save_npz(path: str | os.PathLike[str], arrays: Arrays) -> None:
         if a.dtype.hasobject:
             raise CheckpointError(f"{path}: {key} has object dtype (would need pickle)")
     folder = path.parent if str(path.parent) else Path(".")
+    check_target(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     try:
         with os.fdopen(fd, "wb") as fh:
@@ -76,8 +78,12 @@ def load_npz(path: str | os.PathLike[str]) -> Arrays:
         raise CheckpointError(f"{path}: no such checkpoint file")
     try:  # the sizes the zip directory declares, before anything is inflated
         with zipfile.ZipFile(path) as zf:
-            unpacked = sum(info.file_size for info in zf.infolist())
-    except (OSError, ValueError, zipfile.BadZipFile):
+            infos = zf.infolist()
+            unpacked = sum(info.file_size for info in infos)
+            if unpacked <= MAX_NPZ_BYTES:
+                for info in infos:
+                    _check_member(path, zf, info)
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError, zlib.error):
         unpacked = 0  # not a zip: np.load below says what it is
     if unpacked > MAX_NPZ_BYTES:
         raise CheckpointError(
@@ -101,6 +107,42 @@ def load_npz(path: str | os.PathLike[str]) -> Arrays:
         raise CheckpointError(f"{path}: unreadable checkpoint: {msg}") from None
     except MemoryError:  # a header claiming a huge shape for a few bytes of data
         raise CheckpointError(f"{path}: unreadable checkpoint: an array too large") from None
+
+
+def _check_member(path: Path, zf: zipfile.ZipFile, info: zipfile.ZipInfo) -> None:
+    """Refuse a member whose .npy header numpy would act on badly, reading the header only.
+
+    A header is a promise the data may not keep: `|V0` (zero bytes an item) with shape (10**18,)
+    is a few bytes of file that np.load spends hours building; an object dtype would be a pickle.
+    The array's bytes (dims x itemsize, in Python ints) must fit in the member the zip declares.
+    """
+    if not info.filename.endswith(".npy"):
+        raise CheckpointError(f"{path}: member {info.filename[:40]!r} is not an array (.npy)")
+    with zf.open(info) as fh:
+        version = np.lib.format.read_magic(fh)
+        if version == (1, 0):
+            shape, _, dtype = np.lib.format.read_array_header_1_0(fh)
+        elif version == (2, 0):
+            shape, _, dtype = np.lib.format.read_array_header_2_0(fh)
+        else:
+            raise CheckpointError(f"{path}: {info.filename[:40]}: .npy format {version} refused")
+    name = info.filename[:40]
+    if dtype.hasobject:
+        raise CheckpointError(
+            f"{path}: unreadable checkpoint: holds pickled (object) arrays, refused"
+        )
+    if dtype.itemsize == 0:
+        raise CheckpointError(f"{path}: {name}: array of zero-byte items ({dtype}) refused")
+    if dtype.kind not in ARRAY_KINDS or dtype.fields is not None or dtype.subdtype is not None:
+        raise CheckpointError(f"{path}: {name}: unsupported array type {str(dtype)[:20]}")
+    n = 1
+    for dim in shape:
+        n *= int(dim)
+    if n * dtype.itemsize > info.file_size:
+        raise CheckpointError(
+            f"{path}: {name}: header claims {n * dtype.itemsize:,} bytes of data in a "
+            f"{info.file_size:,}-byte member"
+        )
 
 
 def save_npz_reproducible(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
