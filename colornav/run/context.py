@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from colornav.brain import Brain
-from colornav.run import rundir
+from colornav.run import rundir, validate
 from colornav.run.checkpoint import (
     newest_checkpoint,
     read_checkpoint,
@@ -197,6 +197,31 @@ class Run:
         if self.record is not None:
             self.record.close()
 
+    def close_failed(self, exc: BaseException) -> None:
+        """After a failure: close what can be closed and record `status: failed` in meta.json.
+
+        Best effort, never raising: on a full disk the logs' last rows (past the newest
+        checkpoint, which a resume cuts back to) may not flush, and meta.json may not be writable
+        either; the error the user sees stays the one that stopped the run.
+        """
+        for close in (self.metrics.close, self.events.close, getattr(self.record, "close", None)):
+            try:
+                if close is not None:
+                    close()
+            except OSError:
+                pass
+        error = f"{type(exc).__name__}: {exc}"
+        try:
+            rundir.update_meta(
+                self.run_dir,
+                status="failed",
+                ended=rundir.timestamp(),
+                error=error[:500],
+                iterations_done=self.cursor.global_iteration,
+            )
+        except (OSError, rundir.RunDirError):
+            pass
+
     def metrics_row(self, kind: str, stage: StageSpec, tally: Tally, targets_left: int) -> None:
         c = self.cursor
         self.metrics.write(
@@ -239,7 +264,8 @@ def rebuild(run_dir: Path) -> Run:
     run_dir = rundir.require_run_dir(run_dir)
     if rundir.is_complete(run_dir):
         raise rundir.RunDirError(f"{run_dir}: run is already complete; nothing to resume")
-    meta = rundir.read_meta(run_dir)
+    meta = validate.checked_meta(run_dir)  # every field used below, before any write
+    validate.check_layout(run_dir)
     scenario = load_scenario(run_dir / rundir.CONFIG)
     s_hash = scenario_hash(scenario)
     if s_hash != meta.get("scenario_hash"):
@@ -250,10 +276,10 @@ def rebuild(run_dir: Path) -> Run:
         )
     seed = int(meta["seed"])
     brain_rng, world_rng = seed_streams(seed)
-    rundir.remove_temp_files(run_dir)  # half-written files of a killed process
     metrics_path, events_path = run_dir / rundir.METRICS, run_dir / rundir.EVENTS
     ckpt = newest_checkpoint(run_dir)
     if ckpt is None:
+        rundir.remove_temp_files(run_dir)  # half-written files of a killed process
         # Killed before the first checkpoint: iteration 0 is fully defined by config + seed.
         traj = run_dir / rundir.TRAJECTORIES
         for p in (metrics_path, events_path, *traj.glob("*.npz"), *traj.glob(".*.part")):
@@ -285,6 +311,7 @@ def rebuild(run_dir: Path) -> Run:
         )
     if int(state["seed"]) != seed:
         raise rundir.RunDirError(f"{ckpt}: seed {state['seed']} but {rundir.META} says {seed}")
+    validate.check_state(run_dir, scenario, ckpt, state, ck.arrays)
     # Everything that can refuse the checkpoint is checked before the first write (the cuts of
     # the logs and the pose spool), so a refused resume leaves the folder exactly as it was.
     try:
@@ -314,6 +341,7 @@ def rebuild(run_dir: Path) -> Run:
                 f"{path}: shorter than the {size} bytes {ckpt.name} recorded; the run cannot be "
                 "resumed exactly"
             )
+    rundir.remove_temp_files(run_dir)  # half-written files of a killed process
     for path, size, rows in cuts[:2]:
         rundir.truncate_log(path, int(size), int(rows))
     r = Run(

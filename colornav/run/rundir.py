@@ -127,6 +127,13 @@ def csv_line(values: Sequence[Any]) -> str:
     return buf.getvalue()
 
 
+def _named(exc: OSError, path: Path) -> OSError:
+    """`exc` with `path` as its file: a failed buffered write (disk full) names no file."""
+    if exc.filename is not None:
+        return exc
+    return OSError(exc.errno, exc.strerror or str(exc), str(path))
+
+
 class CsvLog:
     """An append-only CSV file with a fixed header; `sync()` makes it durable and sizes it.
 
@@ -146,20 +153,37 @@ class CsvLog:
             self.rows = count_rows(self.path)
 
     def write(self, row: Mapping[str, Any]) -> None:
-        self._f.write(csv_line([row[c] for c in self.columns]))
+        try:
+            self._f.write(csv_line([row[c] for c in self.columns]))
+        except OSError as exc:
+            raise _named(exc, self.path) from exc
         self.rows += 1
 
     def sync(self) -> tuple[int, int]:
         """Flush to disk; return (byte size, data rows)."""
-        self._f.flush()
-        os.fsync(self._f.fileno())
+        try:
+            self._f.flush()
+            os.fsync(self._f.fileno())
+        except OSError as exc:
+            raise _named(exc, self.path) from exc
         return self._f.tell(), self.rows
 
     def close(self) -> None:
         if not self._f.closed:
-            self._f.flush()
-            os.fsync(self._f.fileno())
+            try:
+                self._f.flush()
+                os.fsync(self._f.fileno())
+            except OSError as exc:
+                raise _named(exc, self.path) from exc
+            finally:
+                self._close_quietly()
+
+    def _close_quietly(self) -> None:
+        """Close even if the last flush failed (its rows are past the checkpoint anyway)."""
+        try:
             self._f.close()
+        except OSError:
+            pass
 
     def __enter__(self) -> CsvLog:
         return self

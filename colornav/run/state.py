@@ -141,14 +141,20 @@ class PassRecord:
 
     def _flush(self) -> None:
         if self._buf:
-            self._f.write(np.array(self._buf, dtype=np.float32).tobytes())
+            try:
+                self._f.write(np.array(self._buf, dtype=np.float32).tobytes())
+            except OSError as exc:  # a full disk names no file: name the spool
+                raise OSError(exc.errno, exc.strerror, str(self.path)) from exc
             self._buf.clear()
 
     def sync(self) -> int:
         """Make every pose so far durable; return the spool's byte size."""
         self._flush()
-        self._f.flush()
-        os.fsync(self._f.fileno())
+        try:
+            self._f.flush()
+            os.fsync(self._f.fileno())
+        except OSError as exc:
+            raise OSError(exc.errno, exc.strerror, str(self.path)) from exc
         return self._f.tell()
 
     def events(self) -> dict[str, np.ndarray]:
@@ -176,7 +182,10 @@ class PassRecord:
 
     def close(self) -> None:
         if not self._f.closed:
-            self._f.close()
+            try:
+                self._f.close()
+            except OSError as exc:
+                raise OSError(exc.errno, exc.strerror, str(self.path)) from exc
 
 
 @dataclass
