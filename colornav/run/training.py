@@ -47,6 +47,7 @@ from colornav.run.context import (
     spool_path,
     untrained_brain,
 )
+from colornav.run.lock import FolderLock, claim_run_dir
 from colornav.run.state import PassRecord, Tally
 from colornav.scenario import (
     Scenario,
@@ -175,14 +176,7 @@ def _execute(r: Run, progress: bool, handle_signals: bool) -> Path:
         )
         raise
     except BaseException as exc:
-        r.close()
-        rundir.update_meta(
-            r.run_dir,
-            status="failed",
-            ended=rundir.timestamp(),
-            error=f"{type(exc).__name__}: {exc}",
-            iterations_done=r.cursor.global_iteration,
-        )
+        r.close_failed(exc)  # best effort: a full disk may refuse meta.json too
         raise
     r.metrics.close()
     r.events.close()
@@ -229,58 +223,59 @@ def train(
         scenario = apply_overrides(scenario, dict(overrides))
     scenario = scale_iterations(scenario, iterations_scale)
     seed, seed_source = resolve_seed(seed, scenario)
-    run_dir = (
-        rundir.claim_run_dir(out_dir)
-        if out_dir is not None
-        else rundir.new_run_dir(results_dir, scenario.name, seed)
-    )
-    text = dump_scenario_yaml(scenario)
-    s_hash = scenario_hash(scenario)
-    for sub in (rundir.TRAJECTORIES, rundir.CHECKPOINTS):
-        (run_dir / sub).mkdir(exist_ok=True)
-    atomic.atomic_write_text(run_dir / rundir.CONFIG, text)
-    atomic.atomic_write_text(
-        run_dir / rundir.COMMAND,
-        (command or f"colornav.run.training.train({scenario.name!r}, seed={seed})") + "\n",
-    )
-    brain_rng, world_rng = seed_streams(seed)
-    brain = new_brain(scenario, brain_rng)
-    rundir.write_meta(
-        run_dir,
-        {
-            "status": "running",
-            "scenario": scenario.name,
-            "scenario_hash": s_hash,
-            "brain_config_hash": brain.config_hash(),
-            "seed": seed,
-            "seed_source": seed_source,
-            "overrides": dict(overrides or {}),
-            "iterations_scale": iterations_scale,
-            "total_iterations": scenario.total_iterations,
-            "checkpoint_every": checkpoint_every,
-            "window": window,
-            "environment": rundir.environment(),
-            "git": rundir.git_revision(),
-            "started": rundir.timestamp(),
-            "ended": None,
-            "resumes": [],
-        },
-    )
-    r = Run(
-        run_dir=run_dir,
-        scenario=scenario,
-        scenario_yaml=text,
-        scenario_hash=s_hash,
-        seed=seed,
-        brain=brain,
-        brain_rng=brain_rng,
-        world_rng=world_rng,
-        checkpoint_every=checkpoint_every,
-        window_size=window,
-        metrics=rundir.CsvLog(run_dir / rundir.METRICS, rundir.METRICS_COLUMNS),
-        events=rundir.CsvLog(run_dir / rundir.EVENTS, rundir.EVENTS_COLUMNS),
-    )
-    return _execute(r, progress, handle_signals)
+    if out_dir is not None:  # locked before it is looked at: one command per folder
+        lock = claim_run_dir(out_dir)
+    else:
+        lock = FolderLock(rundir.new_run_dir(results_dir, scenario.name, seed)).acquire()
+    run_dir = lock.folder
+    with lock:
+        text = dump_scenario_yaml(scenario)
+        s_hash = scenario_hash(scenario)
+        for sub in (rundir.TRAJECTORIES, rundir.CHECKPOINTS):
+            (run_dir / sub).mkdir(exist_ok=True)
+        atomic.atomic_write_text(run_dir / rundir.CONFIG, text)
+        atomic.atomic_write_text(
+            run_dir / rundir.COMMAND,
+            (command or f"colornav.run.training.train({scenario.name!r}, seed={seed})") + "\n",
+        )
+        brain_rng, world_rng = seed_streams(seed)
+        brain = new_brain(scenario, brain_rng)
+        rundir.write_meta(
+            run_dir,
+            {
+                "status": "running",
+                "scenario": scenario.name,
+                "scenario_hash": s_hash,
+                "brain_config_hash": brain.config_hash(),
+                "seed": seed,
+                "seed_source": seed_source,
+                "overrides": dict(overrides or {}),
+                "iterations_scale": iterations_scale,
+                "total_iterations": scenario.total_iterations,
+                "checkpoint_every": checkpoint_every,
+                "window": window,
+                "environment": rundir.environment(),
+                "git": rundir.git_revision(),
+                "started": rundir.timestamp(),
+                "ended": None,
+                "resumes": [],
+            },
+        )
+        r = Run(
+            run_dir=run_dir,
+            scenario=scenario,
+            scenario_yaml=text,
+            scenario_hash=s_hash,
+            seed=seed,
+            brain=brain,
+            brain_rng=brain_rng,
+            world_rng=world_rng,
+            checkpoint_every=checkpoint_every,
+            window_size=window,
+            metrics=rundir.CsvLog(run_dir / rundir.METRICS, rundir.METRICS_COLUMNS),
+            events=rundir.CsvLog(run_dir / rundir.EVENTS, rundir.EVENTS_COLUMNS),
+        )
+        return _execute(r, progress, handle_signals)
 
 
 def resume(
@@ -297,21 +292,22 @@ def resume(
     run killed before its first checkpoint restarts from iteration 0 in the same folder. Refuses
     (RunDirError) a complete run, or one whose config.yaml no longer matches what was trained.
     """
-    r = rebuild(Path(run_dir))
-    rundir.update_meta(
-        r.run_dir,
-        status="running",
-        ended=None,
-        resumes=[
-            *rundir.read_meta(r.run_dir).get("resumes", []),
-            {
-                "at": rundir.timestamp(),
-                "from_iteration": r.cursor.global_iteration,
-                "command": command or "colornav.run.training.resume()",
-            },
-        ],
-    )
-    return _execute(r, progress, handle_signals)
+    with FolderLock(rundir.require_run_dir(Path(run_dir))):  # before anything is read
+        r = rebuild(Path(run_dir))
+        rundir.update_meta(
+            r.run_dir,
+            status="running",
+            ended=None,
+            resumes=[
+                *rundir.read_meta(r.run_dir).get("resumes", []),
+                {
+                    "at": rundir.timestamp(),
+                    "from_iteration": r.cursor.global_iteration,
+                    "command": command or "colornav.run.training.resume()",
+                },
+            ],
+        )
+        return _execute(r, progress, handle_signals)
 
 
 def command_line(argv: list[str] | None = None) -> str:
