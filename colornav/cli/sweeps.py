@@ -15,6 +15,7 @@ from types import FrameType
 import typer
 
 from colornav.run import rundir
+from colornav.run.lock import FolderLock
 from colornav.store import atomic
 from colornav.sweep import (
     SWEEP_JSON,
@@ -74,45 +75,69 @@ def run_sweep(
         out = Path("results/sweeps") / names
         where = str(out.resolve())
         jobs = [dataclasses.replace(j, out_dir=where) for j in jobs]
-    out.mkdir(parents=True, exist_ok=True)
-    atomic.atomic_write_json(
-        out / SWEEP_JSON,
-        {
-            "command": command,
-            "scenarios": [str(s) for s in scenarios],
-            "seeds": seed_list,
-            "parameters": {p: v for p, v in grid},
-            "eval_scenario": None if eval_scenario is None else str(eval_scenario),
-            "jobs": [j.job_id for j in jobs],
-            "started": rundir.timestamp(),
-        },
-    )
-    old = signal.signal(signal.SIGTERM, _interrupt)
-    try:
-        records = run_jobs(jobs, workers, scheduler, retries, progress=not quiet, quiet=quiet)
-    except KeyboardInterrupt:
-        path = write_summary(out, jobs)  # from the job folders: finished ones are kept
-        _err(f"interrupted; finished jobs are kept, rerun the same command to resume ({path})")
-        return 130
-    except OSError as exc:  # the scheduler cannot be reached (timeout, refused)
-        msg = (str(exc).splitlines() or [type(exc).__name__])[0].strip("'\"")
-        _err(f"--scheduler {scheduler}: cannot connect ({msg})")
+    if out.exists() and not out.is_dir():
+        _err(f"{out}: exists and is not a folder")
         return 2
-    finally:
-        signal.signal(signal.SIGTERM, old)
-    path = write_summary(out, jobs, records)
-    failed = [r for r in records if r["status"] != "ok"]
-    for r in failed:
-        _err(f"failed: {out / r['run_dir']}: {r['error']} (after {r['attempts']} attempt(s))")
-    if not quiet:
-        reused = sum(bool(r.get("reused")) for r in records)
-        params = ", ".join(parameters(jobs)) or "none"
-        _err(
-            f"{len(records)} job(s) (parameters: {params}): {len(records) - len(failed)} ok "
-            f"({reused} already done), {len(failed)} failed"
-        )
-    typer.echo(str(path))
-    return 1 if failed else 0
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        lock = FolderLock(out).acquire()  # one sweep command per folder; jobs lock their own
+    except rundir.RunDirError as exc:
+        _err(str(exc))
+        return 2
+    except OSError as exc:
+        _err(f"{exc.filename or out}: cannot write: {exc.strerror or exc}")
+        return 2
+    try:
+        with lock:
+            atomic.atomic_write_json(
+                out / SWEEP_JSON,
+                {
+                    "command": command,
+                    "scenarios": [str(s) for s in scenarios],
+                    "seeds": seed_list,
+                    "parameters": {p: v for p, v in grid},
+                    "eval_scenario": None if eval_scenario is None else str(eval_scenario),
+                    "jobs": [j.job_id for j in jobs],
+                    "started": rundir.timestamp(),
+                },
+            )
+            old = signal.signal(signal.SIGTERM, _interrupt)
+            try:
+                records = run_jobs(
+                    jobs, workers, scheduler, retries, progress=not quiet, quiet=quiet
+                )
+            except KeyboardInterrupt:
+                path = write_summary(out, jobs)  # from the job folders: finished ones are kept
+                _err(
+                    "interrupted; finished jobs are kept, rerun the same command to resume "
+                    f"({path})"
+                )
+                return 130
+            except OSError as exc:  # the scheduler cannot be reached (timeout, refused)
+                msg = (str(exc).splitlines() or [type(exc).__name__])[0].strip("'\"")
+                _err(f"--scheduler {scheduler}: cannot connect ({msg})")
+                return 2
+            finally:
+                signal.signal(signal.SIGTERM, old)
+            path = write_summary(out, jobs, records)
+            failed = [r for r in records if r["status"] != "ok"]
+            for r in failed:
+                _err(
+                    f"failed: {out / r['run_dir']}: {r['error']} (after {r['attempts']} attempt(s))"
+                )
+            if not quiet:
+                reused = sum(bool(r.get("reused")) for r in records)
+                params = ", ".join(parameters(jobs)) or "none"
+                ok = len(records) - len(failed)
+                _err(
+                    f"{len(records)} job(s) (parameters: {params}): {ok} ok "
+                    f"({reused} already done), {len(failed)} failed"
+                )
+            typer.echo(str(path))
+            return 1 if failed else 0
+    except OSError as exc:  # a full disk while writing sweep.json or summary.csv
+        _err(f"{exc.filename or out}: cannot write: {exc.strerror or exc}")
+        return 2
 
 
 def run_plot_sweep(out_dir: Path, dest: Path | None, band: str) -> int:

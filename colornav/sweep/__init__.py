@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import itertools
 import json
+from collections import Counter
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -72,32 +73,45 @@ class SweepError(Exception):
 # --------------------------------------------------------------------------- parsing
 
 
+MAX_SEED = 2**64 - 1  # the scenario's bound on a seed
+MAX_SEEDS = 100_000  # seeds in one sweep: each is a training; more is a typo, not a plan
+
+
 def parse_seeds(text: str) -> list[int]:
     """`N` -> 0..N-1; `A:B` -> A..B-1; `3,8,11` or `0:5,10` -> that list (no duplicates)."""
     text = text.strip()
+    shown = text if len(text) <= 40 else text[:37] + "..."
     items = [t.strip() for t in text.split(",")]
     try:
         if len(items) == 1 and ":" not in items[0]:
             n = int(items[0])
             if n < 1:
-                raise SweepError(f"--seeds {text}: a seed count must be at least 1")
+                raise SweepError(f"--seeds {shown}: a seed count must be at least 1")
+            if n > MAX_SEEDS:
+                raise SweepError(f"--seeds {shown}: more than {MAX_SEEDS:,} seeds")
             return list(range(n))
         seeds: list[int] = []
         for item in items:
             if ":" in item:
                 a, b = (int(x) for x in item.split(":"))
                 if b <= a:
-                    raise SweepError(f"--seeds {text}: empty range {item} (A:B means A..B-1)")
+                    raise SweepError(f"--seeds {shown}: empty range {item} (A:B means A..B-1)")
+                if b - a + len(seeds) > MAX_SEEDS:
+                    raise SweepError(f"--seeds {shown}: more than {MAX_SEEDS:,} seeds")
                 seeds.extend(range(a, b))
             else:
                 seeds.append(int(item))
-    except ValueError:
-        raise SweepError(f"--seeds {text}: expected N, A:B or a comma list like 0:5,9") from None
+            if len(seeds) > MAX_SEEDS:
+                raise SweepError(f"--seeds {shown}: more than {MAX_SEEDS:,} seeds")
+    except ValueError:  # also int() of a 5,000-digit number
+        raise SweepError(f"--seeds {shown}: expected N, A:B or a comma list like 0:5,9") from None
     if min(seeds) < 0:
-        raise SweepError(f"--seeds {text}: seeds must be >= 0")
-    dup = sorted({s for s in seeds if seeds.count(s) > 1})
+        raise SweepError(f"--seeds {shown}: seeds must be >= 0")
+    if max(seeds) > MAX_SEED:
+        raise SweepError(f"--seeds {shown}: seeds must be <= {MAX_SEED} (2**64 - 1)")
+    dup = sorted(k for k, c in Counter(seeds).items() if c > 1)
     if dup:
-        raise SweepError(f"--seeds {text}: seed {dup[0]} listed twice")
+        raise SweepError(f"--seeds {shown}: seed {dup[0]} listed twice")
     return seeds
 
 

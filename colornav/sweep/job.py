@@ -25,6 +25,7 @@ from typing import Any
 from colornav.brain.checkpoint import load_brain
 from colornav.run import rundir
 from colornav.run.evaluate import evaluate
+from colornav.run.lock import FolderLock
 from colornav.run.training import train, untrained_brain
 from colornav.scenario import apply_overrides, dump_scenario_yaml, parse_scenario, scenario_hash
 from colornav.store import atomic
@@ -114,13 +115,42 @@ def make_job(
     )
 
 
+def record_problem(rec: dict[str, Any]) -> str | None:
+    """Why a job.json is not a record `write_summary` and `completed_record` can use, or None.
+
+    The sweep owns these files, but a person or a full disk may have edited one: a record that is
+    not well formed is treated as absent (the job runs again and rewrites it), never trusted.
+    """
+    job, metrics = rec.get("job"), rec.get("metrics")
+    if not isinstance(job, dict) or not isinstance(job.get("job_id"), str):
+        return "job: not a job description"
+    if rec.get("status") not in ("ok", "failed"):
+        return "status: not ok or failed"
+    attempts = rec.get("attempts")
+    if not isinstance(attempts, int) or isinstance(attempts, bool) or attempts < 0:
+        return "attempts: not a count"
+    if not isinstance(rec.get("run_dir"), str):
+        return "run_dir: not a path"
+    if not isinstance(rec.get("error"), str | None):
+        return "error: not text"
+    if not isinstance(metrics, dict) or not all(
+        isinstance(v, int | float) and not isinstance(v, bool) for v in metrics.values()
+    ):
+        return "metrics: not a mapping of numbers"
+    if not all(k in METRIC_COLUMNS for k in metrics):
+        return "metrics: unknown column"
+    return None
+
+
 def read_record(job: Job) -> dict[str, Any] | None:
-    """The job.json of this job's run folder, if there is one and it is readable."""
+    """The job.json of this job's run folder, if there is one, readable and well formed."""
     try:
         rec = rundir.read_json(job.run_dir / JOB_JSON)
     except rundir.RunDirError:
         return None
-    return rec if rec.get("job", {}).get("job_id") == job.job_id else None
+    if record_problem(rec) is not None:
+        return None
+    return rec if rec["job"]["job_id"] == job.job_id else None
 
 
 def completed_record(job: Job) -> dict[str, Any] | None:
@@ -274,6 +304,15 @@ def run_job(job: Job) -> dict[str, Any]:
     a trained job whose evaluation is missing is only evaluated. Raises on failure, so the
     engine can retry it; `record_failure` then writes the failed record.
     """
+    # Duplicate attempts of one job (a retry while a worker thought dead still runs) take turns:
+    # the second then finds the first one's record and reuses it.
+    lock_file = Path(job.out_dir) / RUNS / ATTEMPTS / f"{job.job_id}.lock"
+    lock_file.parent.mkdir(parents=True, exist_ok=True)
+    with FolderLock(job.run_dir, lock_file).acquire(wait=True):
+        return _run_job(job)
+
+
+def _run_job(job: Job) -> dict[str, Any]:
     done = completed_record(job)
     if done is not None:
         return {**done, "reused": True}
