@@ -89,6 +89,9 @@ CHECKPOINT_DAMAGE: dict[str, Callable[[Path], None]] = {
     "traj-0d": _put("run/traj/capture_iterations", np.array(5, dtype=np.int64)),
     "traj-strings": _put("run/traj/collision_iterations", np.array(["a", "b"])),
     "traj-future": _put("run/traj/collision_iterations", np.array([10_000], dtype=np.int64)),
+    # found by test_reliability_v2_fuzz: a repeated collision iteration was accepted, and the
+    # resumed pass's trajectory file then differed from the run left alone
+    "traj-repeated": _put("run/traj/collision_iterations", lambda a: np.repeat(a, 2)),
     "traj-negative": _put("run/traj/collision_iterations", np.array([-1], dtype=np.int64)),
     "traj-ids-wrong": _put("run/traj/capture_ids", np.array(["rock"])),
     "traj-ids-missing": _put("run/traj/capture_ids", np.array([], dtype=np.str_)),

@@ -260,8 +260,10 @@ def _pass_events(
             raise bad(f"{key} must be a 1-D {'text' if kinds == 'U' else 'integer'} array")
     for key in ("collision_iterations", "capture_iterations"):
         a = got[key].astype(np.int64)
-        if a.size and (a.min() < 0 or a.max() >= it or np.any(np.diff(a) < 0)):
-            raise bad(f"{key} not in order within iterations 0..{it - 1}")
+        # One collision (the first step of an episode) and one capture per step at most: the
+        # iterations strictly increase. A repeated one was accepted and changed the trajectory.
+        if a.size and (a.min() < 0 or a.max() >= it or np.any(np.diff(a) <= 0)):
+            raise bad(f"{key} not strictly increasing within iterations 0..{it - 1}")
     ids = [str(s) for s in got["capture_ids"]]
     if len(ids) != got["capture_iterations"].size or len(ids) != dead:
         raise bad(f"capture_ids: {len(ids)} ids for {dead} captured objects")
