@@ -152,7 +152,9 @@ def read_checkpoint(
                 f"this colornav reads {FORMAT!r}"
             )
         try:
-            inner = parse_scenario(str(raw[RUN + "scenario_yaml"]), f"{path}[scenario]")
+            inner = parse_scenario(
+                str(raw[RUN + "scenario_yaml"]), f"{path}[scenario]", includes=False
+            )
             state = unpack_json(raw[RUN + "state_json"])
         except ScenarioError as exc:
             raise CheckpointError(f"{path}: bad scenario inside: {exc.problems[0]}") from None

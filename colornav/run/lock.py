@@ -36,7 +36,9 @@ class FolderLock:
     def acquire(self, wait: bool = False) -> FolderLock:
         """Hold the lock, or raise RunDirError saying the folder is in use (`wait`: block)."""
         while self._fd is None:
-            fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+            # O_NOFOLLOW: a `.lock` planted as a symlink (to /etc/passwd, say) is never opened.
+            flags = os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0)
+            fd = os.open(self.path, flags, 0o644)
             try:
                 got = lock_descriptor(fd, blocking=wait)
             except OSError:

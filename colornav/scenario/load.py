@@ -66,6 +66,7 @@ class _Budget:
 
     bytes_left: int = MAX_BYTES
     values_left: int = MAX_NODES
+    includes: bool = True  # False: an include is refused (text that must be self-contained)
     # A file included again is charged again but not read nor validated again: (its validated
     # doc, the bytes and values it cost with its own includes, the include chain it came by).
     done: dict[str, tuple[_Doc, int, int, str]] = field(default_factory=dict)
@@ -91,15 +92,22 @@ def load_scenario(path: str | os.PathLike[str]) -> Scenario:
 
 
 def parse_scenario(
-    text: str, source: str = "<string>", base_dir: str | os.PathLike[str] | None = None
+    text: str,
+    source: str = "<string>",
+    base_dir: str | os.PathLike[str] | None = None,
+    *,
+    includes: bool = True,
 ) -> Scenario:
     """Validate scenario YAML `text`; `source` names it in messages, includes resolve from
-    `base_dir` (default: the folder of `source` if that is a file, else the current folder)."""
+    `base_dir` (default: the folder of `source` if that is a file, else the current folder).
+
+    `includes=False` for text that must be self-contained (the scenario inside a checkpoint, which
+    colornav writes with its includes inlined): an include there would read the reader's files."""
     if base_dir is None:
         base = FsPath(source).parent if FsPath(source).is_file() else FsPath(".")
     else:
         base = FsPath(base_dir)
-    doc = _read_text(text, source, base, (), via="", budget=_Budget())
+    doc = _read_text(text, source, base, (), via="", budget=_Budget(includes=includes))
     return validate_data(doc.data, doc.lines, source)
 
 
@@ -263,6 +271,8 @@ def _read_text(
     doc = _Doc(tree.data, lines)
     cur = doc.data.get("curriculum") if isinstance(doc.data, dict) else None
     if isinstance(cur, list) and any(isinstance(it, dict) and "include" in it for it in cur):
+        if not budget.includes:
+            raise ScenarioError([f"{source}: has an include, but must be self-contained"])
         _resolve_includes(doc, source, base, stack, via, budget)
     return doc
 
