@@ -88,3 +88,19 @@ def test_a_pose_spool_that_is_a_fifo(killed: Path, tmp_path: Path) -> None:  # h
     spool.unlink()
     os.mkfifo(spool)
     refuse_resume(run, [str(spool), str(run)])
+
+
+@pytest.mark.parametrize("out", ["file", "/proc/x"])
+def test_reproduce_out_that_cannot_be_a_folder(tmp_path: Path, out: str) -> None:
+    # Broke: FileExistsError / FileNotFoundError tracebacks from mkdir.
+    target = tmp_path / "file" if out == "file" else Path(out)
+    if out == "file":
+        target.write_text("keep me")
+    result = CliRunner().invoke(
+        app, ["reproduce", "--seeds", "1", "--quick", "--out", str(target), "-q"]
+    )
+    assert result.exit_code == 2, result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit), result.exception
+    (line,) = assert_clean_refusal(result.stderr, [str(target)])
+    if out == "file":
+        assert target.read_text() == "keep me"

@@ -162,8 +162,14 @@ def reproduce(
         preset_params(preset, **brain)
     except Exception as exc:  # pydantic's message names the field
         fail(f"--set: {str(exc).splitlines()[0][:120]}")
+    if out.exists() and not out.is_dir():
+        fail(f"{out}: exists and is not a folder")
     try:
         path = run(seeds, out, quick, workers, preset, scheduler, not quiet, brain)
     except ValueError as exc:
         fail(f"reproduce: {exc}")
+    except OSError as exc:  # --out /proc/x, a full disk: one line naming the file
+        if exc.filename is None and scheduler is not None:  # as `colornav sweep` says it
+            fail(f"--scheduler {scheduler}: cannot connect ({str(exc).splitlines()[0][:80]})")
+        fail(f"{exc.filename or out}: cannot write: {exc.strerror or exc}")
     typer.echo(str(path))
