@@ -350,15 +350,17 @@ def test_tampered_state_resumes_exactly_or_is_refused_untouched(
         if target in (rundir.METRICS, rundir.EVENTS):
             # Values edited inside rows before the checkpoint are not detected (the checkpoint
             # holds the logs' sizes and row counts, not a digest; docs/reliability.md): such an
-            # edit survives, everything else is the run left alone.
-            reference = tmp_path_factory.mktemp("edited-reference") / "run"
-            shutil.copytree(tamper_base["reference"], reference)
-            _tamper(reference, target, how, rnd)
-            got, plain = (
-                (run / target).read_bytes(),
-                (tamper_base["reference"] / target).read_bytes(),
-            )
-            assert got in (plain, (reference / target).read_bytes()), f"{target} differs"
+            # edit survives, everything else is the run left alone. So: the run left alone with
+            # the same rows edited, or without (an edit past the checkpoint is cut and rewritten).
+            was = (tamper_base["stopped"] / target).read_bytes().split(b"\n")
+            edited = before[target].split(b"\n")
+            plain = (tamper_base["reference"] / target).read_bytes()
+            same_edit = plain.split(b"\n")
+            for j, (a, b) in enumerate(zip(was, edited, strict=False)):
+                if a != b and j < len(same_edit):
+                    same_edit[j] = b
+            got = (run / target).read_bytes()
+            assert got in (plain, b"\n".join(same_edit)), f"{target} differs"
             shutil.copy(tamper_base["reference"] / target, run / target)
         assert_same_results(run, tamper_base["reference"])  # accepted only if it changes nothing
         _count("tamper_resumed")

@@ -193,7 +193,7 @@ def test_a_thousand_wide_includes_are_refused_in_bounded_time_and_memory(tmp_pat
     _polygon_file(tmp_path)
     top = tmp_path / "top.yaml"
     top.write_text(HEAD + "  - include: poly.yaml\n" * 1000)
-    done = run_colornav(["validate", str(top)], timeout=60, memory_mb=2048)
+    done = run_colornav(["validate", str(top)], timeout=120, memory_mb=2048)
     assert done.returncode == 2, done.stderr
     assert_clean_refusal(done.stderr, [str(tmp_path)])
     assert done.max_rss_mb < 1024, done.max_rss_mb

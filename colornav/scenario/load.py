@@ -219,6 +219,18 @@ def _forbidden(p: FsPath) -> bool:
     return any(resolved == r or resolved.startswith(r + os.sep) for r in FORBIDDEN_ROOTS)
 
 
+def _read_at_most(fd: int, limit: int) -> bytes:
+    chunks: list[bytes] = []
+    left = limit
+    while left > 0:
+        chunk = os.read(fd, min(left, 1 << 20))
+        if not chunk:
+            break
+        chunks.append(chunk)
+        left -= len(chunk)
+    return b"".join(chunks)
+
+
 def _read_file(p: FsPath, source: str, stack: tuple[str, ...], via: str, budget: _Budget) -> _Doc:
     def fail(msg: str) -> ScenarioError:
         return ScenarioError([f"{source}: {msg}" + (f" (included from {via})" if via else "")])
@@ -240,8 +252,7 @@ def _read_file(p: FsPath, source: str, stack: tuple[str, ...], via: str, budget:
             )
         if info.st_size > budget.bytes_left:
             raise fail(budget.charge(info.st_size, 0) or "")
-        with os.fdopen(os.dup(fd), "rb") as fh:
-            raw = fh.read(budget.bytes_left + 1)  # a file that grows meanwhile is still bounded
+        raw = _read_at_most(fd, budget.bytes_left + 1)  # a file that grows is still bounded
     except OSError as exc:
         raise fail(f"cannot read: {exc.strerror or exc}") from None
     finally:
