@@ -104,3 +104,16 @@ def test_reproduce_out_that_cannot_be_a_folder(tmp_path: Path, out: str) -> None
     (line,) = assert_clean_refusal(result.stderr, [str(target)])
     if out == "file":
         assert target.read_text() == "keep me"
+
+
+def test_a_job_json_that_is_a_fifo_does_not_hang_the_summary(tmp_path: Path) -> None:
+    # Broke: read_json opened the FIFO and waited for a writer forever.
+    from colornav.scenario import load_scenario
+    from colornav.sweep import write_summary
+    from colornav.sweep.job import JOB_JSON, make_job, read_record
+
+    job = make_job(load_scenario(TINY), 0, tmp_path)
+    job.run_dir.mkdir(parents=True)
+    os.mkfifo(job.run_dir / JOB_JSON)
+    assert read_record(job) is None
+    assert [r["status"] for r in rundir.read_csv(write_summary(tmp_path, [job]))] == ["pending"]

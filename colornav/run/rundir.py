@@ -98,6 +98,8 @@ def remove_temp_files(run_dir: Path) -> None:
 
 
 def read_json(path: Path) -> dict[str, Any]:
+    if Path(path).exists() and not Path(path).is_file():  # a FIFO would block the read forever
+        raise RunDirError(f"{path}: not a regular file")
     try:
         obj = json.loads(Path(path).read_text(encoding="utf-8"))
     except FileNotFoundError:
