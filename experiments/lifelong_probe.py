@@ -18,11 +18,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from colornav.reproduce.protocol import make_brain, run_pass
-from colornav.scenario import load_scenario
-from colornav.world.arena import World
+from colornav.scenario import load_scenario, parse_override
+from colornav.world import World
 
 
 def _passes(scenario_path: str, total: int):
@@ -58,7 +57,7 @@ def one_seed(args: tuple[str, int, int, int, dict[str, Any], bool]) -> dict[str,
     capt = np.zeros(n_bins)
     brain = None
     rng = np.random.default_rng(seed)
-    for sc, world, st, t0, n in _passes(scenario_path, total):
+    for sc, world, _st, t0, n in _passes(scenario_path, total):
         if random:
             c, k = _random_pass(world, n, rng)
         else:
@@ -94,10 +93,9 @@ def main() -> None:
     ap.add_argument("--json", type=Path, help="append one JSON record of the whole run here")
     ap.add_argument("overrides", nargs="*")
     a = ap.parse_intermixed_args()
-    block: dict[str, Any] = {}
-    for o in a.overrides:
-        k, v = o.split("=", 1)
-        block[k.removeprefix("brain.")] = yaml.safe_load(v)
+    # read as `--set` reads them (the project's safe YAML loader)
+    sets = map(parse_override, a.overrides)
+    block: dict[str, Any] = {k.removeprefix("brain."): v for k, v in sets}
     seeds = parse_seeds(a.seeds)
     jobs = [(a.scenario, s, a.iterations, a.tenth, block, a.random) for s in seeds]
     if a.jobs > 1:
