@@ -14,7 +14,8 @@ from colornav.cli.main import app
 from colornav.run import rundir, training
 from colornav.scenario import parse_scenario
 from colornav.world.arena import World
-from tests.helpers.reliability import SCENARIOS, assert_clean_refusal, folder_bytes
+from tests.helpers import SCENARIOS
+from tests.helpers.reliability import assert_clean_refusal, folder_bytes
 
 TINY = (SCENARIOS / "tiny.yaml").read_text(encoding="utf-8")
 TWO_PASSES = TINY.replace("iterations: 200", "iterations: 120\n    repeat: 2")

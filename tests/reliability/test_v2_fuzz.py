@@ -32,8 +32,8 @@ from colornav.run import rundir
 from colornav.scenario import ScenarioError, load_scenario
 from colornav.store import npz
 from colornav.store.npz import CheckpointError, load_npz
+from tests.helpers import SCENARIOS
 from tests.helpers.reliability import (
-    SCENARIOS,
     assert_clean_refusal,
     assert_same_results,
     env,

@@ -23,7 +23,8 @@ from colornav.cli.main import app
 from colornav.run import rundir
 from colornav.run.lock import LOCK_NAME, FolderLock, claim_run_dir
 from colornav.run.rundir import RunDirError
-from tests.helpers.reliability import SCENARIOS, assert_same_results, env, folder_bytes
+from tests.helpers import SCENARIOS
+from tests.helpers.reliability import assert_same_results, env, folder_bytes
 from tests.helpers.reliability_v2 import TWO_PASSES, interrupted_run, refuse_resume, train_stopped
 
 # Long enough that two commands started together overlap (a few seconds of training).

@@ -15,7 +15,8 @@ from colornav.cli.main import app
 from colornav.run import rundir
 from colornav.store import npz
 from colornav.store.npz import load_npz
-from tests.helpers.reliability import SCENARIOS, assert_clean_refusal
+from tests.helpers import SCENARIOS
+from tests.helpers.reliability import assert_clean_refusal
 from tests.helpers.reliability_v2 import interrupted_run, refuse_resume
 
 TINY = SCENARIOS / "tiny.yaml"

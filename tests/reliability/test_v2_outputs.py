@@ -16,7 +16,8 @@ from typer.testing import CliRunner
 from colornav.cli.main import app
 from colornav.run import rundir
 from colornav.store.atomic import atomic_write_text, check_target
-from tests.helpers.reliability import SCENARIOS, assert_clean_refusal
+from tests.helpers import SCENARIOS
+from tests.helpers.reliability import assert_clean_refusal
 
 TINY = SCENARIOS / "tiny.yaml"
 

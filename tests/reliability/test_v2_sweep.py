@@ -20,7 +20,7 @@ from colornav.scenario import load_scenario
 from colornav.store import atomic
 from colornav.sweep import SweepError, parse_seeds, write_summary
 from colornav.sweep.job import JOB_JSON, completed_record, make_job, read_record
-from tests.helpers.reliability import SCENARIOS
+from tests.helpers import SCENARIOS
 
 TINY = SCENARIOS / "tiny.yaml"
 

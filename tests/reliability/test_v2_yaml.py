@@ -18,7 +18,8 @@ from colornav.cli.main import app
 from colornav.scenario import ScenarioError, load_scenario, parse_override, parse_scenario
 from colornav.scenario.yamlsafe import read_yaml
 from colornav.sweep import SweepError, parse_set
-from tests.helpers.reliability import SCENARIOS, assert_clean_refusal, run_colornav
+from tests.helpers import SCENARIOS
+from tests.helpers.reliability import assert_clean_refusal, run_colornav
 
 TINY = (SCENARIOS / "tiny.yaml").read_text(encoding="utf-8")
 SHORT = 60  # a problem line echoes at most ~40 characters of user text; the rest is ours
