@@ -133,6 +133,8 @@ def record_problem(rec: dict[str, Any]) -> str | None:
         return "run_dir: not a path"
     if not isinstance(rec.get("error"), str | None):
         return "error: not text"
+    if metrics is None:
+        return None  # a job whose results live elsewhere (reproduce keeps them in record.json)
     if not isinstance(metrics, dict) or not all(
         isinstance(v, int | float) and not isinstance(v, bool) for v in metrics.values()
     ):
