@@ -50,7 +50,8 @@ def baseline(
         [],
         "--agent",
         "-a",
-        help="paper, random, braitenberg or ppo (repeatable) [default: paper random braitenberg].",
+        help="paper, random, braitenberg or ppo (repeatable) "
+        "\\[default: paper random braitenberg].",
     ),
     seeds: int = typer.Option(3, "--seeds", help="Seeds 0..N-1 for every agent."),
     steps: int = typer.Option(20_000, "--steps", help="Steps of experience per agent and seed."),
@@ -59,7 +60,7 @@ def baseline(
         Path("results/baselines"), "--out", help="Where the run folder is created."
     ),
     stage: str | None = typer.Option(
-        None, "--stage", help="Play only this stage [default: walk the curriculum]."
+        None, "--stage", help="Play only this stage \\[default: walk the curriculum]."
     ),
     reward: list[str] = typer.Option(
         [], "--reward", help="Reward weight, e.g. --reward collision=-2 (capture, collision, step)."
@@ -152,13 +153,13 @@ def baseline(
 def baseline_summary(
     run_dir: Path = typer.Argument(..., help="A folder written by `colornav baseline`."),
     collision_target: float | None = typer.Option(
-        None, "--collision-target", help="Collisions / 1000 it. [default: the run's]."
+        None, "--collision-target", help="Collisions / 1000 it. \\[default: the run's]."
     ),
     capture_target: float | None = typer.Option(
-        None, "--capture-target", help="Captures / 1000 it. [default: the run's]."
+        None, "--capture-target", help="Captures / 1000 it. \\[default: the run's]."
     ),
     target_windows: int | None = typer.Option(
-        None, "--target-windows", help="Consecutive windows [default: the run's]."
+        None, "--target-windows", help="Consecutive windows \\[default: the run's]."
     ),
 ) -> None:
     """Recompute summary.csv / summary.json of a baseline folder (e.g. other target rates) and
@@ -182,7 +183,7 @@ def baseline_summary(
 
 def plot_baselines_cmd(
     run_dir: Path = typer.Argument(..., help="A folder written by `colornav baseline`."),
-    out: Path | None = typer.Option(None, "--out", help="Where to write [default: RUN/plots]."),
+    out: Path | None = typer.Option(None, "--out", help="Where to write \\[default: RUN/plots]."),
 ) -> None:
     """Learning curves of every agent (median and range over seeds) as RUN/plots/baselines.png."""
     # lazy: matplotlib: ~0.7 s of start-up

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import typer
 
+from colornav import __version__
 from colornav.brain.params import preset_params
 from colornav.cli import baselines, runs
 from colornav.cli.sweeps import run_plot_sweep, run_sweep
@@ -23,6 +24,23 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
+
+
+def _print_version(value: bool) -> None:
+    if value:
+        typer.echo(f"colornav {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(
+    version: bool = typer.Option(
+        False, "--version", callback=_print_version, is_eager=True, help="Print the version."
+    ),
+) -> None:
+    """Train, evaluate and inspect the paper's contact-driven navigation network."""
+
+
 runs.register(app)  # train, resume, eval, plot, animate
 baselines.register(app)  # baseline, plot-baselines (issue 8)
 
@@ -95,14 +113,14 @@ def sweep(
     sets: list[str] = typer.Option(
         [], "--set", help="PATH=V1,V2,... a grid axis over a scenario field (repeatable)."
     ),
-    workers: int | None = typer.Option(None, help="Local worker processes [default: cores]."),
+    workers: int | None = typer.Option(None, help="Local worker processes \\[default: cores]."),
     scheduler: str | None = typer.Option(
         None, help="Use a running Dask cluster instead, e.g. tcp://HOST:8786."
     ),
-    out: Path | None = typer.Option(None, help="Sweep folder [default: results/sweeps/<name>]."),
+    out: Path | None = typer.Option(None, help="Sweep folder \\[default: results/sweeps/<name>]."),
     retries: int = typer.Option(2, help="Extra attempts for a job that fails."),
     eval_scenario: Path | None = typer.Option(
-        None, "--eval", help="Evaluate on this scenario's stages [default: the training one]."
+        None, "--eval", help="Evaluate on this scenario's stages \\[default: the training one]."
     ),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, no tally."),
 ) -> None:
@@ -118,7 +136,7 @@ def sweep(
 @app.command("plot-sweep")
 def plot_sweep(
     sweep_dir: Path = typer.Argument(..., help="A folder written by `colornav sweep`."),
-    out: Path | None = typer.Option(None, help="Where to write [default: SWEEP_DIR/plots]."),
+    out: Path | None = typer.Option(None, help="Where to write \\[default: SWEEP_DIR/plots]."),
     band: str = typer.Option("bootstrap", help="95% band: bootstrap (median) or percentile."),
 ) -> None:
     """Learning curves (median over seeds, 95% band) per setting and a table of final metrics."""
@@ -139,14 +157,14 @@ def reproduce(
     out: Path = typer.Option(Path("results/reproduce"), help="Output folder (resumable)."),
     quick: bool = typer.Option(False, help="Every stage at a tenth of its length (smoke test)."),
     preset: str = typer.Option("default", help="Brain preset of the main variant."),
-    workers: int | None = typer.Option(None, help="Local worker processes [default: cores]."),
+    workers: int | None = typer.Option(None, help="Local worker processes \\[default: cores]."),
     scheduler: str | None = typer.Option(None, help="A running Dask cluster, tcp://HOST:8786."),
     sets: list[str] = typer.Option(
         [], "--set", help="brain.FIELD=VALUE: change the main brain (repeatable)."
     ),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
     protocol: Path | None = typer.Option(
-        None, help="Protocol file [default: scenarios/reproduce/protocol.yaml]."
+        None, help="Protocol file \\[default: scenarios/reproduce/protocol.yaml]."
     ),
 ) -> None:
     """Run every claim of the paper over SEEDS seeds against the untrained control, with

@@ -218,8 +218,8 @@ def choose_passes(scenario: Scenario, choices: Sequence[PassChoice]) -> dict[str
                     out[st.name].append(k)
                 hit = True
         if not hit:
-            where = f"stage '{stage}' has" if stage else "no stage has"
-            raise PlotError(f"--pass {k}: {where} no pass {k} (passes count from 1)")
+            where = f"stage '{stage}' has no pass {k}" if stage else f"no stage has a pass {k}"
+            raise PlotError(f"--pass {k}: {where} (passes count from 1)")
     return {n: sorted(v) for n, v in out.items()}
 
 

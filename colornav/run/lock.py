@@ -20,7 +20,7 @@ from types import TracebackType
 
 from filelock import lock_descriptor, unlock_descriptor
 
-from colornav.run.rundir import RunDirError
+from colornav.run.rundir import DONE, RunDirError
 
 LOCK_NAME = ".lock"
 
@@ -99,5 +99,9 @@ def claim_run_dir(path: Path) -> FolderLock:
     lock = FolderLock(path).acquire()
     if any(p.name != LOCK_NAME for p in path.iterdir()):
         lock.release()
-        raise RunDirError(f"{path}: folder is not empty (use `colornav resume` to continue)")
+        if (path / DONE).is_file():  # a finished run: resuming it would do nothing (issue 17)
+            raise RunDirError(
+                f"{path}: folder is not empty: it holds a complete run; choose another --out"
+            )
+        raise RunDirError(f"{path}: folder is not empty (use `colornav resume {path}` to continue)")
     return lock

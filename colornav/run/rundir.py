@@ -259,19 +259,6 @@ def new_run_dir(base: Path, scenario_name: str, seed: int) -> Path:
     raise RunDirError(f"{parent}: cannot find a free run folder name for {stem}")
 
 
-def claim_run_dir(path: Path) -> Path:
-    """Use `path` as a new run folder: create it, or accept it if it exists and is empty."""
-    path = Path(path)
-    if path.exists():
-        if not path.is_dir():
-            raise RunDirError(f"{path}: exists and is not a folder")
-        if any(path.iterdir()):
-            raise RunDirError(f"{path}: folder is not empty (use `colornav resume` to continue)")
-    else:
-        path.mkdir(parents=True)
-    return path
-
-
 def is_complete(run_dir: Path) -> bool:
     return (Path(run_dir) / DONE).is_file()
 

@@ -44,8 +44,11 @@ def test_pass_choice(multi: Scenario) -> None:
     assert choose_passes(s, []) == {"box": [1, 2], "open": [1]}
     assert choose_passes(s, [(None, 2)]) == {"box": [2]}
     assert choose_passes(s, [("open", 1), ("box", 1)]) == {"open": [1], "box": [1]}
-    with pytest.raises(PlotError, match="no pass 3"):
+    # one negative, not two (issue 17: it read "no stage has no pass 3")
+    with pytest.raises(PlotError, match="--pass 3: no stage has a pass 3"):
         choose_passes(s, [(None, 3)])
+    with pytest.raises(PlotError, match="--pass 2: stage 'open' has no pass 2"):
+        choose_passes(s, [("open", 2)])
     with pytest.raises(PlotError, match="no stage 'nope'"):
         choose_passes(s, [("nope", 1)])
 

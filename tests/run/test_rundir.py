@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import pytest
 
 from colornav.run import rundir
+from colornav.run.lock import claim_run_dir
 from colornav.store import atomic, npz
 
 
@@ -87,8 +89,11 @@ def test_run_dir_naming_and_completion(tmp_path: Path) -> None:
         rundir.require_complete(a)
     rundir.mark_complete(a)
     assert rundir.require_complete(a) == a
-    with pytest.raises(rundir.RunDirError, match="not empty"):
-        rundir.claim_run_dir(a)
+    with pytest.raises(rundir.RunDirError, match="not empty: it holds a complete run"):
+        claim_run_dir(a)
+    os.remove(a / rundir.DONE)
+    with pytest.raises(rundir.RunDirError, match="use `colornav resume"):
+        claim_run_dir(a)
 
 
 def test_save_npz_is_reproducible_and_loadable(tmp_path: Path) -> None:
