@@ -5,8 +5,8 @@ huge and non-finite numbers, degenerate and self-intersecting polygons, deep nes
 then its text (truncation, binary garbage, python tags, alias bombs, BOMs, other encodings). Each
 file goes through `colornav validate` (typer's CliRunner) and must give either exit 0, and then a
 world and brain that really run, or exit 2 with one line per problem naming the file: never a
-traceback, never a hang (a deadline per file), never a tag that runs code. The files that could
-blow up time or memory run in real subprocesses under an address-space limit.
+traceback, never a hang, never a tag that runs code. The files that could blow up time or memory
+run in real subprocesses under a timeout and an address-space limit.
 """
 
 from __future__ import annotations
@@ -15,7 +15,6 @@ import copy
 import os
 import shutil
 from collections.abc import Iterator
-from datetime import timedelta
 from pathlib import Path
 from typing import Any
 
@@ -270,7 +269,10 @@ def _runs(path: Path) -> None:
 
 @settings(
     max_examples=EXAMPLES,
-    deadline=timedelta(seconds=10),
+    # No wall-clock deadline (issue 13: none asserted in a test): under load a valid mutant's
+    # run took 12.7 s against the old 10 s. Hangs are what the hostile files below test, each
+    # in a subprocess under a timeout.
+    deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
 )
 @given(
