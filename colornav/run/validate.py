@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -96,7 +97,7 @@ def check_state(
     scenario, the world and the folder: everything `rebuild` will use, checked before it cuts."""
     cursor = state["cursor"]
     for key in ("run/window/cells", "run/pass/cells"):
-        _cells(ckpt, key, arrays.get(key))
+        _cells(ckpt, key, arrays.get(key), scenario)
     _passes_on_disk(run_dir, scenario, cursor)
     g = int(cursor["global_iteration"])
     for name, columns in (
@@ -120,13 +121,21 @@ def check_state(
     _pass_events(ckpt, world, arrays, it, dead)
 
 
-def _cells(ckpt: Path, key: str, a: np.ndarray | None) -> None:
+def _cells(ckpt: Path, key: str, a: np.ndarray | None, scenario: Scenario) -> None:
+    """Visited cells (state.cell_of, one robot diameter wide): N x 2 integers, each inside the
+    arena of some stage (the robot's centre never leaves its arena)."""
     if a is None:
         raise RunDirError(f"{ckpt}: bad run state: {key} missing")
     if a.dtype.kind not in "iu" or a.ndim != 2 or a.shape[1] != 2:
         raise RunDirError(
             f"{ckpt}: bad run state: {key} must be N x 2 integers, got {a.dtype} {a.shape}"[:160]
         )
+    size = 2.0 * scenario.robot.radius
+    w = max(st.world.size[0] for st in scenario.curriculum)
+    h = max(st.world.size[1] for st in scenario.curriculum)
+    top = np.array([math.floor(w / size), math.floor(h / size)])
+    if a.size and (a.min() < 0 or (a > top).any()):
+        raise RunDirError(f"{ckpt}: bad run state: {key} holds a cell outside every arena")
 
 
 def _passes_on_disk(run_dir: Path, scenario: Scenario, cursor: dict[str, Any]) -> None:

@@ -97,6 +97,10 @@ CHECKPOINT_DAMAGE: dict[str, Callable[[Path], None]] = {
     "traj-ids-missing": _put("run/traj/capture_ids", np.array([], dtype=np.str_)),
     "cells-1d": _put("run/window/cells", np.arange(4, dtype=np.int64)),
     "cells-float": _put("run/pass/cells", np.zeros((1, 2), dtype=np.float64)),
+    # found by the full-size reliability/test_v2_fuzz: a visited cell moved far outside the
+    # arena was accepted, and the resumed pass counted one cell more than the run left alone
+    "cells-outside": _put("run/pass/cells", lambda a: a + np.array([0, 458], dtype=a.dtype)),
+    "cells-negative": _put("run/window/cells", np.array([[-1, 0]], dtype=np.int64)),
     # the world state: a pose the robot cannot be in, objects that cannot be captured
     "pose-below-arena": _put("world/pose", _pose(y=-953.0)),
     "pose-past-arena": _put("world/pose", _pose(x=19.9)),
