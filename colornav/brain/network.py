@@ -36,12 +36,8 @@ from colornav.brain.wiring import (
     sensor_angles_deg,
     sensor_to_column,
 )
+from colornav.conventions import NO_HUE
 from colornav.jit import resolve_kernel
-
-try:  # the sensor module owns the constant; the brain must not depend on it existing
-    from colornav.conventions import NO_HUE
-except ImportError:  # pragma: no cover - only before colornav.world.sensors exists
-    NO_HUE = -1.0
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
