@@ -1,11 +1,14 @@
 """Figures of the reproduction report: trajectories like the paper's Fig. 6/7, and per-claim plots.
 
-Trajectories are those of the first seed (seed 0) of the main variant, drawn with
-`colornav.plotting.runs.draw_pass` (objects in their class hues, the trajectory as a black line,
-collisions as open circles, captures as black dots, the robot as a semicircle). Per-claim plots
-show every seed's value (dots), the median with its 95% bootstrap interval (bar) and the
-threshold (dashed line); the trained brain is drawn in the attractive class's hue, the control
-in grey.
+Trajectories are those of the main variant's *median seed* (`rank_seeds`: seeds ordered by
+the last corridor pass's collisions per 1000 iterations, then by the targets test's captures),
+drawn with `colornav.plotting.runs.draw_pass` (objects in their class hues, the trajectory as a
+black line, collisions as open circles, captures as black dots, the robot as a semicircle); a
+gallery shows six seeds spread over that order, best to worst, so that no single seed stands for
+the run. Learning curves show the training passes' collisions and captures per 1000 iterations:
+the median over seeds with the interquartile band and the 5-95% band. Per-claim plots show every
+seed's value (dots), the median with its 95% bootstrap interval (bar) and the threshold (dashed
+line) for the trained brain (in the attractive class's hue) and beside it each null (grey).
 """
 
 from __future__ import annotations
@@ -67,9 +70,138 @@ def _panels(
     return save_figure(fig, path)
 
 
+def _per_1000(count: float, iterations: float) -> float:
+    return 1000.0 * count / iterations if iterations else float("nan")
+
+
+def _corridor_passes(record: dict[str, Any]) -> list[dict[str, Any]]:
+    passes = record["train"]
+    return [p for p in passes if p["scenario"] == passes[0]["scenario"]]
+
+
+def rank_seeds(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The records best first: fewest collisions per 1000 in the last corridor pass, then most
+    captures (trained) in the targets test; ties by seed (so the order is reproducible)."""
+
+    def key(r: dict[str, Any]) -> tuple[float, float, int]:
+        last = _corridor_passes(r)[-1]
+        coll = _per_1000(last["collisions"], last["iterations"])
+        caps = sum(e["trained"]["captures"] for e in r.get("tests", {}).get("targets", []))
+        return (coll if np.isfinite(coll) else np.inf, -float(caps), int(r["seed"]))
+
+    return sorted(records, key=key)
+
+
+def gallery_seeds(records: list[dict[str, Any]], n: int = 6) -> list[dict[str, Any]]:
+    """`n` records spread evenly over `rank_seeds`'s order, best and worst included."""
+    ranked = rank_seeds(records)
+    if len(ranked) <= n:
+        return ranked
+    picks = np.unique(np.round(np.linspace(0, len(ranked) - 1, n)).astype(int))
+    return [ranked[i] for i in picks]
+
+
+def gallery_figures(
+    out: Path, records: list[dict[str, Any]], spec: dict[str, Any]
+) -> dict[str, str]:
+    """Six seeds side by side: their last corridor pass, and their targets test (trained)."""
+    figs: dict[str, str] = {}
+    picked = [r for r in gallery_seeds(records) if (out / RUNS / r["job_id"] / "traj").is_dir()]
+    if len(picked) < 2:
+        return figs
+    train = {s.name: s for s in (parse_scenario(t, "train") for t in spec["train"])}
+    order = ", ".join(str(r["seed"]) for r in picked)
+    items = []
+    for r in picked:
+        p = _corridor_passes(r)[-1]
+        sc = train[p["scenario"]]
+        tr = _traj(out, r["job_id"], f"train_{sc.name}_{p['stage']}_p{p['pass']}")
+        if tr is not None:
+            items.append((sc, sc.stage(p["stage"]), tr, f"seed {r['seed']}, {p['stage']}"))
+    if items:
+        path = _panels(
+            out,
+            items,
+            f"Last corridor pass of {len(picked)} seeds, best to worst (seeds {order})",
+            out / FIGURES / "gallery_corridors.png",
+            3,
+        )
+        figs["gallery-corridors"] = str(path.relative_to(out))
+    if "targets" in spec["tests"]:
+        sc = parse_scenario(spec["tests"]["targets"], "targets")
+        items = []
+        for r in picked:
+            for st in sc.curriculum:
+                tr = _traj(out, r["job_id"], f"targets_trained_{st.name}")
+                if tr is not None:
+                    items.append((sc, st, tr, f"seed {r['seed']}, {st.name}"))
+        if items:
+            path = _panels(
+                out,
+                items,
+                f"Targets test (learning off) of the same {len(picked)} seeds (seeds {order})",
+                out / FIGURES / "gallery_targets.png",
+                3,
+            )
+            figs["gallery-targets"] = str(path.relative_to(out))
+    return figs
+
+
+def _pass_rates(records: list[dict[str, Any]], key: str) -> tuple[list[str], np.ndarray]:
+    """Pass labels and a (seeds x passes) array of `key` per 1000 iterations (NaN if missing)."""
+    labels = [f"{p['stage']}:{p['pass']}" for p in records[0]["train"]]
+    rows = []
+    for r in records:
+        v = [_per_1000(p[key], p["iterations"]) for p in r["train"]]
+        rows.append(v[: len(labels)] + [np.nan] * (len(labels) - len(v)))
+    return labels, np.asarray(rows, dtype=float)
+
+
+def learning_curves(
+    out: Path, records: dict[str, list[dict[str, Any]]], colour: tuple[float, float, float]
+) -> str | None:
+    """Training passes of the main variant: median and seed bands; the literal preset's median."""
+    main = records.get("main", [])
+    if not main:
+        return None
+    fig = Figure(figsize=(9.0, 5.2), layout="constrained")
+    axes = fig.subplots(2, 1, sharex=True)
+    for ax, key, what in (
+        (axes[0], "collisions", "collisions / 1000 it."),
+        (axes[1], "captures", "captures / 1000 it."),
+    ):
+        labels, v = _pass_rates(main, key)
+        x = np.arange(len(labels))
+        with np.errstate(all="ignore"):
+            q = np.nanpercentile(v, [5, 25, 50, 75, 95], axis=0)
+        ax.fill_between(x, q[0], q[4], color=colour, alpha=0.15, lw=0, label="5-95% of seeds")
+        ax.fill_between(x, q[1], q[3], color=colour, alpha=0.35, lw=0, label="interquartile")
+        ax.plot(x, q[2], color=colour, marker="o", ms=3, label=f"median (n = {len(main)} seeds)")
+        lit = records.get("literal", [])
+        if lit and len(lit[0]["train"]) == len(labels):
+            _, lv = _pass_rates(lit, key)
+            with np.errstate(all="ignore"):
+                ax.plot(
+                    x,
+                    np.nanmedian(lv, axis=0),
+                    color=CONTROL_GREY,
+                    ls="--",
+                    label=f"literal preset, median (n = {len(lit)})",
+                )
+        ax.set_ylabel(what, fontsize=8)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, frameon=False, loc="upper right")
+    axes[1].set_xticks(np.arange(len(labels)), labels, rotation=60, ha="right", fontsize=7)
+    axes[1].set_xlabel("training pass (stage:pass), learning on", fontsize=8)
+    fig.suptitle("Learning curves over the training curriculum (main variant)", fontsize=10)
+    path = save_figure(fig, out / FIGURES / "learning_curves.png")
+    return str(path.relative_to(out))
+
+
 def trajectory_figures(out: Path, record: dict[str, Any], spec: dict[str, Any]) -> dict[str, str]:
     """Fig. 6 a-c (corridors), Fig. 6 d (targets) and Fig. 7 (spatial) of one seed."""
     job = record["job_id"]
+    seed = record["seed"]
     figs: dict[str, str] = {}
     train = [parse_scenario(t, "train") for t in spec["train"]]
     passes = record["train"]
@@ -93,7 +225,7 @@ def trajectory_figures(out: Path, record: dict[str, Any], spec: dict[str, Any]) 
         path = _panels(
             out,
             got,
-            "Obstacle avoidance learning (cf. paper Fig. 6 a-c), seed 0",
+            f"Obstacle avoidance learning (cf. paper Fig. 6 a-c), median seed {seed}",
             out / FIGURES / "fig6abc_corridors.png",
             len(got),
         )
@@ -104,7 +236,7 @@ def trajectory_figures(out: Path, record: dict[str, Any], spec: dict[str, Any]) 
         path = _panels(
             out,
             got,
-            "Target seeking learning (cf. paper Fig. 6 d), seed 0",
+            f"Target seeking learning (cf. paper Fig. 6 d), median seed {seed}",
             out / FIGURES / "fig6d_targets.png",
             len(got),
         )
@@ -121,7 +253,7 @@ def trajectory_figures(out: Path, record: dict[str, Any], spec: dict[str, Any]) 
                 path = _panels(
                     out,
                     got,
-                    f"Spatial discrimination (cf. paper Fig. 7), {who}, seed 0",
+                    f"Spatial discrimination (cf. paper Fig. 7), {who}, median seed {seed}",
                     out / FIGURES / f"fig7_spatial_{who}.png",
                     len(got),
                 )
@@ -136,24 +268,31 @@ def claim_figure(out: Path, claim: Claim, colour: tuple[float, float, float]) ->
     series: list[tuple[str, list[float], tuple[float, float, float]]] = [
         ("claim metric", claim.per_seed, colour)
     ]
+    beside = [(n.name, n) for n in claim.nulls if n.per_seed]
     for key in ("first", "last", "trained", "control"):
         v = claim.extra.get(key)
         if isinstance(v, list) and v:
             series.append((key, v, CONTROL_GREY if key in ("control", "first") else colour))
-    fig = Figure(figsize=(2.2 + 1.3 * len(series), 3.2), layout="constrained")
-    axes = fig.subplots(1, 2, width_ratios=[1, max(len(series) - 1, 1)], squeeze=False)[0]
+    first = series[:1] + [(f"null: {name}", n.per_seed, CONTROL_GREY) for name, n in beside]
+    fig = Figure(figsize=(2.4 + 0.9 * len(first) + 1.1 * len(series), 3.4), layout="constrained")
+    axes = fig.subplots(1, 2, width_ratios=[len(first), max(len(series) - 1, 1)], squeeze=False)[0]
     rng = np.random.default_rng(0)  # jitter only
-    for ax, group in ((axes[0], series[:1]), (axes[1], series[1:])):
+    nulls = dict(beside)
+    for ax, group in ((axes[0], first), (axes[1], series[1:])):
         if not group:
             ax.set_visible(False)
             continue
-        for i, (_label, vals, col) in enumerate(group):
+        for i, (label, vals, col) in enumerate(group):
             v = np.asarray(vals, dtype=float)
             finite = np.where(np.isfinite(v), v, np.nan)
             ax.scatter(i + rng.uniform(-0.15, 0.15, v.size), finite, s=12, color=col, alpha=0.7)
-            med, lo, hi = (
-                (claim.value, claim.ci_low, claim.ci_high) if ax is axes[0] else bootstrap(list(v))
-            )
+            if ax is axes[0] and i == 0:
+                med, lo, hi = claim.value, claim.ci_low, claim.ci_high
+            elif ax is axes[0]:
+                n = nulls[label[len("null: ") :]]
+                med, lo, hi = n.value, n.ci_low, n.ci_high
+            else:
+                med, lo, hi = bootstrap(list(v))
             if np.isfinite(med):
                 ax.errorbar(
                     [i + 0.3],
@@ -166,7 +305,13 @@ def claim_figure(out: Path, claim: Claim, colour: tuple[float, float, float]) ->
                     ms=5,
                     capsize=3,
                 )
-        ax.set_xticks(range(len(group)), [g[0] for g in group], fontsize=8)
+        ax.set_xticks(
+            range(len(group)),
+            [textwrap.fill(g[0], 12) for g in group],
+            fontsize=7,
+            rotation=0 if len(group) < 4 else 45,
+            ha="center" if len(group) < 4 else "right",
+        )
         ax.set_xlim(-0.6, len(group) - 0.4)
         if ax is axes[0]:
             ax.axhline(claim.threshold, ls="--", color="k", lw=0.8)
@@ -191,8 +336,16 @@ def write_figures(
     if main:
         sc = parse_scenario(specs["main"]["train"][0], "main")
         colour = edge_colour(hue_of(sc, "attractive", 0.333))
-        if main[0]["seed"] == 0:
-            figs["trajectories"] = trajectory_figures(out, main[0], specs["main"])
+        ranked = [r for r in rank_seeds(main) if (out / RUNS / r["job_id"] / "traj").is_dir()]
+        if ranked:
+            figs["median_seed"] = ranked[(len(ranked) - 1) // 2]["seed"]
+            figs["trajectories"] = trajectory_figures(
+                out, ranked[(len(ranked) - 1) // 2], specs["main"]
+            )
+            figs["gallery"] = gallery_figures(out, main, specs["main"])
+        curves = learning_curves(out, records, colour)
+        if curves:
+            figs["learning_curves"] = curves
     for c in claims["main"]:
         figs[c.id] = claim_figure(out, c, colour)
     return figs

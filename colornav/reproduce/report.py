@@ -174,7 +174,10 @@ def _section(c: Claim, figs: dict[str, Any], seeds: int) -> list[str]:
     scene = {"1": "corridors", "3": "targets", "4": "targets", "5": "spatial"}.get(c.id[0])
     traj = figs.get("trajectories", {}).get(scene or "")
     if traj:
-        lines += [f"Trajectories of seed 0: ![{scene}]({traj})", ""]
+        lines += [
+            f"Trajectories of the median seed ({figs.get('median_seed')}): ![{scene}]({traj})",
+            "",
+        ]
     return lines
 
 
@@ -272,14 +275,50 @@ def write_report(
     lines += ["", "## Claims", ""]
     for c in main:
         lines += _section(c, figures, seeds)
-    if "trajectories" in figures:
-        lines += ["## Trajectories (seed 0)", ""]
-        for key in ("corridors", "targets", "spatial", "spatial-control"):
-            if key in figures["trajectories"]:
-                lines += [f"![{key}]({figures['trajectories'][key]})", ""]
+    lines += _figure_sections(figures)
     path = out / "report.md"
     atomic.atomic_write_text(path, "\n".join(lines) + "\n")
     return path
+
+
+def _figure_sections(figures: dict[str, Any]) -> list[str]:
+    """Learning curves, the median seed's trajectories and the six-seed gallery."""
+    lines: list[str] = []
+    if "learning_curves" in figures:
+        lines += [
+            "## Learning curves",
+            "",
+            "Collisions and captures per 1000 iterations in each training pass (learning on): "
+            "the median over seeds, the interquartile band and the 5-95% band of seeds.",
+            "",
+            f"![learning curves]({figures['learning_curves']})",
+            "",
+        ]
+    if "trajectories" in figures:
+        lines += [
+            f"## Trajectories (median seed {figures.get('median_seed')})",
+            "",
+            "The median seed of the main variant when the seeds are ordered by the last "
+            "corridor pass's collisions per 1000 iterations, then by the targets test's "
+            "captures (`colornav.reproduce.figures.rank_seeds`).",
+            "",
+        ]
+        for key in ("corridors", "targets", "spatial", "spatial-control"):
+            if key in figures["trajectories"]:
+                lines += [f"![{key}]({figures['trajectories'][key]})", ""]
+    gallery = figures.get("gallery") or {}
+    if gallery:
+        lines += [
+            "## Gallery: six seeds, best to worst",
+            "",
+            "Six seeds spread evenly over the same order (best and worst included), so that "
+            "no single seed stands for the run.",
+            "",
+        ]
+        for key in ("gallery-corridors", "gallery-targets"):
+            if key in gallery:
+                lines += [f"![{key}]({gallery[key]})", ""]
+    return lines
 
 
 def _seed_span(seeds: list[int]) -> str:

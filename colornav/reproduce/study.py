@@ -193,12 +193,14 @@ def run_reproduce_job(job: Job) -> dict[str, Any]:
             r: parse_scenario(t, f"{job.scenario_source}:{r}") for r, t in spec["tests"].items()
         },
     }
-    first_seed = job.seed == 0
+    # Trajectories: every seed of the main variant (the report's median seed and its six-seed
+    # gallery are chosen after all seeds ran; ~0.7 MB a seed), and seed 0 of the others.
+    keep_traj = job.seed == 0 or spec["variant"] == "main"
     tmp = Path(job.out_dir) / RUNS / TMP / f"{job.job_id}-{uuid.uuid4().hex[:8]}"
     tmp.mkdir(parents=True)
     try:
         t0 = time.perf_counter()
-        rec = run_protocol(protocol, job.seed, tmp, lambda *_: first_seed)
+        rec = run_protocol(protocol, job.seed, tmp, lambda *_: keep_traj)
         rec["wall_s"] = time.perf_counter() - t0
         rec["variant"] = spec["variant"]
         rec["seed"] = job.seed
