@@ -504,6 +504,8 @@ def seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
         m["discrimination_ratio"] = discrimination_ratio(ct, rt, cc, rc)
         m["test_reactive_share_trained"] = _share_reactive([e["trained"] for e in t])
         m["test_reactive_share_control"] = _share_reactive([e["control"] for e in t])
+    if "lifelong" in tests:
+        m.update(_lifelong_metrics(tests["lifelong"][0]))
     if "spatial" in tests:
         spatial: dict[str, Any] = {}
         for e in tests["spatial"]:
@@ -520,6 +522,25 @@ def seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
             e["stage"]: bool(e["trained"]["capture_order"]) for e in tests["spatial"]
         }
     return m
+
+
+def _lifelong_metrics(e: dict[str, Any]) -> dict[str, Any]:
+    """The lifelong test's numbers: the learner's worst bin after the first (collisions per
+    1000), and its last bin's collisions and captures against the random walk's last bin."""
+    me, rnd = e["trained"], e["random"]
+    width = me["iterations"] / me["bins"]
+    coll = [1000.0 * c / width for c in me["collisions"]]
+    return {
+        "lifelong_collisions_per_1000": coll,
+        "lifelong_captures_per_1000": [1000.0 * c / width for c in me["captures"]],
+        "lifelong_worst_after_first": max(coll[1:]),
+        "lifelong_last_collisions_per_1000": coll[-1],
+        "lifelong_random_last_collisions_per_1000": 1000.0 * rnd["collisions"][-1] / width,
+        "lifelong_last_vs_random": ratio(me["collisions"][-1], rnd["collisions"][-1]),
+        "lifelong_last_captures_per_1000": 1000.0 * me["captures"][-1] / width,
+        "lifelong_random_last_captures_per_1000": 1000.0 * rnd["captures"][-1] / width,
+        "lifelong_captures_vs_random": ratio(me["captures"][-1], rnd["captures"][-1]),
+    }
 
 
 def _share_reactive(rows: Sequence[dict[str, Any]]) -> float:

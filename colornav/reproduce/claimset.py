@@ -178,6 +178,20 @@ METRICS: dict[str, Callable[[Metrics], Any]] = {
     "alone_captured": _per_stage("alone"),
     "nearest_first_pairs": _pairs(captured_only=False),
     "nearest_first_captured_pairs": _pairs(captured_only=True),
+    "lifelong_worst_after_first": lambda ms: _with(
+        _col(ms, "lifelong_worst_after_first"),
+        last=_cols(ms, "lifelong_last_collisions_per_1000"),
+    ),
+    "lifelong_last_vs_random": lambda ms: _with(
+        _col(ms, "lifelong_last_vs_random"),
+        last=_cols(ms, "lifelong_last_collisions_per_1000"),
+        random=_cols(ms, "lifelong_random_last_collisions_per_1000"),
+    ),
+    "lifelong_captures_vs_random": lambda ms: _with(
+        _col(ms, "lifelong_captures_vs_random"),
+        last=_cols(ms, "lifelong_last_captures_per_1000"),
+        random=_cols(ms, "lifelong_random_last_captures_per_1000"),
+    ),
 }
 STATS: dict[str, Callable[[Any], float] | None] = {"median": None, "share": share, "pooled": None}
 

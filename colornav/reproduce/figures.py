@@ -198,6 +198,50 @@ def learning_curves(
     return str(path.relative_to(out))
 
 
+LIFELONG_REFS = (
+    ("control", "untrained control (learning off)", (0.55, 0.55, 0.55), ":"),
+    ("frozen", "after the protocol's training, learning off", (0.2, 0.3, 0.8), "--"),
+    ("random", "random walk", (0.8, 0.3, 0.1), "-."),
+    ("braitenberg", "Braitenberg (hue meanings given)", (0.5, 0.2, 0.6), (0, (1, 1))),
+)
+
+
+def lifelong_figure(
+    out: Path, records: list[dict[str, Any]], colour: tuple[float, float, float]
+) -> str | None:
+    """Collisions and captures per 1000 iterations in each bin of the lifelong test: the learner's
+    median with seed bands, and the references' medians."""
+    entries = [r["tests"]["lifelong"][0] for r in records if "lifelong" in r.get("tests", {})]
+    if not entries:
+        return None
+    first = entries[0]["trained"]
+    n_bins, total = first["bins"], first["iterations"]
+    width = total / n_bins
+    x = (np.arange(n_bins) + 1) * width
+    fig = Figure(figsize=(9.0, 5.6), layout="constrained")
+    axes = fig.subplots(2, 1, sharex=True)
+    for ax, key in ((axes[0], "collisions"), (axes[1], "captures")):
+        v = np.asarray([e["trained"][key] for e in entries], dtype=float) * 1000.0 / width
+        q = np.percentile(v, [5, 25, 50, 75, 95], axis=0)
+        ax.fill_between(x, q[0], q[4], color=colour, alpha=0.15, lw=0, label="5-95% of seeds")
+        ax.fill_between(x, q[1], q[3], color=colour, alpha=0.35, lw=0, label="interquartile")
+        ax.plot(x, q[2], color=colour, marker="o", ms=3, label="learning on, median")
+        for who, label, col, ls in LIFELONG_REFS:
+            if all(who in e for e in entries):
+                r = np.asarray([e[who][key] for e in entries], dtype=float) * 1000.0 / width
+                ax.plot(x, np.median(r, axis=0), color=col, ls=ls, lw=1.2, label=label)
+        ax.set_ylabel(f"{key} / 1000 it.", fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7, frameon=False, ncol=2, loc="upper right")
+    axes[1].set_xlabel(
+        f"iterations (end of each of {n_bins} bins of {width:,.0f}; n = {len(entries)} seeds)",
+        fontsize=8,
+    )
+    fig.suptitle("Lifelong learning: paper.yaml walked again and again", fontsize=10)
+    path = save_figure(fig, out / FIGURES / "lifelong.png")
+    return str(path.relative_to(out))
+
+
 def trajectory_figures(out: Path, record: dict[str, Any], spec: dict[str, Any]) -> dict[str, str]:
     """Fig. 6 a-c (corridors), Fig. 6 d (targets) and Fig. 7 (spatial) of one seed."""
     job = record["job_id"]
@@ -269,10 +313,11 @@ def claim_figure(out: Path, claim: Claim, colour: tuple[float, float, float]) ->
         ("claim metric", claim.per_seed, colour)
     ]
     beside = [(n.name, n) for n in claim.nulls if n.per_seed]
-    for key in ("first", "last", "trained", "control"):
+    for key in ("first", "last", "trained", "control", "random"):
         v = claim.extra.get(key)
         if isinstance(v, list) and v:
-            series.append((key, v, CONTROL_GREY if key in ("control", "first") else colour))
+            grey = key in ("control", "first", "random")
+            series.append((key, v, CONTROL_GREY if grey else colour))
     first = series[:1] + [(f"null: {name}", n.per_seed, CONTROL_GREY) for name, n in beside]
     fig = Figure(figsize=(2.4 + 0.9 * len(first) + 1.1 * len(series), 3.4), layout="constrained")
     axes = fig.subplots(1, 2, width_ratios=[len(first), max(len(series) - 1, 1)], squeeze=False)[0]
@@ -346,6 +391,9 @@ def write_figures(
         curves = learning_curves(out, records, colour)
         if curves:
             figs["learning_curves"] = curves
+    life = lifelong_figure(out, records.get("lifelong", []), colour)
+    if life:
+        figs["lifelong"] = life
     for c in claims["main"]:
         figs[c.id] = claim_figure(out, c, colour)
     return figs

@@ -50,6 +50,9 @@ METRIC_NEEDS: dict[str, tuple[str, str]] = {
     "alone_captured": ("spatial", "share"),
     "nearest_first_pairs": ("spatial", "pooled"),
     "nearest_first_captured_pairs": ("spatial", "pooled"),
+    "lifelong_worst_after_first": ("lifelong", "median"),
+    "lifelong_last_vs_random": ("lifelong", "median"),
+    "lifelong_captures_vs_random": ("lifelong", "median"),
 }
 PER_STAGE = {"nearest_first", "alone_captured"}  # one claim per spatial stage of that kind
 
@@ -83,6 +86,15 @@ class BootstrapSpec(_Model):
     confidence: float = Field(gt=0.0, lt=1.0)
 
 
+class LifelongSpec(_Model):
+    """The lifelong test's length (colornav.reproduce.lifelong): `iterations` in `bins` parts,
+    on at most the first `seeds` seeds of the seed set (it is the longest job)."""
+
+    iterations: int = Field(ge=1, le=100_000_000)
+    bins: int = Field(ge=2, le=1000)
+    seeds: int | None = Field(None, ge=1)
+
+
 class VariantSpec(_Model):
     label: str = Field(min_length=1)
     brain: dict[str, Any] = Field(default_factory=dict)
@@ -91,6 +103,7 @@ class VariantSpec(_Model):
     train: list[str] = Field(min_length=1)
     tests: dict[str, str] = Field(default_factory=dict)
     test_stage: dict[str, str] = Field(default_factory=dict)
+    lifelong: LifelongSpec | None = None  # required with a `lifelong` test
 
 
 class ClaimSpec(_Model):
@@ -143,6 +156,10 @@ def _cross_problems(p: Protocol) -> Problems:
         out.append((("variants",), "a variant named 'main' is required"))
     if p.side_by_side is not None and p.side_by_side not in p.variants:
         out.append((("side_by_side",), f"unknown variant '{p.side_by_side}'"))
+    for name, v in p.variants.items():
+        if ("lifelong" in v.tests) != (v.lifelong is not None):
+            msg = "a 'lifelong' test and a 'lifelong' block go together"
+            out.append((("variants", name, "lifelong"), msg))
     seen: set[str] = set()
     for i, c_ in enumerate(p.claims):
         where = ("claims", i)

@@ -10,7 +10,9 @@ A job (`run_protocol`) does, for one variant (brain configuration) and one seed:
    area, and for every capture whether it was *reactive*
    (`colornav.reproduce.claims.reactive_capture`);
 3. evaluates the trained brain and the control with learning off on each test scenario (one pass
-   per stage: with learning off a pass is deterministic, repeats add nothing).
+   per stage: with learning off a pass is deterministic, repeats add nothing); the `lifelong`
+   test instead walks its world for a long time with a fresh brain learning on, beside the
+   references of `colornav.reproduce.lifelong`.
 
 Everything a claim needs is returned as plain JSON data; trajectories of the passes the report
 draws are written as `.npz` (float32, no pickles) into the job's folder.
@@ -31,6 +33,7 @@ from shapely.geometry import Point, Polygon, box
 from colornav.brain import Brain
 from colornav.brain.params import preset_params
 from colornav.reproduce.claims import reactive_capture
+from colornav.reproduce.lifelong import LIFELONG, run_lifelong
 from colornav.run import rundir
 from colornav.run.driver import Driver
 from colornav.run.state import Tally
@@ -169,6 +172,10 @@ def run_protocol(
 
     tests: dict[str, Any] = {}
     for role, sc in spec["tests"].items():
+        if role == LIFELONG:
+            life = spec["lifelong"]
+            tests[role] = [run_lifelong(sc, control, brain, seed, life["iterations"], life["bins"])]
+            continue
         entries = []
         for st in sc.curriculum:
             entry: dict[str, Any] = {"stage": st.name, **_targets_of(st, sc)}

@@ -306,6 +306,20 @@ def _figure_sections(figures: dict[str, Any]) -> list[str]:
         for key in ("corridors", "targets", "spatial", "spatial-control"):
             if key in figures["trajectories"]:
                 lines += [f"![{key}]({figures['trajectories'][key]})", ""]
+    if "lifelong" in figures:
+        lines += [
+            "## Lifelong learning",
+            "",
+            "A fresh brain learning on throughout walks the lifelong world's curriculum again "
+            "and again (claims L1-L3); beside it the untrained control and the brain after the "
+            "protocol's training, both learning off, the random walk and the Braitenberg "
+            "reference (`colornav.reproduce.lifelong`: the agents that do not learn are "
+            "assembled from one walk of the curriculum, exact for the deterministic ones; the "
+            "random walk's reuse of its passes understates its pass-to-pass variation).",
+            "",
+            f"![lifelong]({figures['lifelong']})",
+            "",
+        ]
     gallery = figures.get("gallery") or {}
     if gallery:
         lines += [

@@ -27,6 +27,7 @@ from typing import Any
 from colornav.brain.params import preset_params
 from colornav.reproduce.claimset import evaluate_claims
 from colornav.reproduce.figures import write_figures
+from colornav.reproduce.lifelong import LIFELONG
 from colornav.reproduce.plan import LoadedProtocol, load_protocol, resolve_seeds
 from colornav.reproduce.protocol import run_protocol
 from colornav.reproduce.report import write_report
@@ -70,6 +71,8 @@ class Variant:
     )
     # a test "role:stage" restricts that test to one stage of its scenario
     test_stage: dict[str, str] = field(default_factory=dict)
+    # the lifelong test's {"iterations", "bins", "seeds"} (colornav.reproduce.lifelong)
+    lifelong: dict[str, Any] | None = None
 
 
 def variants(
@@ -99,6 +102,7 @@ def variants(
                 tests={role: str((base / f).resolve()) for role, f in v.tests.items()},
                 repeats=dict(p.repeats),
                 test_stage=dict(v.test_stage),
+                lifelong=v.lifelong.model_dump() if v.lifelong is not None else None,
             )
         )
     return out
@@ -147,12 +151,24 @@ def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[s
         "tests": {
             role: _scenario_text(
                 scenarios / f,
-                None,  # tests: one pass per stage (with learning off, passes are identical)
+                # tests: one pass per stage (with learning off, passes are identical); the
+                # lifelong world is walked as written, repeats included
+                {} if role == LIFELONG else None,
                 scale if role != "spatial" else 1.0,
                 v.test_stage.get(role),
             )
             for role, f in v.tests.items()
         },
+        **(
+            {
+                "lifelong": {
+                    "iterations": max(1, round(v.lifelong["iterations"] * scale)),
+                    "bins": v.lifelong["bins"],
+                }
+            }
+            if v.lifelong
+            else {}
+        ),
     }
 
 
@@ -163,7 +179,8 @@ def make_jobs(vs: list[Variant], seeds: list[int], out: Path, quick: bool) -> li
         spec = variant_spec(v, quick)
         text = json.dumps(spec, sort_keys=True)
         digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
-        for seed in seeds:
+        limit = (v.lifelong or {}).get("seeds")
+        for seed in seeds[:limit] if limit else seeds:
             jobs.append(
                 Job(
                     job_id=make_job_id(f"reproduce-{v.name}", digest, seed, ()),
@@ -188,6 +205,7 @@ def run_reproduce_job(job: Job) -> dict[str, Any]:
     spec = json.loads(job.scenario_text)
     protocol = {
         "brain": spec["brain"],
+        "lifelong": spec.get("lifelong"),
         "train": [parse_scenario(t, f"{job.scenario_source}:train") for t in spec["train"]],
         "tests": {
             r: parse_scenario(t, f"{job.scenario_source}:{r}") for r, t in spec["tests"].items()

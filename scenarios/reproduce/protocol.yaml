@@ -71,6 +71,14 @@ variants:
     train: [../corridors.yaml, ../targets.yaml]
     tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml}
 
+  lifelong:
+    label: >-
+      lifelong: a fresh brain learning on for 300,000 iterations in paper.yaml walked again and
+      again (references: the protocol-trained brain frozen, the random walk, Braitenberg)
+    train: [../corridors.yaml, ../targets.yaml]  # for the frozen reference only
+    tests: {lifelong: ../paper.yaml}
+    lifelong: {iterations: 300000, bins: 10, seeds: 20}
+
 # claims 1-5 of `main` are also evaluated on this variant (claims_literal.json)
 side_by_side: literal
 
@@ -282,3 +290,49 @@ claims:
     direction: "<="
     nulls: [literal]
     references: [main]
+  # issue 16: the robot "continuously learns" (learning is never switched off in the paper)
+  - id: "L1"
+    group: "L"
+    paper: &paperL >-
+      "As navigation proceeds, the interactions with the environment (contacts with objects)
+      occur, providing necessary conditions to the autonomous system continuously learns
+      efficient attractive and repulsive behaviors."
+    statement: >-
+      Lifelong stability: learning on throughout, a fresh brain walking paper.yaml for 300,000
+      iterations has at most 2 collisions per 1000 iterations in every tenth after the first
+    metric: lifelong_worst_after_first
+    description: >-
+      median over seeds of the largest collisions per 1000 iterations among tenths 2-10
+    variant: lifelong
+    test: lifelong
+    threshold: 2.0
+    direction: "<="
+    nulls: [control]
+  - id: "L2"
+    group: "L"
+    paper: *paperL
+    statement: >-
+      Lifelong avoidance: in the last tenth the learning brain has at most 0.2x the random
+      walk's collisions
+    metric: lifelong_last_vs_random
+    description: >-
+      median over seeds of (collisions + 1) / (random walk's collisions + 1) in the last tenth
+    variant: lifelong
+    test: lifelong
+    threshold: 0.2
+    direction: "<="
+    nulls: [control]
+  - id: "L3"
+    group: "L"
+    paper: *paperL
+    statement: >-
+      Lifelong seeking kept: in the last tenth the learning brain captures at least 1.5x the
+      random walk's targets
+    metric: lifelong_captures_vs_random
+    description: >-
+      median over seeds of (captures + 1) / (random walk's captures + 1) in the last tenth
+    variant: lifelong
+    test: lifelong
+    threshold: 1.5
+    direction: ">="
+    nulls: [control]
