@@ -128,15 +128,14 @@ class World:
         self._near = np.empty(self.grid._cell_edges.size + 1, dtype=np.int64)
         self._free_step = StepResult(-1, -1, 0, False, -1, self.speed)
         # The compiled kernels' fixed arguments (arrays are updated in place, never replaced).
-        g = self.grid
-        grid_args = (g.packed, g._cell_start, g._cell_edges, g.geom, g.shape, self._edge_active)
+        grid = self.grid.arrays(self._edge_active)
         self._sense_args = (
             self._off_cos,
             self._off_sin,
             self.max_dist,
             self.radius,
             self.range,
-            *grid_args,
+            grid,
             self._edge_hue,
             self._tols,
         )
@@ -146,7 +145,7 @@ class World:
             CONTACT_TOL,
             CONTACT_EPS,
             GRID_PAD,
-            *grid_args,
+            grid,
             self._barrier_box,
         )
         self.reset()
@@ -160,17 +159,6 @@ class World:
             cell /= 2.0
             grid = EdgeGrid(self.edges, cell, kernel)
         return grid
-
-    @classmethod
-    def from_stage(
-        cls,
-        stage: StageSpec,
-        classes: Mapping[str, ClassSpec],
-        robot: RobotSpec,
-        cell: float | None = None,
-        kernel: str | None = None,
-    ) -> World:
-        return cls(stage, classes, robot, cell=cell, kernel=kernel)
 
     # -- state -------------------------------------------------------------------------------
     @property

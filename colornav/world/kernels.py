@@ -17,13 +17,38 @@ Kernel selection and the jit decorator: `colornav.jit`.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from colornav.jit import ENV_VAR, HAVE_NUMBA, KERNELS, jit_inline, resolve_kernel
 from colornav.jit import jit as _jit
 
-__all__ = ["ENV_VAR", "HAVE_NUMBA", "KERNELS", "march", "move", "resolve_kernel", "sense"]
+__all__ = [
+    "ENV_VAR",
+    "HAVE_NUMBA",
+    "KERNELS",
+    "GridArrays",
+    "march",
+    "move",
+    "resolve_kernel",
+    "sense",
+]
+
+
+class GridArrays(NamedTuple):
+    """An `EdgeGrid` as the kernels read it (`EdgeGrid.arrays`): one argument instead of six.
+
+    numba hands a NamedTuple of arrays to nopython code as it is; the arrays are the grid's own
+    (updated in place, never replaced), so a World prepares this once.
+    """
+
+    packed: np.ndarray  # (E, 5) float: ax, ay, ex, ey, |e| per edge
+    cell_start: np.ndarray  # (nx * ny + 1,) int64: cell i's edges: cell_edges[start[i]:start[i+1]]
+    cell_edges: np.ndarray  # int64: edge indices, cell by cell, ascending within a cell
+    geom: np.ndarray  # (3,) float: x0, y0 (the grid's lower-left corner) and the cell size
+    shape: np.ndarray  # (2,) int64: nx, ny cells
+    active: np.ndarray  # (E,) bool: the edges that count (those of captured objects do not)
 
 
 @jit_inline
@@ -57,24 +82,16 @@ def _cell_exit(o: float, d: float, inv: float, lo: float, ci: int, cell: float) 
     return math.inf
 
 
-# The kernels below take flat scalars and arrays: what a nopython call is handed by the NumPy
-# world and by fastloop's compiled spans (grouping them is fastloop's refactor, issue 13 item 4).
+# The kernels below take scalars, arrays and the grid (GridArrays): what a nopython call is handed
+# by the NumPy world and by fastloop's compiled spans.
 @_jit
-def march(  # noqa: PLR0913 -- numba kernel, flat arguments (see above)
+def march(
     ox: float,
     oy: float,
     cos: np.ndarray,
     sin: np.ndarray,
     max_dist: float,
-    packed: np.ndarray,
-    cell_start: np.ndarray,
-    cell_edges: np.ndarray,
-    x0: float,
-    y0: float,
-    cell: float,
-    nx: int,
-    ny: int,
-    active: np.ndarray,
+    grid: GridArrays,
     out_dist: np.ndarray,
     out_edge: np.ndarray,
     parallel_tol: float,
@@ -90,6 +107,9 @@ def march(  # noqa: PLR0913 -- numba kernel, flat arguments (see above)
     overlaps, so once the nearest hit so far lies before the exit of the current cell no later
     cell can hold a nearer (or equally near, lower-index) hit.
     """
+    packed, cell_start, cell_edges, geom, shape, active = grid
+    x0, y0, cell = geom[0], geom[1], geom[2]
+    nx, ny = shape[0], shape[1]
     gx1 = x0 + nx * cell
     gy1 = y0 + ny * cell
     one_tol = 1.0 + endpoint_tol
@@ -169,7 +189,7 @@ def march(  # noqa: PLR0913 -- numba kernel, flat arguments (see above)
 
 
 @_jit
-def sense(  # noqa: PLR0913 -- numba kernel, flat arguments (see above march)
+def sense(
     ox: float,
     oy: float,
     ch: float,
@@ -183,12 +203,7 @@ def sense(  # noqa: PLR0913 -- numba kernel, flat arguments (see above march)
     max_dist: float,
     radius: float,
     sensor_range: float,
-    packed: np.ndarray,
-    cell_start: np.ndarray,
-    cell_edges: np.ndarray,
-    grid_geom: np.ndarray,
-    grid_shape: np.ndarray,
-    active: np.ndarray,
+    grid: GridArrays,
     edge_hue: np.ndarray,
     tols: np.ndarray,
 ) -> None:
@@ -208,27 +223,7 @@ def sense(  # noqa: PLR0913 -- numba kernel, flat arguments (see above march)
         sin[i] = sh * off_cos[i] + ch * off_sin[i]
     dist = np.empty(n)
     edge = np.empty(n, dtype=np.int64)
-    march(
-        ox,
-        oy,
-        cos,
-        sin,
-        max_dist,
-        packed,
-        cell_start,
-        cell_edges,
-        grid_geom[0],
-        grid_geom[1],
-        grid_geom[2],
-        grid_shape[0],
-        grid_shape[1],
-        active,
-        dist,
-        edge,
-        tols[0],
-        tols[1],
-        tols[2],
-    )
+    march(ox, oy, cos, sin, max_dist, grid, dist, edge, tols[0], tols[1], tols[2])
     for i in range(n):
         v = (dist[i] - radius) / sensor_range
         distance[i] = min(max(v, 0.0), 1.0)  # np.clip: inf -> 1
@@ -313,7 +308,7 @@ def _barrier_time(
 
 
 @_jit
-def move(  # noqa: PLR0913 -- numba kernel, flat arguments (see above march)
+def move(
     x: float,
     y: float,
     dx: float,
@@ -324,12 +319,7 @@ def move(  # noqa: PLR0913 -- numba kernel, flat arguments (see above march)
     contact_tol: float,
     contact_eps: float,
     grid_pad: float,
-    packed: np.ndarray,
-    cell_start: np.ndarray,
-    cell_edges: np.ndarray,
-    grid_geom: np.ndarray,
-    grid_shape: np.ndarray,
-    active: np.ndarray,
+    grid: GridArrays,
     barrier: np.ndarray,
 ) -> tuple[float, float, float, int, int, float, float]:
     """The geometric part of `World.step` after the turn, as the NumPy path computes it.
@@ -341,8 +331,9 @@ def move(  # noqa: PLR0913 -- numba kernel, flat arguments (see above march)
     (lowest index on ties) wins. Returns (moved, x, y, winner edge or -1, touching edges written
     to `near[:count]` as count, winner's closest point qx, qy).
     """
-    x0, y0, cell = grid_geom[0], grid_geom[1], grid_geom[2]
-    nx, ny = grid_shape[0], grid_shape[1]
+    packed, cell_start, cell_edges, geom, shape, active = grid
+    x0, y0, cell = geom[0], geom[1], geom[2]
+    nx, ny = shape[0], shape[1]
     pad = radius + contact_tol
     x1 = x + speed * dx
     y1 = y + speed * dy

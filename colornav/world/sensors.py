@@ -225,6 +225,13 @@ class EdgeGrid:
         self.fill = float(counts[counts > 0].mean()) if n else 0.0
         """Mean number of edges registered in a non-empty cell."""
 
+    def arrays(self, active: NDArray[np.bool_] | None = None) -> kernels.GridArrays:
+        """The grid as the compiled kernels read it, with the edges `active` (default: all)."""
+        act = self._all if active is None else np.ascontiguousarray(active, dtype=np.bool_)
+        return kernels.GridArrays(
+            self.packed, self._cell_start, self._cell_edges, self.geom, self.shape, act
+        )
+
     def _cols(self, x: FloatArray) -> IntArray:
         c = np.floor((x - self.x0) / self.cell).astype(np.int64)
         return np.clip(c, 0, self.nx - 1)
@@ -291,15 +298,7 @@ class EdgeGrid:
                 np.ascontiguousarray(cos, dtype=np.float64),
                 np.ascontiguousarray(sin, dtype=np.float64),
                 float(max_dist),
-                self.packed,
-                self._cell_start,
-                self._cell_edges,
-                self.x0,
-                self.y0,
-                self.cell,
-                self.nx,
-                self.ny,
-                self._all if active is None else np.ascontiguousarray(active, dtype=np.bool_),
+                self.arrays(active),
                 dist,
                 edge,
                 PARALLEL_TOL,
