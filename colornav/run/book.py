@@ -52,19 +52,10 @@ class StageBook:
         n = tr.n
         if n == 0:
             return
-        rows = tr.after
         for t in (r.window, r.pass_tally):
-            t.add_steps(
-                tr.behaviour[:n],
-                tr.collisions,
-                tr.captures,
-                tr.moved[:n],
-                rows[:, 0],
-                rows[:, 1],
-                self.cell,
-            )
+            t.add_trace(tr, self.cell)
         add = r.record.add
-        for x, y, heading in rows.tolist():
+        for x, y, heading in tr.after.tolist():
             add(x, y, heading)
         for i, step in tr.contacts:
             self._event(c.iteration + i, c.global_iteration + i, tr.poses[i + 1], step)

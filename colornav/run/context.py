@@ -142,6 +142,36 @@ class Run:
     stop: StopFlag = field(default_factory=StopFlag)
     progress: Any = None  # a rich Progress, or None
 
+    @classmethod
+    def open(
+        cls,
+        run_dir: Path,
+        scenario: Scenario,
+        scenario_yaml: str,
+        scenario_hash: str,
+        seed: int,
+        brain: Brain,
+        rngs: tuple[np.random.Generator, np.random.Generator],
+        checkpoint_every: int,
+        window_size: int,
+    ) -> Run:
+        """A Run at iteration 0 of `run_dir`, appending to its metrics and events logs (created
+        when absent): what `train` starts and `rebuild` restores (it then sets the cursor)."""
+        return cls(
+            run_dir=run_dir,
+            scenario=scenario,
+            scenario_yaml=scenario_yaml,
+            scenario_hash=scenario_hash,
+            seed=seed,
+            brain=brain,
+            brain_rng=rngs[0],
+            world_rng=rngs[1],
+            checkpoint_every=checkpoint_every,
+            window_size=window_size,
+            metrics=rundir.CsvLog(run_dir / rundir.METRICS, rundir.METRICS_COLUMNS),
+            events=rundir.CsvLog(run_dir / rundir.EVENTS, rundir.EVENTS_COLUMNS),
+        )
+
     def extra_arrays(self, world: World | None) -> dict[str, np.ndarray]:
         """The run's exact state at an iteration boundary (run.checkpoint's layout), brain aside."""
         m_size, m_rows = self.metrics.sync()
@@ -291,7 +321,8 @@ def rebuild(run_dir: Path) -> Run:
             "refusing to resume"
         )
     seed = int(meta["seed"])
-    brain_rng, world_rng = seed_streams(seed)
+    rngs = seed_streams(seed)
+    brain_rng, world_rng = rngs
     metrics_path, events_path = run_dir / rundir.METRICS, run_dir / rundir.EVENTS
     ckpt = newest_checkpoint(run_dir)
     if ckpt is None:
@@ -302,20 +333,10 @@ def rebuild(run_dir: Path) -> Run:
             p.unlink(missing_ok=True)
         for sub in (rundir.TRAJECTORIES, rundir.CHECKPOINTS):
             (run_dir / sub).mkdir(exist_ok=True)
-        return Run(
-            run_dir=run_dir,
-            scenario=scenario,
-            scenario_yaml=(run_dir / rundir.CONFIG).read_text(encoding="utf-8"),
-            scenario_hash=s_hash,
-            seed=seed,
-            brain=new_brain(scenario, brain_rng),
-            brain_rng=brain_rng,
-            world_rng=world_rng,
-            checkpoint_every=int(meta["checkpoint_every"]),
-            window_size=int(meta["window"]),
-            metrics=rundir.CsvLog(metrics_path, rundir.METRICS_COLUMNS),
-            events=rundir.CsvLog(events_path, rundir.EVENTS_COLUMNS),
-        )
+        text = (run_dir / rundir.CONFIG).read_text(encoding="utf-8")
+        brain = new_brain(scenario, brain_rng)
+        every, window_size = int(meta["checkpoint_every"]), int(meta["window"])
+        return Run.open(run_dir, scenario, text, s_hash, seed, brain, rngs, every, window_size)
     ck = read_checkpoint(ckpt, scenario, rng=brain_rng)
     state = _run_state_of(ckpt, ck.state, s_hash, seed)
     validate.check_state(run_dir, scenario, ckpt, state, ck.arrays)
@@ -351,23 +372,10 @@ def rebuild(run_dir: Path) -> Run:
     rundir.remove_temp_files(run_dir)  # half-written files of a killed process
     for path, size, rows in cuts[:2]:
         rundir.truncate_log(path, int(size), int(rows))
-    r = Run(
-        run_dir=run_dir,
-        scenario=scenario,
-        scenario_yaml=str(ck.arrays["run/scenario_yaml"]),
-        scenario_hash=s_hash,
-        seed=seed,
-        brain=ck.brain,
-        brain_rng=brain_rng,
-        world_rng=world_rng,
-        checkpoint_every=int(state["checkpoint_every"]),
-        window_size=int(state["window_size"]),
-        metrics=rundir.CsvLog(metrics_path, rundir.METRICS_COLUMNS),
-        events=rundir.CsvLog(events_path, rundir.EVENTS_COLUMNS),
-        cursor=cursor,
-        window=window,
-        pass_tally=pass_tally,
-    )
+    text = str(ck.arrays["run/scenario_yaml"])
+    every, window_size = int(state["checkpoint_every"]), int(state["window_size"])
+    r = Run.open(run_dir, scenario, text, s_hash, seed, ck.brain, rngs, every, window_size)
+    r.cursor, r.window, r.pass_tally = cursor, window, pass_tally
     if cursor.pass_open:
         stage = scenario.curriculum[cursor.stage_index]
         r.record = PassRecord(

@@ -105,16 +105,7 @@ def evaluate(
             for start in range(0, stage.iterations, CHUNK):
                 # --- the paper's loop (colornav.run.driver), then its counts ---------------
                 tr = driver.run(min(CHUNK, stage.iterations - start))
-                n, rows = tr.n, tr.after
-                tally.add_steps(
-                    tr.behaviour[:n],
-                    tr.collisions,
-                    tr.captures,
-                    tr.moved[:n],
-                    rows[:, 0],
-                    rows[:, 1],
-                    cell,
-                )
+                tally.add_trace(tr, cell)
                 order += [ids[step.captured] for _, step in tr.contacts if step.captured >= 0]
             entries.append(_entry(stage.name, pass_no, tally, targets, order, len(tally.cells)))
     return {"stages": entries, "total": total_of(entries)}

@@ -12,11 +12,14 @@ import math
 import os
 from dataclasses import dataclass, field, fields
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from colornav.run.rundir import RunDirError
+
+if TYPE_CHECKING:
+    from colornav.run.driver import Trace
 
 FORMAT = "colornav-run/1"
 
@@ -75,6 +78,13 @@ class Tally:
         cx = np.floor(np.asarray(x, dtype=np.float64) / size).astype(np.int64)
         cy = np.floor(np.asarray(y, dtype=np.float64) / size).astype(np.int64)
         self.cells.update(zip(cx.tolist(), cy.tolist(), strict=True))
+
+    def add_trace(self, tr: Trace, size: float) -> None:
+        """`add_steps` for the `tr.n` iterations of a `Driver.run` (training's and eval's)."""
+        n, rows = tr.n, tr.after
+        self.add_steps(
+            tr.behaviour[:n], tr.collisions, tr.captures, tr.moved[:n], rows[:, 0], rows[:, 1], size
+        )
 
     def row(self) -> dict[str, Any]:
         """The metrics.csv / eval columns of this tally (cells as a count)."""

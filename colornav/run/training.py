@@ -237,8 +237,8 @@ def train(
             run_dir / rundir.COMMAND,
             (command or f"colornav.run.training.train({scenario.name!r}, seed={seed})") + "\n",
         )
-        brain_rng, world_rng = seed_streams(seed)
-        brain = new_brain(scenario, brain_rng)
+        rngs = seed_streams(seed)  # (brain, world)
+        brain = new_brain(scenario, rngs[0])
         rundir.write_meta(
             run_dir,
             {
@@ -260,20 +260,7 @@ def train(
                 "resumes": [],
             },
         )
-        r = Run(
-            run_dir=run_dir,
-            scenario=scenario,
-            scenario_yaml=text,
-            scenario_hash=s_hash,
-            seed=seed,
-            brain=brain,
-            brain_rng=brain_rng,
-            world_rng=world_rng,
-            checkpoint_every=checkpoint_every,
-            window_size=window,
-            metrics=rundir.CsvLog(run_dir / rundir.METRICS, rundir.METRICS_COLUMNS),
-            events=rundir.CsvLog(run_dir / rundir.EVENTS, rundir.EVENTS_COLUMNS),
-        )
+        r = Run.open(run_dir, scenario, text, s_hash, seed, brain, rngs, checkpoint_every, window)
         return _execute(r, progress, handle_signals)
 
 
