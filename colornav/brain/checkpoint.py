@@ -135,14 +135,3 @@ def load_checkpoint(
     }
     return brain, extra
 
-
-def load_brain(
-    path: str | os.PathLike[str],
-    params: BrainParams | None = None,
-    n_sensors: int | None = None,
-    max_turn: float | None = None,
-    rng: np.random.Generator | None = None,
-    fov: float | None = None,
-) -> Brain:
-    """The brain of a checkpoint; see `load_checkpoint` for the checks."""
-    return load_checkpoint(path, params, n_sensors, max_turn, rng, fov)[0]

@@ -14,7 +14,7 @@ from __future__ import annotations
 import itertools
 import json
 from collections import Counter
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +22,7 @@ from colornav.brain.params import switch_preset
 from colornav.run import rundir
 from colornav.scenario import ScenarioError, apply_overrides, load_scenario, parse_override
 from colornav.store import atomic
-from colornav.sweep.engine import run_jobs as engine_run_jobs
+from colornav.sweep.engine import run_jobs  # Dask is imported when it runs
 from colornav.sweep.job import (
     AGENT_PREFIXES,
     FAULT_ENV,
@@ -241,21 +241,7 @@ def build_jobs(
     return jobs
 
 
-# --------------------------------------------------------------------------- driver and summary
-
-
-def run_jobs(
-    jobs: Sequence[Job],
-    workers: int | None = None,
-    scheduler: str | None = None,
-    retries: int = 2,
-    progress: bool = True,
-    quiet: bool = False,
-    fn: Callable[[Job], dict[str, Any]] | None = None,
-) -> list[dict[str, Any]]:
-    """Run the jobs on Dask (see `colornav.sweep.engine.run_jobs`); records in job order."""
-
-    return engine_run_jobs(jobs, workers, scheduler, retries, progress, quiet, fn)
+# --------------------------------------------------------------------------- summary
 
 
 TAIL_COLUMNS = ("status", "attempts", "error", "run_dir")

@@ -22,7 +22,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from colornav.brain.checkpoint import load_brain
+from colornav.brain.checkpoint import load_checkpoint
 from colornav.run import rundir
 from colornav.run.evaluate import evaluate
 from colornav.run.lock import FolderLock
@@ -289,7 +289,7 @@ def _evaluate(job: Job, run_dir: Path) -> dict[str, Any]:
     if job.eval_text is not None:
         agent = {k: v for k, v in job.overrides if k.startswith(AGENT_PREFIXES)}
         target = apply_overrides(parse_scenario(job.eval_text, str(job.eval_source)), agent)
-    brain = load_brain(run_dir / rundir.FINAL_CHECKPOINT)
+    brain = load_checkpoint(run_dir / rundir.FINAL_CHECKPOINT)[0]
     # The control is the very brain this training started from, learning nothing.
     control = untrained_brain(trained_scenario, job.seed)
     return {

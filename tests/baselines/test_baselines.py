@@ -20,7 +20,7 @@ from colornav.baselines.braitenberg import BraitenbergAgent, hue_codes
 from colornav.baselines.compare import run_agent, run_baselines, run_online
 from colornav.baselines.curves import CurveRecorder, Targets, final_rate, seed_summary
 from colornav.baselines.summary import CURVES, SUMMARY_CSV, SUMMARY_JSON, summarise
-from colornav.brain.checkpoint import load_brain
+from colornav.brain.checkpoint import load_checkpoint
 from colornav.cli.main import app
 from colornav.conventions import NO_HUE
 from colornav.envs import ColorNavEnv
@@ -108,7 +108,7 @@ def test_paper_agent_through_the_env_matches_train(ring: Scenario, tmp_path: Pat
     assert [int(r["collisions"]) for r in rows] == [r["collisions"] for r in curve]
     assert sum(r["collisions"] for r in curve) > 0  # the comparison is not vacuous
     # Not just the same counts: bit for bit the same learned state as train's final brain.
-    trained = load_brain(run / rundir.FINAL_CHECKPOINT)
+    trained = load_checkpoint(run / rundir.FINAL_CHECKPOINT)[0]
     mine, theirs = agent.brain.state_dict(), trained.state_dict()
     assert mine.keys() == theirs.keys()
     for k in mine:

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from colornav.brain import Brain, BrainParams, preset_params
-from colornav.brain.checkpoint import load_brain, load_checkpoint, save_brain
+from colornav.brain.checkpoint import load_checkpoint, save_brain
 from colornav.store.npz import CheckpointError, load_npz, save_npz
 
 N = 67
@@ -142,15 +142,15 @@ def test_mismatched_configuration_is_refused(tmp_path: Path) -> None:
     b = trained_brain()
     p = tmp_path / "brain.npz"
     save_brain(p, b)
-    assert load_brain(p, params=BrainParams(), n_sensors=N, max_turn=15.0).steps == b.steps
+    assert load_checkpoint(p, params=BrainParams(), n_sensors=N, max_turn=15.0)[0].steps == b.steps
     with pytest.raises(CheckpointError, match="configuration mismatch"):
-        load_brain(p, params=BrainParams(eta=0.3))
+        load_checkpoint(p, params=BrainParams(eta=0.3))
     with pytest.raises(CheckpointError, match="configuration mismatch"):
-        load_brain(p, params=preset_params("literal"))
+        load_checkpoint(p, params=preset_params("literal"))
     with pytest.raises(CheckpointError, match="configuration mismatch"):
-        load_brain(p, n_sensors=65)
+        load_checkpoint(p, n_sensors=65)
     with pytest.raises(CheckpointError, match="configuration mismatch"):
-        load_brain(p, max_turn=10.0)
+        load_checkpoint(p, max_turn=10.0)
 
 
 def _rewrite(p: Path, **changes: np.ndarray | None) -> None:
@@ -184,7 +184,7 @@ def test_damaged_brain_checkpoints_are_refused(tmp_path: Path, change: dict, mat
     save_brain(p, trained_brain())
     _rewrite(p, **change)
     with pytest.raises(CheckpointError, match=match) as info:
-        load_brain(p)
+        load_checkpoint(p)
     assert str(p) in str(info.value)
 
 
@@ -196,7 +196,7 @@ def test_tampered_params_are_caught_by_the_hash(tmp_path: Path) -> None:
     text = json.dumps(params).encode()
     _rewrite(p, params_json=np.frombuffer(text, dtype=np.uint8))
     with pytest.raises(CheckpointError, match="config_hash does not match"):
-        load_brain(p)
+        load_checkpoint(p)
 
 
 def test_load_state_dict_refuses_without_half_loading() -> None:

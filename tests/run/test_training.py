@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from colornav.brain.checkpoint import load_brain
+from colornav.brain.checkpoint import load_checkpoint
 from colornav.run import rundir, training
 from colornav.run.checkpoint import read_checkpoint
 from colornav.run.evaluate import KEYS, evaluate
@@ -108,7 +108,7 @@ def test_eval_with_learning_reproduces_training(run: Path, multi: Scenario) -> N
         ):
             assert e[key] == int(p[key]), key
     # The final brain is the final checkpoint's.
-    final = load_brain(run / rundir.FINAL_CHECKPOINT)
+    final = load_checkpoint(run / rundir.FINAL_CHECKPOINT)[0]
     trained = read_checkpoint(run / rundir.FINAL_CHECKPOINT).brain
     for k, v in final.state_dict().items():
         assert np.array_equal(v, trained.state_dict()[k])
