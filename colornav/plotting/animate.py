@@ -34,7 +34,13 @@ from colornav.plotting.runs import (
     plural,
     read_trajectory,
 )
-from colornav.plotting.scene import NOTHING_GREY, ROBOT_COLOUR, edge_colour, fill_colour
+from colornav.plotting.scene import (
+    NOTHING_GREY,
+    ROBOT_COLOUR,
+    edge_colour,
+    fill_colour,
+    frame_arena,
+)
 from colornav.run import rundir
 from colornav.scenario import Scenario, StageSpec
 from colornav.store import atomic
@@ -137,12 +143,7 @@ class _Scene:
         self.robot = Wedge((0, 0), r, -90, 90, fc=ROBOT_COLOUR, ec="k", zorder=10)
         ax.add_patch(self.disc)
         ax.add_patch(self.robot)
-        margin = 0.03 * max(w, h)
-        ax.set_xlim(-margin, w + margin)
-        ax.set_ylim(-margin, h + margin)
-        ax.set_aspect("equal")
-        ax.set_xlabel("x (distance units)")
-        ax.set_ylabel("y (distance units)")
+        frame_arena(ax, w, h)
         self.title = ax.set_title("", fontsize=9)
         # Drawn every frame: what moves, and the targets that vanish when captured.
         self.moving: list[Any] = [

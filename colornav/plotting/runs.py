@@ -284,6 +284,19 @@ def plot_learning_curves(run_dir: Path, scenario: Scenario, out: Path) -> Path:
 # --------------------------------------------------------------------------- brain state
 
 
+def _unit_heatmap(ax: Axes, data: np.ndarray, cmap: str) -> Any:
+    """`data` (values in [0, 1]) as an image, row 0 at the bottom, one cell per entry."""
+    return ax.imshow(
+        data,
+        origin="lower",
+        aspect="auto",
+        cmap=cmap,
+        vmin=0.0,
+        vmax=1.0,
+        interpolation="nearest",
+    )
+
+
 def plot_brain(run_dir: Path, scenario: Scenario, out: Path) -> Path:
 
     ck = read_checkpoint(Path(run_dir) / rundir.FINAL_CHECKPOINT)
@@ -299,15 +312,7 @@ def plot_brain(run_dir: Path, scenario: Scenario, out: Path) -> Path:
     )
     ticks = np.unique(np.linspace(0, q - 1, min(q, 9)).round().astype(int))
     for ax, data, title, unit in panels:
-        im = ax.imshow(
-            data,
-            origin="lower",
-            aspect="auto",
-            cmap="viridis",
-            vmin=0.0,
-            vmax=1.0,
-            interpolation="nearest",
-        )
+        im = _unit_heatmap(ax, data, "viridis")
         ax.set_title(title, fontsize=10)
         ax.set_xticks(ticks, [f"{angles[i]:.0f}" for i in ticks])
         ax.set_xlabel("column: sensor direction (deg, - = right, + = left)")
@@ -315,15 +320,7 @@ def plot_brain(run_dir: Path, scenario: Scenario, out: Path) -> Path:
         fig.colorbar(im, ax=ax, label=unit)
     ax = axes[1, 1]
     act = b.actuator_weights
-    im = ax.imshow(
-        act,
-        origin="lower",
-        aspect="auto",
-        cmap="magma",
-        vmin=0.0,
-        vmax=1.0,
-        interpolation="nearest",
-    )
+    im = _unit_heatmap(ax, act, "magma")
     ax.axvline(q - 0.5, color="w", lw=1.0)
     ax.set_xticks([q / 2 - 0.5, 1.5 * q - 0.5], ["AR inputs (columns)", "RR inputs (columns)"])
     rows = np.unique(np.linspace(0, len(b.directions) - 1, min(len(b.directions), 7)).round())

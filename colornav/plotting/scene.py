@@ -88,6 +88,16 @@ def _legend_handles(classes: Sequence[tuple[str, ClassSpec]]) -> list[Any]:
     return handles
 
 
+def frame_arena(ax: Axes, w: float, h: float) -> None:
+    """Axes for a w x h arena: a 3 % margin around it, equal scales, labelled in distance units."""
+    margin = 0.03 * max(w, h)
+    ax.set_xlim(-margin, w + margin)
+    ax.set_ylim(-margin, h + margin)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (distance units)")
+    ax.set_ylabel("y (distance units)")
+
+
 def draw_scene(
     ax: Axes,
     world: World,
@@ -154,12 +164,7 @@ def draw_scene(
     ax.add_patch(
         Wedge((x, y), r, heading - 90.0, heading + 90.0, fc=ROBOT_COLOUR, ec="k", lw=0.8, zorder=6)
     )
-    margin = 0.03 * max(w, h)
-    ax.set_xlim(-margin, w + margin)
-    ax.set_ylim(-margin, h + margin)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (distance units)")
-    ax.set_ylabel("y (distance units)")
+    frame_arena(ax, w, h)
     if title:
         ax.set_title(title, fontsize=10)
     if legend:
