@@ -7,11 +7,12 @@ capture_input "previous". `Brain.step` does exactly this in NumPy; here it runs 
 between and writes into the brain's preallocated buffers (nothing is allocated per iteration).
 
 Bit-identity with the NumPy reference: every piece is the twin already used (and tested) step by
-step (`colornav.brain.compiled`: column inputs, winners with their near-tie rule, (3), (9)), or
-follows the reference's own fixed order: (6)-(7) in `colornav.brain.actuator` sum in index order
-and take libm's tanh, which is what `actuator_turn` does. On a near-tie of distances or a
-non-finite input `quiet_step` returns NaN *before changing any state*, and the Brain runs the
-NumPy step for that iteration.
+step (`colornav.brain.compiled`: column inputs, the map step (9); `colornav.brain.equations`: the
+winners (2)/(4), whose distances are summed in the reference's own order so that no near-tie
+rule is needed, (3), (5)), or follows the reference's own fixed order: (6)-(7) in
+`colornav.brain.actuator` sum in index order and take libm's tanh, which is what `actuator_turn`
+does. On a NaN distance or a non-finite input `quiet_step` returns NaN *before changing any
+state*, and the Brain runs the NumPy step for that iteration (which decides it, or raises).
 
 Only options listed in QUIET_OPTIONS (with the values given there) may change a quiet
 iteration; the Brain uses this kernel only when its parameters take those values
