@@ -134,4 +134,3 @@ def load_checkpoint(
         k: a for k, a in data.items() if not k.startswith(BRAIN_PREFIX) and k not in _META_KEYS
     }
     return brain, extra
-
