@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from colornav.conventions import CONTACT_EPS, CONTACT_TOL, NO_HUE
 from colornav.world import kernels
-from colornav.world.contact import closest_points, swept_disc_hits
+from colornav.world.contact import barrier_time, closest_points, swept_disc_hits
 from colornav.world.geometry import ObjectTable, build_objects, extract_edges, reference_cast
 from colornav.world.sensors import (
     ENDPOINT_TOL,
@@ -290,20 +290,6 @@ class World:
         return Observation(distance=distance, hue=hue, contact=contact)
 
     # -- motion ------------------------------------------------------------------------------
-    def _barrier_free(self, x: float, y: float, dx: float, dy: float) -> float:
-        """Travel until the disc reaches the arena edge (the invisible barrier without walls)."""
-        r, (w, h) = self.radius, self.size
-        t = math.inf
-        if dx > 0.0:
-            t = min(t, (w - r - x) / dx)
-        elif dx < 0.0:
-            t = min(t, (x - r) / -dx)
-        if dy > 0.0:
-            t = min(t, (h - r - y) / dy)
-        elif dy < 0.0:
-            t = min(t, (y - r) / -dy)
-        return max(t, 0.0)
-
     def _touch(
         self, x: float, y: float, heading_rad: float, cand: NDArray[np.int64] | None = None
     ) -> tuple[NDArray[np.int64], int, int] | None:
@@ -345,7 +331,7 @@ class World:
         if cand.size:
             t_free = float(swept_disc_hits(x, y, dx, dy, self.radius, self._seg_t[cand].T).min())
         if self._barrier:
-            t_free = min(t_free, self._barrier_free(x, y, dx, dy))
+            t_free = min(t_free, barrier_time(x, y, dx, dy, self.radius, *self.size))
         # Stop CONTACT_EPS short of the touching point; a gap of no more than that is kept, not
         # crept into by rounding-sized moves.
         moved = min(self.speed, t_free - CONTACT_EPS)

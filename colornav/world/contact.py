@@ -6,10 +6,30 @@ Edges come as kernel rows `(ax, ay, ex, ey, |e|)` (see `colornav.world.sensors`)
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
+
+
+def barrier_time(
+    x: float, y: float, dx: float, dy: float, radius: float, w: float, h: float
+) -> float:
+    """How far the disc at (x, y) moves along unit direction (dx, dy) before it touches the box
+    (0, 0)-(w, h) from inside (0 when already there): the invisible barrier of an arena without
+    walls. Scalar code that numba compiles as it is: `kernels.move` calls this same function."""
+    t = math.inf
+    if dx > 0.0:
+        t = min(t, (w - radius - x) / dx)
+    elif dx < 0.0:
+        t = min(t, (x - radius) / -dx)
+    if dy > 0.0:
+        t = min(t, (h - radius - y) / dy)
+    elif dy < 0.0:
+        t = min(t, (y - radius) / -dy)
+    return max(t, 0.0)
 
 
 def swept_disc_hits(

@@ -23,6 +23,7 @@ import numpy as np
 
 from colornav.jit import ENV_VAR, HAVE_NUMBA, KERNELS, jit_inline, resolve_kernel
 from colornav.jit import jit as _jit
+from colornav.world.contact import barrier_time
 
 __all__ = [
     "ENV_VAR",
@@ -287,24 +288,8 @@ def _swept(
     return min(t_best, t_end)
 
 
-@jit_inline
-def _barrier_time(
-    x: float, y: float, dx: float, dy: float, radius: float, barrier: np.ndarray
-) -> float:
-    """How far the disc at (x, y) moves along (dx, dy) before it touches the box (0, 0)-(w, h)
-    with (w, h) = barrier[:2] from inside (0 when already there)."""
-    w = barrier[0]
-    h = barrier[1]
-    tb = math.inf
-    if dx > 0.0:
-        tb = min(tb, (w - radius - x) / dx)
-    elif dx < 0.0:
-        tb = min(tb, (x - radius) / -dx)
-    if dy > 0.0:
-        tb = min(tb, (h - radius - y) / dy)
-    elif dy < 0.0:
-        tb = min(tb, (y - radius) / -dy)
-    return max(tb, 0.0)
+# The barrier distance is the NumPy world's own scalar function, compiled (one definition).
+_barrier_time = jit_inline(barrier_time)
 
 
 @_jit
@@ -361,7 +346,7 @@ def move(
                     n_cand += 1
                     t_free = min(t_free, _swept(x, y, dx, dy, radius, packed, k))
     if barrier[2] > 0.0:
-        t_free = min(t_free, _barrier_time(x, y, dx, dy, radius, barrier))
+        t_free = min(t_free, _barrier_time(x, y, dx, dy, radius, barrier[0], barrier[1]))
     moved = min(speed, t_free - contact_eps)
     if moved < contact_eps:
         moved = 0.0
