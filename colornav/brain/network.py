@@ -304,7 +304,7 @@ class Brain:
             if turn == turn:
                 self.quiet_done(1, turn)
                 return turn
-            # NaN: a NaN distance or a non-finite input; the step below decides (or raises)
+            # NaN: a near-tie or a non-finite input; the step below decides (or raises)
         self._check_finite(distance, hue, contact, innate)
         p = self.params
         x_d, x_h, silent = self._inputs(distance, hue)
