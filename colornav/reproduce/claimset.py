@@ -28,6 +28,7 @@ from colornav.reproduce.claims import (
     share,
     verdict,
 )
+from colornav.reproduce.metrics_heldout import heldout_seed_metrics
 from colornav.reproduce.plan import CONTROL, METRIC_NEEDS, PER_STAGE, ClaimSpec, LoadedProtocol
 
 CONTROL_LABEL = "untrained control (the same seed's initial brain, learning off)"
@@ -178,6 +179,18 @@ METRICS: dict[str, Callable[[Metrics], Any]] = {
     "alone_captured": _per_stage("alone"),
     "nearest_first_pairs": _pairs(captured_only=False),
     "nearest_first_captured_pairs": _pairs(captured_only=True),
+    # issue 15, item 5: the held-out worlds (colornav.reproduce.metrics_heldout)
+    "heldout_collision_ratio": lambda ms: _with(
+        _col(ms, "heldout_collision_ratio"),
+        trained=_cols(ms, "heldout_trained_collisions_per_1000"),
+        control=_cols(ms, "heldout_control_collisions_per_1000"),
+    ),
+    "heldout_capture_ratio": lambda ms: _with(
+        _col(ms, "heldout_capture_ratio"),
+        trained=_cols(ms, "heldout_trained_captures_per_1000"),
+        control=_cols(ms, "heldout_control_captures_per_1000"),
+        **{"count ratio": _cols(ms, "heldout_capture_count_ratio")},
+    ),
 }
 STATS: dict[str, Callable[[Any], float] | None] = {"median": None, "share": share, "pooled": None}
 
@@ -196,7 +209,7 @@ def metrics_of(records: Sequence[dict[str, Any]], who: str = "trained") -> list[
                 for role, entries in r["tests"].items()
             }
             r = {**r, "tests": tests}
-        out.append({**seed_metrics(r), "seed": r["seed"]})
+        out.append({**seed_metrics(r), **heldout_seed_metrics(r), "seed": r["seed"]})
     return out
 
 
@@ -207,7 +220,9 @@ def _series(spec: ClaimSpec, ms: Metrics) -> dict[str | None, Series]:
     got = METRICS[spec.metric](ms)
     if spec.metric in PER_STAGE:
         return {str(k): v for k, v in got.items()}
-    return {None: got}
+    # no seed has the metric at all: the brain was not run on its test world (e.g. a record
+    # without the held-out test), so there is no claim, as for a variant that was not run
+    return {None: got} if got.seeds else {}
 
 
 def _claim_id(spec: ClaimSpec, stage: str | None) -> str:

@@ -50,6 +50,9 @@ METRIC_NEEDS: dict[str, tuple[str, str]] = {
     "alone_captured": ("spatial", "share"),
     "nearest_first_pairs": ("spatial", "pooled"),
     "nearest_first_captured_pairs": ("spatial", "pooled"),
+    # issue 15, item 5: the held-out worlds (colornav.reproduce.metrics_heldout)
+    "heldout_collision_ratio": ("heldout", "median"),
+    "heldout_capture_ratio": ("heldout", "median"),
 }
 PER_STAGE = {"nearest_first", "alone_captured"}  # one claim per spatial stage of that kind
 

@@ -38,7 +38,8 @@ variants:
   main:
     label: "{preset} preset"
     train: [../corridors.yaml, ../targets.yaml]
-    tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml}
+    tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml,
+            heldout: heldout/shipped-hues.yaml}
   u-frozen:
     label: "ablation: PI proximity learning off (u frozen at u(0), eq. 10 off)"
     brain: {ablation: proximity_frozen}
@@ -53,11 +54,13 @@ variants:
     label: "ablation: CI/AR/RR learning off"
     brain: {ablation: colour}
     train: [../corridors.yaml, ../targets.yaml]
-    tests: {targets: ../targets.yaml, spatial: ../spatial.yaml}
+    tests: {targets: ../targets.yaml, spatial: ../spatial.yaml,
+            heldout: heldout/shipped-hues.yaml}
   corridors-only:
     label: "null: trained on the corridors only (never touched a target)"
     train: [../corridors.yaml]
-    tests: {targets: ../targets.yaml, spatial: ../spatial.yaml}
+    tests: {targets: ../targets.yaml, spatial: ../spatial.yaml,
+            heldout: heldout/shipped-hues.yaml}
   swapped:
     label: "hue meanings swapped (swapped.yaml)"
     train: [../swapped.yaml]
@@ -69,7 +72,42 @@ variants:
     inherit: false
     skip_when_preset: literal
     train: [../corridors.yaml, ../targets.yaml]
-    tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml}
+    tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml,
+            heldout: heldout/shipped-hues.yaml}
+  # issue 15, item 5: fresh brains learning one held-out world from scratch (heldout/README.md)
+  scratch-maze:
+    label: "fresh {preset} brain learning the held-out maze from scratch"
+    train: [heldout/maze.yaml]
+    tests: {heldout: heldout/maze-targets.yaml}
+  scratch-hall:
+    label: "fresh {preset} brain learning the held-out hall from scratch"
+    train: [heldout/hall.yaml]
+    tests: {heldout: heldout/hall-targets.yaml}
+  scratch-octagon:
+    label: "fresh {preset} brain learning the held-out octagon from scratch"
+    train: [heldout/octagon.yaml]
+    tests: {heldout: heldout/octagon-targets.yaml}
+  scratch-maze-literal:
+    label: "null: fresh literal-preset brain learning the held-out maze from scratch"
+    brain: {preset: literal}
+    inherit: false
+    skip_when_preset: literal
+    train: [heldout/maze.yaml]
+    tests: {heldout: heldout/maze-targets.yaml}
+  scratch-hall-literal:
+    label: "null: fresh literal-preset brain learning the held-out hall from scratch"
+    brain: {preset: literal}
+    inherit: false
+    skip_when_preset: literal
+    train: [heldout/hall.yaml]
+    tests: {heldout: heldout/hall-targets.yaml}
+  scratch-octagon-literal:
+    label: "null: fresh literal-preset brain learning the held-out octagon from scratch"
+    brain: {preset: literal}
+    inherit: false
+    skip_when_preset: literal
+    train: [heldout/octagon.yaml]
+    tests: {heldout: heldout/octagon-targets.yaml}
 
 # claims 1-5 of `main` are also evaluated on this variant (claims_literal.json)
 side_by_side: literal
@@ -282,3 +320,172 @@ claims:
     direction: "<="
     nulls: [literal]
     references: [main]
+  # issue 15, item 5: held-out worlds and hue pairs (scenarios/reproduce/heldout/, never used
+  # to choose anything). Thresholds are those of the main claims (2, 3b, 1a), not tuned here.
+  - id: "heldout-avoidance"
+    group: "heldout"
+    paper: &paperH >-
+      "... evidence the generalization capacity for navigation in distinct environments."
+    statement: >-
+      Held-out geometry: in the held-out worlds' target stages with the shipped hues, learning
+      off, the brain trained on the shipped curriculum has at most 50% of the control's
+      collisions (claim 2's threshold)
+    metric: heldout_collision_ratio
+    description: >-
+      median over seeds of (collisions trained + 1) / (collisions control + 1), summed over the
+      target stages of heldout/shipped-hues.yaml (maze, hall, octagon)
+    variant: main
+    test: heldout
+    threshold: 0.5
+    direction: "<="
+    nulls: [literal]
+  - id: "heldout-seeking"
+    group: "heldout"
+    paper: *paperH
+    statement: >-
+      Held-out geometry: in the held-out worlds with the shipped hues, learning off, the trained
+      brain's capture rate is at least 3x the control's (claim 3b's threshold)
+    metric: heldout_capture_ratio
+    description: >-
+      median over seeds of [(captures + 1) per iteration with a target left] trained / the same
+      for the control, over the target stages of heldout/shipped-hues.yaml
+    variant: main
+    test: heldout
+    threshold: 3.0
+    direction: ">="
+    nulls: [no-colour, corridors-only, literal]
+  - id: "heldout-learning-maze"
+    group: "heldout"
+    paper: *paperH
+    statement: >-
+      Learning from scratch in the held-out maze (its own hues): the last training pass has at
+      most 25% of the first pass's collisions per 1000 iterations (claim 1a's threshold)
+    metric: last_over_first
+    description: >-
+      median over seeds of (collisions/1000, last pass) / (collisions/1000, first pass) of
+      heldout/maze.yaml (first: explore, no targets; last: the target stage)
+    variant: scratch-maze
+    test: training
+    threshold: 0.25
+    direction: "<="
+    nulls: [scratch-maze-literal]
+  - id: "heldout-avoidance-maze"
+    group: "heldout"
+    paper: *paperH
+    statement: >-
+      Learning from scratch in the held-out maze: then, learning off, its target stage has at
+      most 50% of the untrained control's collisions (claim 2's threshold)
+    metric: heldout_collision_ratio
+    description: >-
+      median over seeds of (collisions trained + 1) / (collisions control + 1) in
+      heldout/maze-targets.yaml (the control is the same seed's initial brain)
+    variant: scratch-maze
+    test: heldout
+    threshold: 0.5
+    direction: "<="
+    nulls: [scratch-maze-literal]
+  - id: "heldout-seeking-maze"
+    group: "heldout"
+    paper: *paperH
+    statement: >-
+      Learning from scratch in the held-out maze: then, learning off, its capture rate is at
+      least 3x the control's (claim 3b's threshold)
+    metric: heldout_capture_ratio
+    description: >-
+      median over seeds of [(captures + 1) per iteration with a target left] trained / the same
+      for the control, in heldout/maze-targets.yaml
+    variant: scratch-maze
+    test: heldout
+    threshold: 3.0
+    direction: ">="
+    nulls: [scratch-maze-literal]
+  - id: "heldout-learning-hall"
+    group: "heldout"
+    paper: *paperH
+    statement: >-
+      Learning from scratch in the held-out hall (its own hues): the last training pass has at
+      most 25% of the first pass's collisions per 1000 iterations (claim 1a's threshold)
+    metric: last_over_first
+    description: >-
+      median over seeds of (collisions/1000, last pass) / (collisions/1000, first pass) of
+      heldout/hall.yaml (first: explore, no targets; last: the target stage)
+    variant: scratch-hall
+    test: training
+    threshold: 0.25
+    direction: "<="
+    nulls: [scratch-hall-literal]
+  - id: "heldout-avoidance-hall"
+    group: "heldout"
+    paper: *paperH
+    statement: >-
+      Learning from scratch in the held-out hall: then, learning off, its target stage has at
+      most 50% of the untrained control's collisions (claim 2's threshold)
+    metric: heldout_collision_ratio
+    description: >-
+      median over seeds of (collisions trained + 1) / (collisions control + 1) in
+      heldout/hall-targets.yaml (the control is the same seed's initial brain)
+    variant: scratch-hall
+    test: heldout
+    threshold: 0.5
+    direction: "<="
+    nulls: [scratch-hall-literal]
+  - id: "heldout-seeking-hall"
+    group: "heldout"
+    paper: *paperH
+    statement: >-
+      Learning from scratch in the held-out hall: then, learning off, its capture rate is at
+      least 3x the control's (claim 3b's threshold)
+    metric: heldout_capture_ratio
+    description: >-
+      median over seeds of [(captures + 1) per iteration with a target left] trained / the same
+      for the control, in heldout/hall-targets.yaml
+    variant: scratch-hall
+    test: heldout
+    threshold: 3.0
+    direction: ">="
+    nulls: [scratch-hall-literal]
+  - id: "heldout-learning-octagon"
+    group: "heldout"
+    paper: *paperH
+    statement: >-
+      Learning from scratch in the held-out octagon (its own hues): the last training pass has at
+      most 25% of the first pass's collisions per 1000 iterations (claim 1a's threshold)
+    metric: last_over_first
+    description: >-
+      median over seeds of (collisions/1000, last pass) / (collisions/1000, first pass) of
+      heldout/octagon.yaml (first: explore, no targets; last: the target stage)
+    variant: scratch-octagon
+    test: training
+    threshold: 0.25
+    direction: "<="
+    nulls: [scratch-octagon-literal]
+  - id: "heldout-avoidance-octagon"
+    group: "heldout"
+    paper: *paperH
+    statement: >-
+      Learning from scratch in the held-out octagon: then, learning off, its target stage has at
+      most 50% of the untrained control's collisions (claim 2's threshold)
+    metric: heldout_collision_ratio
+    description: >-
+      median over seeds of (collisions trained + 1) / (collisions control + 1) in
+      heldout/octagon-targets.yaml (the control is the same seed's initial brain)
+    variant: scratch-octagon
+    test: heldout
+    threshold: 0.5
+    direction: "<="
+    nulls: [scratch-octagon-literal]
+  - id: "heldout-seeking-octagon"
+    group: "heldout"
+    paper: *paperH
+    statement: >-
+      Learning from scratch in the held-out octagon: then, learning off, its capture rate is at
+      least 3x the control's (claim 3b's threshold)
+    metric: heldout_capture_ratio
+    description: >-
+      median over seeds of [(captures + 1) per iteration with a target left] trained / the same
+      for the control, in heldout/octagon-targets.yaml
+    variant: scratch-octagon
+    test: heldout
+    threshold: 3.0
+    direction: ">="
+    nulls: [scratch-octagon-literal]

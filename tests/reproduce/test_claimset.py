@@ -281,6 +281,18 @@ REGISTERED = {
     "6a": ("nearest_first_pairs", "u-frozen", 0.65, "<="),
     "6a-distance": ("nearest_first_captured_pairs", "no-proximity", 0.65, "<="),
     "6b": ("discrimination_ratio", "no-colour", 2.0, "<="),
+    # issue 15, item 5 (tests/reproduce/test_heldout.py)
+    "heldout-avoidance": ("heldout_collision_ratio", "main", 0.5, "<="),
+    "heldout-seeking": ("heldout_capture_ratio", "main", 3.0, ">="),
+    **{
+        f"heldout-{kind}-{w}": (metric, f"scratch-{w}", threshold, direction)
+        for w in ("maze", "hall", "octagon")
+        for kind, metric, threshold, direction in (
+            ("learning", "last_over_first", 0.25, "<="),
+            ("avoidance", "heldout_collision_ratio", 0.5, "<="),
+            ("seeking", "heldout_capture_ratio", 3.0, ">="),
+        )
+    },
 }
 
 

@@ -3,6 +3,7 @@ per problem, and --seeds names the protocol's seed sets."""
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 import pytest
@@ -99,6 +100,7 @@ def test_protocol_worlds_resolve_beside_the_file(tmp_path: Path) -> None:
     )
     for f in PROTOCOL.parent.parent.glob("*.yaml"):
         (tmp_path / f.name).write_text(f.read_text())
+    shutil.copytree(PROTOCOL.parent / "heldout", tmp_path / "w" / "heldout")  # issue 15, item 5
     vs2 = variants(protocol=load_protocol(tmp_path / "w" / "p.yaml"))
     assert Path(vs2[0].train[0]) == tmp_path / "corridors.yaml"
 
