@@ -363,7 +363,7 @@ claims:
     metric: last_over_first
     description: >-
       median over seeds of (collisions/1000, last pass) / (collisions/1000, first pass) of
-      heldout/maze.yaml (first: explore, no targets; last: the target stage)
+      heldout/maze.yaml (first and last pass: the explore world, no targets)
     variant: scratch-maze
     test: training
     threshold: 0.25
@@ -408,7 +408,7 @@ claims:
     metric: last_over_first
     description: >-
       median over seeds of (collisions/1000, last pass) / (collisions/1000, first pass) of
-      heldout/hall.yaml (first: explore, no targets; last: the target stage)
+      heldout/hall.yaml (first and last pass: the explore world, no targets)
     variant: scratch-hall
     test: training
     threshold: 0.25
@@ -453,7 +453,7 @@ claims:
     metric: last_over_first
     description: >-
       median over seeds of (collisions/1000, last pass) / (collisions/1000, first pass) of
-      heldout/octagon.yaml (first: explore, no targets; last: the target stage)
+      heldout/octagon.yaml (first and last pass: the explore world, no targets)
     variant: scratch-octagon
     test: training
     threshold: 0.25

@@ -66,8 +66,13 @@ def test_every_held_out_file_says_it_is_held_out_and_loads() -> None:
 @pytest.mark.parametrize("world", WORLDS)
 def test_a_world_is_an_explore_stage_then_the_same_world_with_targets(world: str) -> None:
     s = load_scenario(HELD / f"{world}.yaml")
-    explore, targets = s.curriculum
-    assert (explore.name, targets.name) == (f"{world}-explore", f"{world}-targets")
+    explore, targets, final = s.curriculum
+    assert [st.name for st in s.curriculum] == [
+        f"{world}-{k}" for k in ("explore", "targets", "explore-final")
+    ]
+    assert [st.repeat for st in s.curriculum] == [2, 2, 1]
+    # the last pass is in the first pass's world (first against last: like with like)
+    assert (final.world, final.start) == (explore.world, explore.start)
     assert _objects(explore, s, "attractive") == []
     assert explore.world.size == targets.world.size and explore.start == targets.start
     assert _objects(explore, s, "repulsive") == _objects(targets, s, "repulsive")
@@ -336,8 +341,8 @@ def test_a_scratch_job_trains_on_its_world_and_tests_its_target_stage(tmp_path: 
     }
     rec = run_protocol(prot, 3, tmp_path, lambda *_: False)
     stages = [p["stage"] for p in rec["train"]]
-    assert stages == ["octagon-explore"] * 3 + ["octagon-targets"] * 2
-    assert all(p["captures"] == 0 for p in rec["train"][:3])  # nothing to capture there
+    assert stages == ["octagon-explore"] * 2 + ["octagon-targets"] * 2 + ["octagon-explore-final"]
+    assert all(rec["train"][k]["captures"] == 0 for k in (0, 1, 4))  # nothing to capture there
     (entry,) = rec["tests"][HELDOUT]
     assert entry["stage"] == "octagon-targets" and entry["targets"] == 5
     m = heldout_seed_metrics(rec)

@@ -2,7 +2,8 @@
 # world was picked on it); it only tests. An open hall with scattered pillars of several shapes
 # and sizes, unlike the shipped corridors. Hues unlike the shipped pair: purple (0.8) repels,
 # teal (0.5) attracts. Curriculum for a fresh brain learning from scratch: explore the hall
-# without targets, then the hall with targets, some larger than the smallest pillars.
+# without targets (2 passes), the hall with targets, some larger than the smallest pillars (2),
+# the hall without targets again (1).
 name: heldout-hall
 description: Held-out open hall with scattered pillars; purple repels, teal attracts.
 classes:
@@ -11,9 +12,9 @@ classes:
 curriculum:
   - name: hall-explore
     iterations: 2000
-    repeat: 3
+    repeat: 2
     start: {x: 3, y: 15, heading: 0}
-    world:
+    world: &hall-world
       size: [40, 30]
       walls: obstacle
       objects:
@@ -26,3 +27,10 @@ curriculum:
         - {id: p7, class: obstacle, polygon: [[33, 22], [36, 22], [34.5, 26]]}
         - {id: p8, class: obstacle, circle: {center: [5, 26], radius: 0.7}}
   - include: hall-targets.yaml  # the same world with targets
+  # back in the explore world: the last pass is in the world of the first (as the corridors'
+  # hexagon ring, docs/model.md D21), so first against last compares like with like
+  - name: hall-explore-final
+    iterations: 2000
+    repeat: 1
+    start: {x: 3, y: 15, heading: 0}
+    world: *hall-world
