@@ -60,6 +60,11 @@ INTERPRET = {
         "without colour learning discrimination is gone",
         "discrimination survives without colour learning",
     ),
+    # issue 15, item 5: every held-out claim ("heldout-...")
+    "heldout": (
+        "the behaviour appears in the held-out world too, not only after the shipped curriculum",
+        "the behaviour does not appear reliably enough in the held-out world",
+    ),
 }
 
 

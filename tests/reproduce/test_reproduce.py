@@ -19,6 +19,7 @@ from typer.testing import CliRunner
 from colornav.cli.main import app
 from colornav.reproduce.claims import bootstrap, contacts_before_seeking, reactive_capture
 from colornav.reproduce.plan import load_protocol
+from colornav.reproduce.study import variants
 
 KEYS = sorted(
     ["ci_high", "ci_low", "id", "metric", "passed", "statement", "threshold", "value"]
@@ -102,7 +103,8 @@ def test_rerun_reuses_every_job(run: Path) -> None:
     res = CliRunner().invoke(app, args)
     assert res.exit_code == 0, res.output
     assert "Wall time" in (run / "report.md").read_text()
-    assert "0 of 14 jobs computed now" in (run / "report.md").read_text()
+    jobs = 2 * len(variants(protocol=load_protocol()))  # 2 seeds of every variant
+    assert f"0 of {jobs} jobs computed now" in (run / "report.md").read_text()
 
 
 def _straight(n: int, heading: float = 90.0) -> tuple[np.ndarray, np.ndarray]:
