@@ -53,6 +53,9 @@ METRIC_NEEDS: dict[str, tuple[str, str]] = {
     "lifelong_worst_after_first": ("lifelong", "median"),
     "lifelong_last_vs_random": ("lifelong", "median"),
     "lifelong_captures_vs_random": ("lifelong", "median"),
+    # issue 15, item 5: the held-out worlds (colornav.reproduce.metrics_heldout)
+    "heldout_collision_ratio": ("heldout", "median"),
+    "heldout_capture_ratio": ("heldout", "median"),
 }
 PER_STAGE = {"nearest_first", "alone_captured"}  # one claim per spatial stage of that kind
 
