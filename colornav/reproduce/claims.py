@@ -50,6 +50,8 @@ from numpy.typing import NDArray
 from scipy import stats
 from shapely.geometry.base import BaseGeometry
 
+from colornav.reproduce.metrics_motion import motion_seed_metrics
+
 APPROACH_RADII = 3.0
 AR_ANGLE_TOL = 12.0  # degrees: about 1.5 column spacings (25 columns over 180 degrees)
 TURN_MIN = 5.0  # degrees: a third of the paper's 15-degree maximum turn per iteration
@@ -519,6 +521,7 @@ def seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
         m["spatial_any"] = {
             e["stage"]: bool(e["trained"]["capture_order"]) for e in tests["spatial"]
         }
+    m.update(motion_seed_metrics(record))  # claims 1c, 2-coverage, 3a, 3b (issue 15, motion)
     return m
 
 

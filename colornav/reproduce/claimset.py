@@ -178,6 +178,33 @@ METRICS: dict[str, Callable[[Metrics], Any]] = {
     "alone_captured": _per_stage("alone"),
     "nearest_first_pairs": _pairs(captured_only=False),
     "nearest_first_captured_pairs": _pairs(captured_only=True),
+    # issue 15, motion (colornav.reproduce.metrics_motion)
+    "last_pass_travel": lambda ms: _with(
+        _col(ms, "last_pass_travel"),
+        first=_cols(ms, "first_pass_travel"),
+        **{"laps/1000": _cols(ms, "last_pass_laps_per_1000")},
+        **{"full-turn share": _cols(ms, "last_pass_full_turn_share")},
+    ),
+    "last_pass_laps_per_1000": lambda ms: _with(
+        _col(ms, "last_pass_laps_per_1000"),
+        first=_cols(ms, "first_pass_laps_per_1000"),
+        **{"full-turn share": _cols(ms, "last_pass_full_turn_share")},
+    ),
+    "transfer_coverage_ratio": lambda ms: _with(
+        _col(ms, "transfer_coverage_ratio"),
+        trained=_cols(ms, "transfer_coverage_trained"),
+        control=_cols(ms, "transfer_coverage_control"),
+        **{"travel (trained)": _cols(ms, "transfer_travel_trained")},
+    ),
+    "contacts_per_target": lambda ms: _with(
+        _col(ms, "contacts_per_target"), **{"sought share": _cols(ms, "train_sought_share")}
+    ),
+    "seek_speed": lambda ms: _with(
+        _col(ms, "seek_speed"),
+        trained=_cols(ms, "seek_rmst_trained"),
+        control=_cols(ms, "seek_rmst_control"),
+        **{"targets seen (trained)": _cols(ms, "seek_seen_trained")},
+    ),
 }
 STATS: dict[str, Callable[[Any], float] | None] = {"median": None, "share": share, "pooled": None}
 

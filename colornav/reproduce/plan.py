@@ -50,6 +50,12 @@ METRIC_NEEDS: dict[str, tuple[str, str]] = {
     "alone_captured": ("spatial", "share"),
     "nearest_first_pairs": ("spatial", "pooled"),
     "nearest_first_captured_pairs": ("spatial", "pooled"),
+    # issue 15, motion (colornav.reproduce.metrics_motion)
+    "last_pass_travel": (TRAINING, "median"),
+    "last_pass_laps_per_1000": (TRAINING, "median"),
+    "transfer_coverage_ratio": ("transfer", "median"),
+    "contacts_per_target": (TRAINING, "median"),
+    "seek_speed": ("targets", "median"),
 }
 PER_STAGE = {"nearest_first", "alone_captured"}  # one claim per spatial stage of that kind
 

@@ -31,6 +31,7 @@ from shapely.geometry import Point, Polygon, box
 from colornav.brain import Brain
 from colornav.brain.params import preset_params
 from colornav.reproduce.claims import reactive_capture
+from colornav.reproduce.metrics_motion import motion_row
 from colornav.run import rundir
 from colornav.run.driver import Driver
 from colornav.run.state import Tally
@@ -102,6 +103,8 @@ def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[s
         reactive=reactive,
         free_cells=free_cells(world),
     )
+    # issue 15, motion: circling, travel, time from sight to capture, sought captures
+    row.update(motion_row(poses, contact, captures, world))
     traj = {
         "x": poses[:, 0].astype(np.float32),
         "y": poses[:, 1].astype(np.float32),

@@ -107,17 +107,36 @@ claims:
     group: "1"
     paper: *paper1
     statement: >-
-      The robot keeps travelling through the corridors (no circling in place): the last pass
-      visits at least half as large a share of the free area as the first pass
-    metric: coverage_ratio
+      The robot keeps travelling through the corridors: in the last corridor pass, over any
+      stretch of 20 robot radii driven, it gets on average at least 0.6 of that distance from
+      where it was (no circling in place, no bouncing back and forth)
+    metric: last_pass_travel
     description: >-
-      median over seeds of coverage(last pass) / coverage(first pass), coverage =
-      cells_visited / free cells (cells one robot diameter wide)
+      median over seeds of the last corridor pass's travel: the mean over windows of 20 robot
+      radii of driving of displacement / path length (1 straight, near 1 a lane follower, near
+      0 a circler, low a bouncer; issue 15, motion; docs/model.md D33)
     variant: main
     test: training
-    threshold: 0.5
+    threshold: 0.6
     direction: ">="
-    nulls: [literal]
+    # the nulls helper's random walk and hue-blind avoider belong here too once merged
+    nulls: [literal, no-colour]
+  - id: "1c-laps"
+    group: "1"
+    paper: *paper1
+    statement: >-
+      No circling: the last corridor pass makes at most 10 laps (net heading change / 360
+      degrees) per 1000 iterations
+    metric: last_pass_laps_per_1000
+    description: >-
+      median over seeds of |net heading change| / 360 per 1000 iterations in the last corridor
+      pass (the full turn every iteration: 41.7; a lane follower: one lap per circuit of the
+      loop; issue 15, motion; docs/model.md D33)
+    variant: main
+    test: training
+    threshold: 10.0
+    direction: "<="
+    nulls: [literal, no-colour]
   - id: "2"
     group: "2"
     paper: >-
@@ -133,15 +152,38 @@ claims:
     threshold: 0.5
     direction: "<="
     nulls: [literal]
+  - id: "2-coverage"
+    group: "2"
+    paper: >-
+      "... evidence the generalization capacity for navigation in distinct environments."
+    statement: >-
+      Generalisation is navigation, not standing still: in the unseen transfer rooms the
+      trained brain visits at least half as many free cells as the control (claim 2's fewer
+      collisions cannot come from circling in a corner)
+    metric: transfer_coverage_ratio
+    description: >-
+      median over seeds of (cells visited trained + 1) / (cells visited control + 1) in
+      ../transfer.yaml, summed over its rooms (issue 15, motion; docs/model.md D34)
+    variant: main
+    test: transfer
+    threshold: 0.5
+    direction: ">="
+    # the nulls helper's random walk and hue-blind avoider belong here too once merged
+    nulls: [literal]
   - id: "3a"
     group: "3"
     paper: &paper3 >-
       "The robot needs touching two or three times each target until it reactively seeks them."
-    statement: Reactive target seeking appears after at most 3 attractive contacts
-    metric: contacts_before_seeking
+    statement: >-
+      Reactive target seeking appears after at most 3 contacts with each target: the median
+      target's captures before its first sought capture is at most 3
+    metric: contacts_per_target
     description: >-
-      median over seeds of the attractive contacts during training before the first reactive
-      capture
+      median over seeds of the median over target ids of the captures of that target during
+      training before its first sought capture (inf if never sought). Sought: from first sight,
+      contact-free, driving straight on would have missed the target and the robot turned
+      towards it at least 15 degrees more than its habitual turn predicts (issue 15, motion;
+      docs/model.md D35)
     variant: main
     test: training
     threshold: 3.0
@@ -151,12 +193,14 @@ claims:
     group: "3"
     paper: *paper3
     statement: >-
-      After training, learning off, captures per 1000 iterations are at least 3x the control's
-      (targets world)
-    metric: capture_ratio
+      After training, learning off, once a target is in view the trained brain takes it at
+      least 3x faster than the control (targets world)
+    metric: seek_speed
     description: >-
-      median over seeds of [(captures + 1) per iteration with a target left] trained / the same
-      for the control
+      median over seeds of the control's restricted mean time from a target's first sight to
+      its capture over the trained brain's (Kaplan-Meier over the targets seen, uncaptured ones
+      censored at the pass's end, to a horizon of 10 sensor ranges of driving; issue 15,
+      motion; docs/model.md D36)
     variant: main
     test: targets
     threshold: 3.0
@@ -166,8 +210,9 @@ claims:
     group: "3"
     paper: *paper3
     statement: >-
-      With the hue meanings swapped, captures per 1000 iterations are at least 3x the control's
-    metric: capture_ratio
+      With the hue meanings swapped, once a target is in view the trained brain takes it at
+      least 3x faster than the control
+    metric: seek_speed
     description: as claim 3b, in the swapped targets world
     variant: swapped
     test: targets

@@ -1,0 +1,317 @@
+"""Motion metrics of claims 1c, 2, 3a and 3b (issue 15, item 4): measures of the behaviour named.
+
+Per pass (`motion_row`, added to `run_pass`'s row) and per seed (the `claimset` metrics):
+
+- **circling** (claim 1c-laps): laps per 1000 iterations, |net heading change| / 360 deg per
+  1000 iterations. A robot circling in place at the full turn makes 1000 * max_turn / 360
+  laps (about 42 at 15 deg); a lane follower in a loop corridor makes one lap per circuit (a
+  few); a bouncer's reflex turns go both ways and cancel. Also reported: the share of
+  iterations at the full turn (|heading change| >= `FULL_TURN` * max_turn).
+- **travel** (claim 1c): how far the robot gets, not how much it moves: over every window of
+  `travel_window` iterations (the time to drive `TRAVEL_RADII` robot radii), the straight-line
+  displacement over the path length driven, averaged over windows. 1 for a straight run, near 1
+  for a lane follower (corners cost a little), near 0 for a circler (it comes back to where it
+  was every lap) and low for a bouncer (its runs between contacts go back and forth).
+- **coverage** (claim 2-coverage): free cells visited in the transfer rooms, trained over
+  control; a brain circling in a corner avoids collisions (claim 2) by going nowhere, and fails
+  this one.
+- **sight to capture** (claim 3b): per target, the iterations from first sight (the target
+  within sensor range of the rim and within the field of view, occlusion ignored) to its
+  capture; a target seen and never captured is right-censored at the pass's end. The per-seed
+  value is the control's restricted mean time to capture over the trained brain's (Kaplan-Meier,
+  `scipy.stats.ecdf` on `CensoredData`, integrated to `SEEK_HORIZON`): how many times faster
+  the trained brain takes a target once it has seen it. Captured targets leave the world, but
+  time from sight does not depend on how many targets the world holds, so it cannot be capped
+  by a count as the capture-rate ratio was.
+- **seeking capture** (claim 3a): a capture is *sought* when, in the contact-free approach from
+  the target's first sight, driving straight on would have missed it (the target's surface does
+  not cross the robot's straight path within sensor range) and the robot turned towards it by at
+  least `SEEK_TURN_MIN` degrees more than its habitual turning predicts (its mean signed turn
+  over the pass times the approach's length, signed by the target's side): a straight driver
+  that hits what lies ahead, and a circler whose constant turn sweeps over a target, are not
+  seeking. Contacts per target: per target id, the captures of that target during training
+  before its first sought capture (inf if never); the seed's value is their median.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any, NamedTuple
+
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+from scipy import stats
+from shapely.geometry.base import BaseGeometry
+
+FULL_TURN = 0.95  # share of max_turn counted as a full turn (the clamp itself is exact)
+TRAVEL_RADII = 20.0  # the travel window: time to drive 20 robot radii (10 diameters)
+SEEK_TURN_MIN = 15.0  # degrees beyond habit: one full turn's worth, 3x the old TURN_MIN
+SEEK_HORIZON_RANGES = 10.0  # 3b horizon: time to drive 10 sensor ranges
+
+FloatArray = NDArray[np.float64]
+
+
+class Body(NamedTuple):
+    """What the motion metrics need to know of the robot (from `World`)."""
+
+    radius: float
+    speed: float
+    max_turn: float
+    sensor_range: float
+    fov: float
+
+
+def body_of(world: Any) -> Body:
+    return Body(world.radius, world.speed, world.max_turn, world.range, world.fov)
+
+
+# --------------------------------------------------------------------------- 1c: circling, travel
+
+
+def heading_steps(heading: FloatArray) -> FloatArray:
+    """Each iteration's heading change in degrees, wrapped to [-180, 180)."""
+    return (np.diff(np.asarray(heading, dtype=np.float64)) + 180.0) % 360.0 - 180.0
+
+
+def laps_per_1000(heading: FloatArray) -> float:
+    """|net heading change| / 360 degrees, per 1000 iterations (0 for fewer than 2 poses)."""
+    dh = heading_steps(heading)
+    return abs(float(dh.sum())) / 360.0 * 1000.0 / dh.size if dh.size else 0.0
+
+
+def full_turn_share(heading: FloatArray, max_turn: float) -> float:
+    """Share of iterations whose heading change is at least FULL_TURN * max_turn."""
+    dh = heading_steps(heading)
+    return float(np.mean(np.abs(dh) >= FULL_TURN * max_turn)) if dh.size else 0.0
+
+
+def travel_window(body: Body) -> int:
+    return max(2, math.ceil(TRAVEL_RADII * body.radius / body.speed))
+
+
+def travel(x: FloatArray, y: FloatArray, window: int) -> float:
+    """Mean over windows of `window` iterations of displacement / path length (0 if none)."""
+    p = np.stack([np.asarray(x, np.float64), np.asarray(y, np.float64)], axis=1)
+    if p.shape[0] <= window:
+        return 0.0
+    step = np.hypot(*np.diff(p, axis=0).T)
+    path = np.concatenate([[0.0], np.cumsum(step)])
+    length = path[window:] - path[:-window]
+    disp = np.hypot(*(p[window:] - p[:-window]).T)
+    ratio = np.divide(disp, length, out=np.zeros_like(disp), where=length > 0)
+    return float(np.mean(ratio))
+
+
+# --------------------------------------------------------------------------- 3a, 3b: sight
+
+
+def in_view(poses: FloatArray, target: BaseGeometry, body: Body) -> NDArray[np.bool_]:
+    """(n + 1,) whether the target was within range of the rim and within the field of view."""
+    pts = shapely.points(poses[:, 0], poses[:, 1])
+    surface = shapely.distance(target, pts) - body.radius
+    c = target.centroid
+    bearing = _bearing(poses, c.x, c.y)
+    return np.asarray((surface <= body.sensor_range) & (np.abs(bearing) <= body.fov / 2.0))
+
+
+def _bearing(poses: FloatArray, cx: float, cy: float) -> FloatArray:
+    b = np.degrees(np.arctan2(cy - poses[:, 1], cx - poses[:, 0])) - poses[:, 2]
+    return np.asarray((b + 180.0) % 360.0 - 180.0)
+
+
+class Sight(NamedTuple):
+    """Per target seen in a pass: iterations from first sight to capture, and whether captured
+    (False: censored at the pass's end)."""
+
+    durations: list[int]
+    captured: list[bool]
+
+
+def sight_to_capture(
+    poses: FloatArray,
+    targets: Sequence[tuple[BaseGeometry, int | None]],
+    body: Body,
+) -> Sight:
+    """`targets`: (geometry, capture iteration or None) per attractive object. A target captured
+    without ever being in view counts from its capture (duration 1)."""
+    n = poses.shape[0] - 1
+    durations, captured = [], []
+    for geom, t_cap in targets:
+        seen = np.flatnonzero(in_view(poses[:n], geom, body))
+        first = int(seen[0]) if seen.size else None
+        if t_cap is not None:
+            first = t_cap if first is None else min(first, t_cap)
+            durations.append(t_cap - first + 1)
+            captured.append(True)
+        elif first is not None:
+            durations.append(n - first)
+            captured.append(False)
+    return Sight(durations, captured)
+
+
+def seek_horizon(body: Body) -> float:
+    return SEEK_HORIZON_RANGES * body.sensor_range / body.speed
+
+
+def restricted_mean(durations: Sequence[float], captured: Sequence[bool], horizon: float) -> float:
+    """Restricted mean time to capture up to `horizon`: the area under the Kaplan-Meier
+    survival curve (`scipy.stats.ecdf` on `CensoredData`) from 0 to `horizon`. Nothing seen:
+    `horizon` (no capture within it: the slowest possible)."""
+    d = np.asarray(durations, dtype=np.float64)
+    c = np.asarray(captured, dtype=bool)
+    if d.size == 0:
+        return float(horizon)
+    if not c.any():  # no capture: the survival curve stays at 1
+        return float(horizon)
+    data = stats.CensoredData(uncensored=d[c], right=d[~c])
+    sf = stats.ecdf(data).sf
+    ts = np.concatenate([[0.0], sf.quantiles[sf.quantiles < horizon], [horizon]])
+    s = np.concatenate([[1.0], sf.evaluate(ts[1:-1])])
+    return float(np.sum(s * np.diff(ts)))
+
+
+def seek_speed(
+    trained: tuple[Sequence[float], Sequence[bool]],
+    control: tuple[Sequence[float], Sequence[bool]],
+    horizon: float,
+) -> float:
+    """Claim 3b's per-seed value: control's restricted mean time to capture / trained's."""
+    return restricted_mean(*control, horizon) / restricted_mean(*trained, horizon)
+
+
+def sought_capture(
+    poses: FloatArray,
+    contact: NDArray[np.int8],
+    t_capture: int,
+    target: BaseGeometry,
+    body: Body,
+    habit: float,
+) -> bool:
+    """Whether the capture at step `t_capture` was sought (see the module docstring); `habit`
+    is the pass's mean heading change per iteration (deg, signed: + = left)."""
+    before = np.flatnonzero(contact[:t_capture] != 0)
+    start = int(before[-1]) + 2 if before.size else 0  # after the reflex step of a contact
+    if start > t_capture:
+        return False
+    seen = np.flatnonzero(in_view(poses[start : t_capture + 1], target, body))
+    if seen.size == 0:
+        return False
+    t0 = start + int(seen[0])
+    if t0 >= t_capture:
+        return False
+    if _straight_hits(poses[t0], target, body):
+        return False  # driving straight on would have hit it: no steering needed
+    c = target.centroid
+    side = np.sign(_bearing(poses[t0 : t0 + 1], c.x, c.y)[0])
+    turned = float(heading_steps(poses[t0 : t_capture + 1, 2]).sum()) * side
+    expected = habit * (t_capture - t0) * side
+    return bool(turned - expected >= SEEK_TURN_MIN)
+
+
+def _straight_hits(pose: FloatArray, target: BaseGeometry, body: Body) -> bool:
+    """Whether the robot's disc, driven straight on from `pose` for range + radius, touches the
+    target."""
+    x, y, h = (float(v) for v in pose)
+    reach = body.sensor_range + body.radius
+    end = (x + reach * math.cos(math.radians(h)), y + reach * math.sin(math.radians(h)))
+    swept = shapely.LineString([(x, y), end]).buffer(body.radius)
+    return bool(swept.intersects(target))
+
+
+def contacts_per_target(passes: Sequence[dict[str, Any]]) -> float:
+    """Median over target ids of the captures of that target before its first sought capture
+    (inf for a target never sought; inf when no target was captured at all)."""
+    seen: dict[str, int] = {}
+    first: dict[str, float] = {}
+    for p in passes:
+        for tid, sought in zip(p.get("capture_order", []), p.get("sought", []), strict=False):
+            if tid in first:
+                continue
+            if sought:
+                first[tid] = float(seen.get(tid, 0))
+            else:
+                seen[tid] = seen.get(tid, 0) + 1
+    counts = [first.get(t, math.inf) for t in set(seen) | set(first)]
+    return float(np.median(counts)) if counts else math.inf
+
+
+# --------------------------------------------------------------------------- per pass
+
+
+def motion_row(
+    poses: FloatArray,
+    contact: NDArray[np.int8],
+    captures: Sequence[tuple[int, int]],
+    world: Any,
+) -> dict[str, Any]:
+    """The keys `run_pass` adds to its row: circling, travel, sight-to-capture, sought flags."""
+    body = body_of(world)
+    objs = world.objects
+    dh = heading_steps(poses[:, 2])
+    habit = float(dh.mean()) if dh.size else 0.0
+    taken = {k: t for t, k in captures}
+    targets = [
+        (objs.geoms[k], taken.get(k)) for k in range(len(objs.ids)) if objs.behaviours[k] > 0
+    ]
+    sight = sight_to_capture(poses, targets, body)
+    return {
+        "laps_per_1000": laps_per_1000(poses[:, 2]),
+        "full_turn_share": full_turn_share(poses[:, 2], body.max_turn),
+        "travel": travel(poses[:, 0], poses[:, 1], travel_window(body)),
+        "sight_durations": sight.durations,
+        "sight_captured": sight.captured,
+        "seek_horizon": seek_horizon(body),
+        "sought": [
+            sought_capture(poses, contact, t, objs.geoms[k], body, habit) for t, k in captures
+        ],
+    }
+
+
+# --------------------------------------------------------------------------- per seed
+
+
+def _pool(entries: Sequence[dict[str, Any]], who: str) -> tuple[list[float], list[bool]]:
+    d = [float(x) for e in entries for x in e[who].get("sight_durations", [])]
+    c = [bool(x) for e in entries for x in e[who].get("sight_captured", [])]
+    return d, c
+
+
+def motion_seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
+    """The per-seed numbers of the motion claims from one `run_protocol` record (keys absent
+    when the record predates them)."""
+    train, tests = record["train"], record["tests"]
+    corridor = [p for p in train if p["scenario"] == train[0]["scenario"]]
+    m: dict[str, Any] = {}
+    first, last = corridor[0], corridor[-1]
+    if "travel" in last:
+        m["first_pass_travel"] = float(first["travel"])
+        m["last_pass_travel"] = float(last["travel"])
+        m["first_pass_laps_per_1000"] = float(first["laps_per_1000"])
+        m["last_pass_laps_per_1000"] = float(last["laps_per_1000"])
+        m["last_pass_full_turn_share"] = float(last["full_turn_share"])
+    if any("sought" in p for p in train):
+        m["contacts_per_target"] = contacts_per_target(train)
+        flags = [f for p in train for f in p.get("sought", [])]
+        m["train_sought_share"] = float(np.mean(flags)) if flags else math.nan
+    if "transfer" in tests:
+        t = tests["transfer"]
+        cells = {w: float(sum(e[w]["cells_visited"] for e in t)) for w in ("trained", "control")}
+        free = float(sum(max(e["trained"]["free_cells"], 1) for e in t))
+        m["transfer_coverage_trained"] = cells["trained"] / free
+        m["transfer_coverage_control"] = cells["control"] / free
+        # cells are counts in the hundreds: the pseudo-event only guards a control that never
+        # moved
+        m["transfer_coverage_ratio"] = (cells["trained"] + 1.0) / (cells["control"] + 1.0)
+        m["transfer_travel_trained"] = float(np.mean([e["trained"].get("travel", 0.0) for e in t]))
+    if "targets" in tests and any("sight_durations" in e["trained"] for e in tests["targets"]):
+        t = tests["targets"]
+        horizon = float(t[0]["trained"]["seek_horizon"])
+        tr, co = _pool(t, "trained"), _pool(t, "control")
+        m["seek_rmst_trained"] = restricted_mean(*tr, horizon)
+        m["seek_rmst_control"] = restricted_mean(*co, horizon)
+        m["seek_speed"] = seek_speed(tr, co, horizon)
+        m["seek_seen_trained"] = float(len(tr[0]))
+        m["seek_seen_control"] = float(len(co[0]))
+    return m

@@ -1,0 +1,259 @@
+"""Motion metrics of claims 1c, 2-coverage, 3a and 3b (issue 15, motion): each on fixed input
+worked out by hand, one input that passes and one that fails its claim's threshold.
+
+The three corridor behaviours of claim 1c are synthetic trajectories: a clean lane follower
+(round a rectangular loop), a circler (the full turn every iteration) and a bouncer (straight
+runs, reversed by a reflex turn, as the literal preset drives).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import pytest
+from shapely.geometry import Point
+
+from colornav.reproduce.claims import FAIL, PASS, verdict
+from colornav.reproduce.claimset import METRICS
+from colornav.reproduce.metrics_motion import (
+    FULL_TURN,
+    SEEK_TURN_MIN,
+    Body,
+    contacts_per_target,
+    full_turn_share,
+    heading_steps,
+    laps_per_1000,
+    motion_seed_metrics,
+    restricted_mean,
+    seek_speed,
+    sight_to_capture,
+    sought_capture,
+    travel,
+    travel_window,
+)
+from colornav.reproduce.plan import METRIC_NEEDS, load_protocol
+
+PROTOCOL = load_protocol()
+CLAIMS = {c.id: c for c in PROTOCOL.spec.claims}
+BODY = Body(radius=0.5, speed=0.35, max_turn=15.0, sensor_range=10.0, fov=180.0)
+
+
+def _drive(turns: list[float], speed: float = 0.35) -> np.ndarray:
+    """(n + 1, 3) poses of a robot starting at the origin heading 0 and turning `turns[i]`
+    degrees before moving `speed` in iteration i."""
+    poses = [(0.0, 0.0, 0.0)]
+    for t in turns:
+        x, y, h = poses[-1]
+        h = h + t
+        r = math.radians(h)
+        poses.append((x + speed * math.cos(r), y + speed * math.sin(r), h))
+    return np.array(poses)
+
+
+def lane_follower(n: int = 3000) -> np.ndarray:
+    # round a 20 x 10 loop: straight 57 / 28 iterations, corners of 6 x 15 degrees
+    lap = ([0.0] * 57 + [15.0] * 6 + [0.0] * 28 + [15.0] * 6) * 2
+    return _drive((lap * (n // len(lap) + 1))[:n])
+
+
+def circler(n: int = 3000) -> np.ndarray:
+    return _drive([15.0] * n)
+
+
+def bouncer(n: int = 3000) -> np.ndarray:
+    # 16 straight iterations, then a reflex turn of 165 degrees, alternately left and right
+    seq: list[float] = []
+    sign = 1.0
+    while len(seq) < n:
+        seq += [0.0] * 16 + [165.0 * sign]
+        sign = -sign
+    return _drive(seq[:n])
+
+
+# --------------------------------------------------------------------------- 1c by hand
+
+
+def test_heading_steps_wrap_and_laps_by_hand() -> None:
+    # 350 -> 10 is +20, 10 -> 350 is -20
+    assert heading_steps(np.array([350.0, 10.0, 350.0])).tolist() == [20.0, -20.0]
+    # 24 steps of +15 degrees: one lap (360) in 24 iterations = 1000 / 24 laps per 1000
+    assert laps_per_1000(np.arange(25) * 15.0) == pytest.approx(1000.0 / 24.0)
+    # back and forth: +20 -20 nets 0 laps
+    assert laps_per_1000(np.array([0.0, 20.0, 0.0])) == 0.0
+
+
+def test_full_turn_share_by_hand() -> None:
+    # steps 15, 14.25 (= 0.95 * 15, counted), 14.2 (not), -15 (counted): 3 of 4
+    assert FULL_TURN == 0.95
+    h = np.cumsum([0.0, 15.0, 14.25, 14.2, -15.0])
+    assert full_turn_share(h, 15.0) == pytest.approx(0.75)
+
+
+def test_travel_by_hand() -> None:
+    # a unit square walked round: every 2-step window moves sqrt(2) along a path of 2
+    x, y = np.array([0.0, 1, 1, 0, 0]), np.array([0.0, 0, 1, 1, 0])
+    assert travel(x, y, 2) == pytest.approx(math.sqrt(2) / 2)
+    # a straight line: displacement = path; standing still: 0; too short for one window: 0
+    assert travel(np.arange(10.0), np.zeros(10), 3) == pytest.approx(1.0)
+    assert travel(np.zeros(10), np.zeros(10), 3) == 0.0
+    assert travel(np.arange(3.0), np.zeros(3), 3) == 0.0
+    # 20 radii of 0.5 at 0.35 per iteration: ceil(28.57) = 29 iterations
+    assert travel_window(BODY) == 29
+
+
+def test_circler_travel_by_hand() -> None:
+    # a regular polygon of 0.35 chords turning 15 degrees: radius R = 0.35 / (2 sin 7.5 deg);
+    # 29 chords span 435 degrees = 75 degrees of arc: displacement 2 R sin(37.5 deg)... the
+    # chord of 29 steps is 2 R |sin(29 * 7.5 deg)| over a path of 29 * 0.35
+    p = circler(200)
+    r = 0.35 / (2 * math.sin(math.radians(7.5)))
+    want = 2 * r * abs(math.sin(math.radians(29 * 7.5))) / (29 * 0.35)
+    assert travel(p[:, 0], p[:, 1], 29) == pytest.approx(want, rel=1e-9)
+
+
+def _judge(claim_id: str, value: float) -> str:
+    c = CLAIMS[claim_id]
+    return verdict(value, value, c.threshold, c.direction)
+
+
+def test_claim_1c_travel_and_laps_separate_the_three_behaviours() -> None:
+    assert METRIC_NEEDS[CLAIMS["1c"].metric] == ("training", "median")
+    w = travel_window(BODY)
+    got = {}
+    # 15 whole laps of the loop (194 iterations each) for the lane follower
+    trajectories = (("lane", lane_follower(15 * 194)), ("circle", circler()), ("bounce", bouncer()))
+    for name, p in trajectories:
+        got[name] = (travel(p[:, 0], p[:, 1], w), laps_per_1000(p[:, 2]))
+    # the lane follower: 360 degrees per 194 iterations = 5.15 laps per 1000, travel near 1
+    assert got["lane"][1] == pytest.approx(1000 / 194)
+    assert _judge("1c", got["lane"][0]) == PASS and _judge("1c-laps", got["lane"][1]) == PASS
+    # the circler: 41.7 laps per 1000 and no travel
+    assert got["circle"][1] == pytest.approx(1000 * 15 / 360)
+    assert _judge("1c", got["circle"][0]) == FAIL and _judge("1c-laps", got["circle"][1]) == FAIL
+    # the bouncer does not circle (its reflex turns cancel) but does not travel either
+    assert _judge("1c-laps", got["bounce"][1]) == PASS
+    assert _judge("1c", got["bounce"][0]) == FAIL
+
+
+# --------------------------------------------------------------------------- 3b by hand
+
+
+def test_restricted_mean_time_to_capture_by_hand() -> None:
+    # all captured at 10, 20, 30: S = 1, 2/3, 1/3, 0 on [0,10), [10,20), [20,30), [30, ...):
+    # area = 10 + 20/3 + 10/3 = 20 (the plain mean)
+    assert restricted_mean([10, 20, 30], [True, True, True], 100.0) == pytest.approx(20.0)
+    # the middle one censored at 20: S = 1 on [0,10), 2/3 on [10,30) (the censoring leaves it),
+    # then the last at risk is captured: 0. Area to 40: 10 + 40/3; to 25: 10 + 2/3 * 15 = 20
+    assert restricted_mean([10, 20, 30], [True, False, True], 40.0) == pytest.approx(10 + 40 / 3)
+    assert restricted_mean([10, 20, 30], [True, False, True], 25.0) == pytest.approx(20.0)
+    # nothing captured or nothing seen: the horizon (the slowest possible)
+    assert restricted_mean([5, 7], [False, False], 50.0) == 50.0
+    assert restricted_mean([], [], 50.0) == 50.0
+
+
+def test_claim_3b_seek_speed_passes_and_fails() -> None:
+    c = CLAIMS["3b"]
+    assert c.metric == "seek_speed" and c.direction == ">="
+    # the control sees one target and never takes it (censored at 400 > horizon 300): 300;
+    # the trained brain takes two, 20 and 40 iterations after sight: S = 1, 1/2, 0: 20 + 10 = 30
+    fast = seek_speed(([20, 40], [True, True]), ([400], [False]), 300.0)
+    assert fast == pytest.approx(10.0) and _judge("3b", fast) == PASS
+    # the same speed as the control's: 1
+    same = seek_speed(([20, 40], [True, True]), ([20, 40], [True, True]), 300.0)
+    assert same == pytest.approx(1.0) and _judge("3b", same) == FAIL
+
+
+def test_sight_to_capture_by_hand() -> None:
+    # along the x axis at 1 per iteration from x = 0 to 4 (4 iterations); rim to surface of a
+    # disc of radius 0.5 at (5, 0): 5 - 0.5 - x - 0.5 <= range 2 once x >= 2 (pose 2)
+    body = Body(0.5, 1.0, 15.0, 2.0, 180.0)
+    poses = np.array([[x, 0.0, 0.0] for x in range(5)], dtype=float)
+    ahead = Point(5, 0).buffer(0.5, 64)
+    behind = Point(-5, 0).buffer(0.5, 64)  # within range at first, but out of the view
+    near = Point(3, 0).buffer(0.5, 64)  # in view from pose 0, never captured
+    s = sight_to_capture(poses, [(ahead, 3), (behind, None), (near, None)], body)
+    # captured at 3, seen from 2: 3 - 2 + 1 = 2; near: censored at n - 0 = 4; behind: unseen
+    assert s.durations == [2, 4] and s.captured == [True, False]
+
+
+# --------------------------------------------------------------------------- 3a by hand
+
+
+def _approach(turn_sum: float, target_xy: tuple[float, float]) -> tuple[np.ndarray, Any]:
+    # 4 iterations from the origin heading 0, turning turn_sum / 4 each; the capture at step 3
+    poses = _drive([turn_sum / 4] * 4, speed=1.0)
+    return poses, Point(*target_xy).buffer(0.5, 64)
+
+
+def test_sought_capture_by_hand() -> None:
+    body = Body(0.5, 1.0, 15.0, 10.0, 180.0)
+    contact = np.zeros(4, dtype=np.int8)
+    contact[3] = 1
+    # a target up and to the left (bearing +37 deg), off the straight path: turning 15 left
+    # (habit 0) is exactly SEEK_TURN_MIN: sought; 14 is not
+    assert SEEK_TURN_MIN == 15.0
+    poses, t = _approach(20.0, (4, 3))
+    # turned = heading change over steps t0=0 .. 3 = 3 of the 4 turns = 15
+    assert sought_capture(poses, contact, 3, t, body, habit=0.0)
+    poses, t = _approach(18.0, (4, 3))  # 13.5 over three steps
+    assert not sought_capture(poses, contact, 3, t, body, habit=0.0)
+    # a circler whose habit is 5 per iteration expects 15 in three steps: no excess
+    poses, t = _approach(20.0, (4, 3))
+    assert not sought_capture(poses, contact, 3, t, body, habit=5.0)
+    # the same turn away from the target (it lies to the right): negative, not sought
+    poses, t = _approach(20.0, (4, -3))
+    assert not sought_capture(poses, contact, 3, t, body, habit=0.0)
+    # a target straight ahead: driving on would hit it, whatever the turn
+    poses, t = _approach(20.0, (4, 0.5))
+    assert not sought_capture(poses, contact, 3, t, body, habit=0.0)
+
+
+def test_contacts_per_target_by_hand() -> None:
+    passes = [
+        {"capture_order": ["a", "b", "c"], "sought": [False, False, True]},
+        {"capture_order": ["b", "a", "c"], "sought": [True, False, False]},
+    ]
+    # a: never sought (inf); b: one capture before its sought one (1); c: sought at once (0)
+    assert contacts_per_target(passes) == 1.0
+    assert contacts_per_target([{"capture_order": ["a"], "sought": [False]}]) == math.inf
+    assert contacts_per_target([{"capture_order": [], "sought": []}]) == math.inf
+    c = CLAIMS["3a"]
+    assert c.metric == "contacts_per_target"
+    assert _judge("3a", 1.0) == PASS and _judge("3a", math.inf) == FAIL
+
+
+# --------------------------------------------------------------------------- per seed, claim 2
+
+
+def _row(cells: int, **extra: Any) -> dict[str, Any]:
+    return {"cells_visited": cells, "free_cells": 100, **extra}
+
+
+def test_motion_seed_metrics_and_claim_2_coverage() -> None:
+    corridor = {"scenario": "c", "travel": 0.5, "laps_per_1000": 3.0, "full_turn_share": 0.1}
+    last = {**corridor, "travel": 0.9, "laps_per_1000": 2.0, "full_turn_share": 0.05}
+    record = {
+        "train": [corridor, last],
+        "tests": {
+            # a corner circler: 9 cells against the control's 59 in two rooms
+            "transfer": [
+                {"trained": _row(4), "control": _row(29)},
+                {"trained": _row(5), "control": _row(30)},
+            ]
+        },
+    }
+    m = motion_seed_metrics(record)
+    assert m["last_pass_travel"] == 0.9 and m["first_pass_travel"] == 0.5
+    assert m["last_pass_laps_per_1000"] == 2.0
+    # (9 + 1) / (59 + 1) = 1/6; coverage 9 / 200 and 59 / 200
+    assert m["transfer_coverage_ratio"] == pytest.approx(1 / 6)
+    assert m["transfer_coverage_trained"] == pytest.approx(0.045)
+    c = CLAIMS["2-coverage"]
+    assert c.metric == "transfer_coverage_ratio"
+    assert _judge("2-coverage", m["transfer_coverage_ratio"]) == FAIL
+    # a brain that covers as much as the control: (59 + 1) / (59 + 1) = 1
+    assert _judge("2-coverage", 1.0) == PASS
+    s = METRICS["transfer_coverage_ratio"]([{**m, "seed": 0}])
+    assert s.per_seed == [pytest.approx(1 / 6)]
