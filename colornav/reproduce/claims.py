@@ -521,7 +521,7 @@ def seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
         m["spatial_any"] = {
             e["stage"]: bool(e["trained"]["capture_order"]) for e in tests["spatial"]
         }
-    m.update(motion_seed_metrics(record))  # claims 1c, 2-coverage, 3a, 3b (issue 15, motion)
+    m.update(motion_seed_metrics(record))  # claims 1c, 2, 3a, 3b (issue 15, motion)
     return m
 
 

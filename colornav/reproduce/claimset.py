@@ -185,15 +185,10 @@ METRICS: dict[str, Callable[[Metrics], Any]] = {
         **{"laps/1000": _cols(ms, "last_pass_laps_per_1000")},
         **{"full-turn share": _cols(ms, "last_pass_full_turn_share")},
     ),
-    "last_pass_laps_per_1000": lambda ms: _with(
-        _col(ms, "last_pass_laps_per_1000"),
-        first=_cols(ms, "first_pass_laps_per_1000"),
-        **{"full-turn share": _cols(ms, "last_pass_full_turn_share")},
-    ),
-    "transfer_coverage_ratio": lambda ms: _with(
-        _col(ms, "transfer_coverage_ratio"),
-        trained=_cols(ms, "transfer_coverage_trained"),
-        control=_cols(ms, "transfer_coverage_control"),
+    "transfer_ratio_covered": lambda ms: _with(
+        _col(ms, "transfer_ratio_covered"),
+        ratio=_cols(ms, "transfer_ratio"),
+        **{"coverage ratio": _cols(ms, "transfer_coverage_ratio")},
         **{"travel (trained)": _cols(ms, "transfer_travel_trained")},
     ),
     "contacts_per_target": lambda ms: _with(

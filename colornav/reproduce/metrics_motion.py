@@ -12,9 +12,10 @@ Per pass (`motion_row`, added to `run_pass`'s row) and per seed (the `claimset` 
   displacement over the path length driven, averaged over windows. 1 for a straight run, near 1
   for a lane follower (corners cost a little), near 0 for a circler (it comes back to where it
   was every lap) and low for a bouncer (its runs between contacts go back and forth).
-- **coverage** (claim 2-coverage): free cells visited in the transfer rooms, trained over
-  control; a brain circling in a corner avoids collisions (claim 2) by going nowhere, and fails
-  this one.
+- **coverage** (claim 2): free cells visited in the transfer rooms, trained over control. A
+  brain circling in a corner avoids collisions by going nowhere: a seed whose coverage ratio is
+  below `COVERAGE_MIN` counts its collision ratio as at least 1 (no better than the control),
+  so claim 2 needs both fewer collisions and getting around.
 - **sight to capture** (claim 3b): per target, the iterations from first sight (the target
   within sensor range of the rim and within the field of view, occlusion ignored) to its
   capture; a target seen and never captured is right-censored at the pass's end. The per-seed
@@ -49,6 +50,7 @@ FULL_TURN = 0.95  # share of max_turn counted as a full turn (the clamp itself i
 TRAVEL_RADII = 20.0  # the travel window: time to drive 20 robot radii (10 diameters)
 SEEK_TURN_MIN = 15.0  # degrees beyond habit: one full turn's worth, 3x the old TURN_MIN
 SEEK_HORIZON_RANGES = 10.0  # 3b horizon: time to drive 10 sensor ranges
+COVERAGE_MIN = 0.5  # claim 2: the trained brain must visit at least half the control's cells
 
 FloatArray = NDArray[np.float64]
 
@@ -91,8 +93,14 @@ def travel_window(body: Body) -> int:
     return max(2, math.ceil(TRAVEL_RADII * body.radius / body.speed))
 
 
-def travel(x: FloatArray, y: FloatArray, window: int) -> float:
-    """Mean over windows of `window` iterations of displacement / path length (0 if none)."""
+def travel(
+    x: FloatArray, y: FloatArray, window: int, contact: NDArray[np.int8] | None = None
+) -> float:
+    """Mean over windows of `window` iterations of displacement / path length (0 if none).
+
+    With `contact` (each iteration's behaviour code, 0 = no contact) a window holding a contact
+    counts 0: travel is contact-free travel, so a bouncer that ricochets down a corridor does
+    not pass for a lane follower."""
     p = np.stack([np.asarray(x, np.float64), np.asarray(y, np.float64)], axis=1)
     if p.shape[0] <= window:
         return 0.0
@@ -101,6 +109,10 @@ def travel(x: FloatArray, y: FloatArray, window: int) -> float:
     length = path[window:] - path[:-window]
     disp = np.hypot(*(p[window:] - p[:-window]).T)
     ratio = np.divide(disp, length, out=np.zeros_like(disp), where=length > 0)
+    if contact is not None:
+        hits = np.concatenate([[0], np.cumsum(np.asarray(contact) != 0)])
+        # window t spans iterations t .. t + window - 1 (poses t .. t + window)
+        ratio = np.where(hits[window:] - hits[:-window] > 0, 0.0, ratio)
     return float(np.mean(ratio))
 
 
@@ -220,6 +232,14 @@ def _straight_hits(pose: FloatArray, target: BaseGeometry, body: Body) -> bool:
     return bool(swept.intersects(target))
 
 
+def transfer_ratio_covered(collision_ratio: float, coverage_ratio: float) -> float:
+    """Claim 2's per-seed value: the collision ratio, at least 1 when the trained brain visited
+    fewer than COVERAGE_MIN of the control's cells (it avoided collisions by going nowhere)."""
+    if coverage_ratio < COVERAGE_MIN:
+        return max(collision_ratio, 1.0)
+    return collision_ratio
+
+
 def contacts_per_target(passes: Sequence[dict[str, Any]]) -> float:
     """Median over target ids of the captures of that target before its first sought capture
     (inf for a target never sought; inf when no target was captured at all)."""
@@ -259,7 +279,7 @@ def motion_row(
     return {
         "laps_per_1000": laps_per_1000(poses[:, 2]),
         "full_turn_share": full_turn_share(poses[:, 2], body.max_turn),
-        "travel": travel(poses[:, 0], poses[:, 1], travel_window(body)),
+        "travel": travel(poses[:, 0], poses[:, 1], travel_window(body), contact),
         "sight_durations": sight.durations,
         "sight_captured": sight.captured,
         "seek_horizon": seek_horizon(body),
@@ -304,6 +324,9 @@ def motion_seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
         # cells are counts in the hundreds: the pseudo-event only guards a control that never
         # moved
         m["transfer_coverage_ratio"] = (cells["trained"] + 1.0) / (cells["control"] + 1.0)
+        m["transfer_ratio_covered"] = transfer_ratio_covered(
+            float(m.get("transfer_ratio", math.nan)), m["transfer_coverage_ratio"]
+        )
         m["transfer_travel_trained"] = float(np.mean([e["trained"].get("travel", 0.0) for e in t]))
     if "targets" in tests and any("sight_durations" in e["trained"] for e in tests["targets"]):
         t = tests["targets"]

@@ -52,8 +52,7 @@ METRIC_NEEDS: dict[str, tuple[str, str]] = {
     "nearest_first_captured_pairs": ("spatial", "pooled"),
     # issue 15, motion (colornav.reproduce.metrics_motion)
     "last_pass_travel": (TRAINING, "median"),
-    "last_pass_laps_per_1000": (TRAINING, "median"),
-    "transfer_coverage_ratio": ("transfer", "median"),
+    "transfer_ratio_covered": ("transfer", "median"),
     "contacts_per_target": (TRAINING, "median"),
     "seek_speed": ("targets", "median"),
 }

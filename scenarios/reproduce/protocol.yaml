@@ -107,35 +107,20 @@ claims:
     group: "1"
     paper: *paper1
     statement: >-
-      The robot keeps travelling through the corridors: in the last corridor pass, over any
-      stretch of 20 robot radii driven, it gets on average at least 0.6 of that distance from
-      where it was (no circling in place, no bouncing back and forth)
+      The robot keeps travelling through the corridors, neither circling in place nor bouncing
+      off the walls: in the last corridor pass, over a stretch of 20 robot radii driven without
+      a contact, it gets on average at least 0.6 of that distance from where it was
     metric: last_pass_travel
     description: >-
       median over seeds of the last corridor pass's travel: the mean over windows of 20 robot
-      radii of driving of displacement / path length (1 straight, near 1 a lane follower, near
-      0 a circler, low a bouncer; issue 15, motion; docs/model.md D33)
+      radii of driving of displacement / path length, 0 for a window holding a contact (1
+      straight, near 1 a lane follower, near 0 a circler and a bouncer); laps per 1000
+      iterations and the share at full turn beside it (issue 15, motion; docs/model.md D33)
     variant: main
     test: training
     threshold: 0.6
     direction: ">="
     # the nulls helper's random walk and hue-blind avoider belong here too once merged
-    nulls: [literal, no-colour]
-  - id: "1c-laps"
-    group: "1"
-    paper: *paper1
-    statement: >-
-      No circling: the last corridor pass makes at most 10 laps (net heading change / 360
-      degrees) per 1000 iterations
-    metric: last_pass_laps_per_1000
-    description: >-
-      median over seeds of |net heading change| / 360 per 1000 iterations in the last corridor
-      pass (the full turn every iteration: 41.7; a lane follower: one lap per circuit of the
-      loop; issue 15, motion; docs/model.md D33)
-    variant: main
-    test: training
-    threshold: 10.0
-    direction: "<="
     nulls: [literal, no-colour]
   - id: "2"
     group: "2"
@@ -143,31 +128,18 @@ claims:
       "... evidence the generalization capacity for navigation in distinct environments."
     statement: >-
       Generalisation: in the unseen transfer rooms, learning off, the trained brain has at most
-      50% of the control's collisions per 1000 iterations
-    metric: transfer_ratio
+      50% of the control's collisions per 1000 iterations while it still gets around (it visits
+      at least half as many free cells as the control)
+    metric: transfer_ratio_covered
     description: >-
-      median over seeds of (collisions trained + 1) / (collisions control + 1) in ../transfer.yaml
+      median over seeds of (collisions trained + 1) / (collisions control + 1) in
+      ../transfer.yaml; a seed whose trained brain visits fewer than half the control's cells
+      (e.g. it circles in a corner) counts at least 1, no better than the control (issue 15,
+      motion; docs/model.md D34)
     variant: main
     test: transfer
     threshold: 0.5
     direction: "<="
-    nulls: [literal]
-  - id: "2-coverage"
-    group: "2"
-    paper: >-
-      "... evidence the generalization capacity for navigation in distinct environments."
-    statement: >-
-      Generalisation is navigation, not standing still: in the unseen transfer rooms the
-      trained brain visits at least half as many free cells as the control (claim 2's fewer
-      collisions cannot come from circling in a corner)
-    metric: transfer_coverage_ratio
-    description: >-
-      median over seeds of (cells visited trained + 1) / (cells visited control + 1) in
-      ../transfer.yaml, summed over its rooms (issue 15, motion; docs/model.md D34)
-    variant: main
-    test: transfer
-    threshold: 0.5
-    direction: ">="
     # the nulls helper's random walk and hue-blind avoider belong here too once merged
     nulls: [literal]
   - id: "3a"

@@ -269,11 +269,9 @@ def test_discrimination_ratio_by_hand() -> None:
 REGISTERED = {
     "1a": ("last_over_first", "main", 0.25, "<="),
     "1b": ("last_pass_collisions", "main", 2.0, "<="),
-    # issue 15, motion: 1c, 1c-laps, 2-coverage, 3a, 3b, 3b-swapped (tests/reproduce/test_motion.py)
+    # issue 15, motion: 1c, 2, 3a, 3b, 3b-swapped (tests/reproduce/test_motion.py)
     "1c": ("last_pass_travel", "main", 0.6, ">="),
-    "1c-laps": ("last_pass_laps_per_1000", "main", 10.0, "<="),
-    "2": ("transfer_ratio", "main", 0.5, "<="),
-    "2-coverage": ("transfer_coverage_ratio", "main", 0.5, ">="),
+    "2": ("transfer_ratio_covered", "main", 0.5, "<="),
     "3a": ("contacts_per_target", "main", 3.0, "<="),
     "3b": ("seek_speed", "main", 3.0, ">="),
     "3b-swapped": ("seek_speed", "swapped", 3.0, ">="),
@@ -484,9 +482,7 @@ def test_evaluate_claims_orders_and_sides_by_side() -> None:
         "1a",
         "1b",
         "1c",
-        "1c-laps",
         "2",
-        "2-coverage",
         "3a",
         "3b",
         "4",

@@ -1,9 +1,9 @@
-"""Motion metrics of claims 1c, 2-coverage, 3a and 3b (issue 15, motion): each on fixed input
+"""Motion metrics of claims 1c, 2, 3a and 3b (issue 15, motion): each on fixed input
 worked out by hand, one input that passes and one that fails its claim's threshold.
 
 The three corridor behaviours of claim 1c are synthetic trajectories: a clean lane follower
-(round a rectangular loop), a circler (the full turn every iteration) and a bouncer (straight
-runs, reversed by a reflex turn, as the literal preset drives).
+(round a rectangular loop), a circler (the full turn every iteration) and a bouncer (ricocheting
+down a corridor from wall to wall, a contact every 17 iterations, as the literal preset drives).
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ from shapely.geometry import Point
 from colornav.reproduce.claims import FAIL, PASS, verdict
 from colornav.reproduce.claimset import METRICS
 from colornav.reproduce.metrics_motion import (
+    COVERAGE_MIN,
     FULL_TURN,
     SEEK_TURN_MIN,
     Body,
@@ -30,6 +31,7 @@ from colornav.reproduce.metrics_motion import (
     seek_speed,
     sight_to_capture,
     sought_capture,
+    transfer_ratio_covered,
     travel,
     travel_window,
 )
@@ -62,14 +64,17 @@ def circler(n: int = 3000) -> np.ndarray:
     return _drive([15.0] * n)
 
 
-def bouncer(n: int = 3000) -> np.ndarray:
-    # 16 straight iterations, then a reflex turn of 165 degrees, alternately left and right
-    seq: list[float] = []
-    sign = 1.0
+def bouncer(n: int = 3000) -> tuple[np.ndarray, np.ndarray]:
+    """(poses, contact): 16 straight iterations at 30 degrees to the corridor, then a contact
+    and a reflex turn of 60 degrees the other way, so it zigzags along the corridor."""
+    seq: list[float] = [30.0]
+    contact = [0]
+    sign = -1.0
     while len(seq) < n:
-        seq += [0.0] * 16 + [165.0 * sign]
+        seq += [0.0] * 16 + [60.0 * sign]
+        contact += [0] * 15 + [-1, 0]  # the contact ends the 16th iteration, the reflex follows
         sign = -sign
-    return _drive(seq[:n])
+    return _drive(seq[:n]), np.array(contact[:n], dtype=np.int8)
 
 
 # --------------------------------------------------------------------------- 1c by hand
@@ -95,6 +100,10 @@ def test_travel_by_hand() -> None:
     # a unit square walked round: every 2-step window moves sqrt(2) along a path of 2
     x, y = np.array([0.0, 1, 1, 0, 0]), np.array([0.0, 0, 1, 1, 0])
     assert travel(x, y, 2) == pytest.approx(math.sqrt(2) / 2)
+    # a contact in the last of the 4 steps: of the three 2-step windows (steps 0-1, 1-2, 2-3)
+    # only the last holds it and counts 0: (2/3) sqrt(2)/2
+    hit = np.array([0, 0, 0, -1], dtype=np.int8)
+    assert travel(x, y, 2, hit) == pytest.approx(2 / 3 * math.sqrt(2) / 2)
     # a straight line: displacement = path; standing still: 0; too short for one window: 0
     assert travel(np.arange(10.0), np.zeros(10), 3) == pytest.approx(1.0)
     assert travel(np.zeros(10), np.zeros(10), 3) == 0.0
@@ -118,23 +127,24 @@ def _judge(claim_id: str, value: float) -> str:
     return verdict(value, value, c.threshold, c.direction)
 
 
-def test_claim_1c_travel_and_laps_separate_the_three_behaviours() -> None:
+def test_claim_1c_travel_separates_the_three_behaviours() -> None:
     assert METRIC_NEEDS[CLAIMS["1c"].metric] == ("training", "median")
     w = travel_window(BODY)
-    got = {}
-    # 15 whole laps of the loop (194 iterations each) for the lane follower
-    trajectories = (("lane", lane_follower(15 * 194)), ("circle", circler()), ("bounce", bouncer()))
-    for name, p in trajectories:
-        got[name] = (travel(p[:, 0], p[:, 1], w), laps_per_1000(p[:, 2]))
-    # the lane follower: 360 degrees per 194 iterations = 5.15 laps per 1000, travel near 1
-    assert got["lane"][1] == pytest.approx(1000 / 194)
-    assert _judge("1c", got["lane"][0]) == PASS and _judge("1c-laps", got["lane"][1]) == PASS
-    # the circler: 41.7 laps per 1000 and no travel
-    assert got["circle"][1] == pytest.approx(1000 * 15 / 360)
-    assert _judge("1c", got["circle"][0]) == FAIL and _judge("1c-laps", got["circle"][1]) == FAIL
-    # the bouncer does not circle (its reflex turns cancel) but does not travel either
-    assert _judge("1c-laps", got["bounce"][1]) == PASS
-    assert _judge("1c", got["bounce"][0]) == FAIL
+    lane = lane_follower(15 * 194)  # 15 whole laps of the loop (194 iterations each)
+    circle = circler()
+    bounce, hits = bouncer()
+    # the lane follower: 360 degrees per 194 iterations = 5.15 laps per 1000; it travels
+    assert laps_per_1000(lane[:, 2]) == pytest.approx(1000 / 194)
+    assert _judge("1c", travel(lane[:, 0], lane[:, 1], w, np.zeros(2910, np.int8))) == PASS
+    # the circler: 41.7 laps per 1000, every iteration at the full turn, and no travel
+    assert laps_per_1000(circle[:, 2]) == pytest.approx(1000 * 15 / 360)
+    assert full_turn_share(circle[:, 2], 15.0) == 1.0
+    assert _judge("1c", travel(circle[:, 0], circle[:, 1], w)) == FAIL
+    # the bouncer gets along the corridor (without its contacts it would pass), but a contact
+    # every 17 iterations puts one in every 29-iteration window: travel 0
+    assert travel(bounce[:, 0], bounce[:, 1], w) > CLAIMS["1c"].threshold
+    assert travel(bounce[:, 0], bounce[:, 1], w, hits) == 0.0
+    assert _judge("1c", travel(bounce[:, 0], bounce[:, 1], w, hits)) == FAIL
 
 
 # --------------------------------------------------------------------------- 3b by hand
@@ -202,6 +212,12 @@ def test_sought_capture_by_hand() -> None:
     # a circler whose habit is 5 per iteration expects 15 in three steps: no excess
     poses, t = _approach(20.0, (4, 3))
     assert not sought_capture(poses, contact, 3, t, body, habit=5.0)
+    # a right-hand circler (habit -5) turning right onto a target on its right: habit expects
+    # the 15 it turned towards it; the same circler turning left onto a left target: sought
+    poses, t = _approach(-20.0, (4, -3))
+    assert not sought_capture(poses, contact, 3, t, body, habit=-5.0)
+    poses, t = _approach(20.0, (4, 3))
+    assert sought_capture(poses, contact, 3, t, body, habit=-5.0)
     # the same turn away from the target (it lies to the right): negative, not sought
     poses, t = _approach(20.0, (4, -3))
     assert not sought_capture(poses, contact, 3, t, body, habit=0.0)
@@ -218,6 +234,9 @@ def test_contacts_per_target_by_hand() -> None:
     # a: never sought (inf); b: one capture before its sought one (1); c: sought at once (0)
     assert contacts_per_target(passes) == 1.0
     assert contacts_per_target([{"capture_order": ["a"], "sought": [False]}]) == math.inf
+    # only the first sought capture counts: sought at once (0), whatever comes after
+    again = [{"capture_order": ["a"], "sought": [s]} for s in (True, False, True)]
+    assert contacts_per_target(again) == 0.0
     assert contacts_per_target([{"capture_order": [], "sought": []}]) == math.inf
     c = CLAIMS["3a"]
     assert c.metric == "contacts_per_target"
@@ -231,7 +250,7 @@ def _row(cells: int, **extra: Any) -> dict[str, Any]:
     return {"cells_visited": cells, "free_cells": 100, **extra}
 
 
-def test_motion_seed_metrics_and_claim_2_coverage() -> None:
+def test_motion_seed_metrics_and_claim_2_needs_getting_around() -> None:
     corridor = {"scenario": "c", "travel": 0.5, "laps_per_1000": 3.0, "full_turn_share": 0.1}
     last = {**corridor, "travel": 0.9, "laps_per_1000": 2.0, "full_turn_share": 0.05}
     record = {
@@ -250,10 +269,20 @@ def test_motion_seed_metrics_and_claim_2_coverage() -> None:
     # (9 + 1) / (59 + 1) = 1/6; coverage 9 / 200 and 59 / 200
     assert m["transfer_coverage_ratio"] == pytest.approx(1 / 6)
     assert m["transfer_coverage_trained"] == pytest.approx(0.045)
-    c = CLAIMS["2-coverage"]
-    assert c.metric == "transfer_coverage_ratio"
-    assert _judge("2-coverage", m["transfer_coverage_ratio"]) == FAIL
-    # a brain that covers as much as the control: (59 + 1) / (59 + 1) = 1
-    assert _judge("2-coverage", 1.0) == PASS
-    s = METRICS["transfer_coverage_ratio"]([{**m, "seed": 0}])
-    assert s.per_seed == [pytest.approx(1 / 6)]
+    c = CLAIMS["2"]
+    assert c.metric == "transfer_ratio_covered"
+    assert COVERAGE_MIN == 0.5
+    # no collisions against the control's 30: 1/31 would pass, but it went nowhere: 1, fails
+    assert _judge("2", transfer_ratio_covered(1 / 31, 1 / 6)) == FAIL
+    assert transfer_ratio_covered(1 / 31, 1 / 6) == 1.0
+    # a worse ratio stays; at exactly half the control's cells the ratio counts as it is
+    assert transfer_ratio_covered(2.0, 0.1) == 2.0
+    assert _judge("2", transfer_ratio_covered(1 / 31, 0.5)) == PASS
+    full = motion_seed_metrics(
+        {**record, "tests": {"transfer": [{"trained": _row(50), "control": _row(59)}]}}
+    )
+    assert full["transfer_coverage_ratio"] == pytest.approx(51 / 60)
+    s = METRICS["transfer_ratio_covered"](
+        [{**m, "transfer_ratio": 1 / 31, "transfer_ratio_covered": 1.0, "seed": 0}]
+    )
+    assert s.per_seed == [1.0] and s.extra["coverage ratio"] == [pytest.approx(1 / 6)]
