@@ -324,8 +324,9 @@ def motion_seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
         # cells are counts in the hundreds: the pseudo-event only guards a control that never
         # moved
         m["transfer_coverage_ratio"] = (cells["trained"] + 1.0) / (cells["control"] + 1.0)
+        hits = {w: float(sum(e[w]["collisions"] for e in t)) for w in ("trained", "control")}
         m["transfer_ratio_covered"] = transfer_ratio_covered(
-            float(m.get("transfer_ratio", math.nan)), m["transfer_coverage_ratio"]
+            (hits["trained"] + 1.0) / (hits["control"] + 1.0), m["transfer_coverage_ratio"]
         )
         m["transfer_travel_trained"] = float(np.mean([e["trained"].get("travel", 0.0) for e in t]))
     if "targets" in tests and any("sight_durations" in e["trained"] for e in tests["targets"]):

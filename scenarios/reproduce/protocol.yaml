@@ -120,7 +120,8 @@ claims:
     test: training
     threshold: 0.6
     direction: ">="
-    # the nulls helper's random walk and hue-blind avoider belong here too once merged
+    # the nulls helper's random walk and hue-blind avoider belong here too once merged (the
+    # loader refuses a variant it does not know)
     nulls: [literal, no-colour]
   - id: "2"
     group: "2"
@@ -140,7 +141,8 @@ claims:
     test: transfer
     threshold: 0.5
     direction: "<="
-    # the nulls helper's random walk and hue-blind avoider belong here too once merged
+    # the nulls helper's random walk and hue-blind avoider belong here too once merged (the
+    # loader refuses a variant it does not know)
     nulls: [literal]
   - id: "3a"
     group: "3"
@@ -160,6 +162,7 @@ claims:
     test: training
     threshold: 3.0
     direction: "<="
+    # the hue-blind brain of the nulls helper belongs here too once merged
     nulls: [no-colour, u-frozen, literal]
   - id: "3b"
     group: "3"
@@ -177,6 +180,7 @@ claims:
     test: targets
     threshold: 3.0
     direction: ">="
+    # the hue-blind brain, random walk and hue-blind avoider belong here too once merged
     nulls: [no-colour, corridors-only, literal]
   - id: "3b-swapped"
     group: "3"

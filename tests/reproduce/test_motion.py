@@ -246,8 +246,8 @@ def test_contacts_per_target_by_hand() -> None:
 # --------------------------------------------------------------------------- per seed, claim 2
 
 
-def _row(cells: int, **extra: Any) -> dict[str, Any]:
-    return {"cells_visited": cells, "free_cells": 100, **extra}
+def _row(cells: int, collisions: int = 0) -> dict[str, Any]:
+    return {"cells_visited": cells, "free_cells": 100, "collisions": collisions}
 
 
 def test_motion_seed_metrics_and_claim_2_needs_getting_around() -> None:
@@ -258,8 +258,8 @@ def test_motion_seed_metrics_and_claim_2_needs_getting_around() -> None:
         "tests": {
             # a corner circler: 9 cells against the control's 59 in two rooms
             "transfer": [
-                {"trained": _row(4), "control": _row(29)},
-                {"trained": _row(5), "control": _row(30)},
+                {"trained": _row(4), "control": _row(29, 10)},
+                {"trained": _row(5), "control": _row(30, 20)},
             ]
         },
     }
@@ -269,6 +269,9 @@ def test_motion_seed_metrics_and_claim_2_needs_getting_around() -> None:
     # (9 + 1) / (59 + 1) = 1/6; coverage 9 / 200 and 59 / 200
     assert m["transfer_coverage_ratio"] == pytest.approx(1 / 6)
     assert m["transfer_coverage_trained"] == pytest.approx(0.045)
+    # no collisions against the control's 30: (0 + 1) / (30 + 1) would pass, but it covered
+    # 1/6 of the control's cells: the seed counts 1
+    assert m["transfer_ratio_covered"] == 1.0
     c = CLAIMS["2"]
     assert c.metric == "transfer_ratio_covered"
     assert COVERAGE_MIN == 0.5
@@ -279,9 +282,11 @@ def test_motion_seed_metrics_and_claim_2_needs_getting_around() -> None:
     assert transfer_ratio_covered(2.0, 0.1) == 2.0
     assert _judge("2", transfer_ratio_covered(1 / 31, 0.5)) == PASS
     full = motion_seed_metrics(
-        {**record, "tests": {"transfer": [{"trained": _row(50), "control": _row(59)}]}}
+        {**record, "tests": {"transfer": [{"trained": _row(50, 2), "control": _row(59, 29)}]}}
     )
+    # (50 + 1) / (59 + 1) = 0.85 of the control's cells: the collision ratio (2 + 1) / (29 + 1)
     assert full["transfer_coverage_ratio"] == pytest.approx(51 / 60)
+    assert full["transfer_ratio_covered"] == pytest.approx(0.1)
     s = METRICS["transfer_ratio_covered"](
         [{**m, "transfer_ratio": 1 / 31, "transfer_ratio_covered": 1.0, "seed": 0}]
     )
