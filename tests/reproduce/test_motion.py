@@ -181,7 +181,7 @@ def test_sight_to_capture_by_hand() -> None:
     body = Body(0.5, 1.0, 15.0, 2.0, 180.0)
     poses = np.array([[x, 0.0, 0.0] for x in range(5)], dtype=float)
     ahead = Point(5, 0).buffer(0.5, 64)
-    behind = Point(-5, 0).buffer(0.5, 64)  # within range at first, but out of the view
+    behind = Point(-2.5, 0).buffer(0.5, 64)  # in range at pose 0 (1.5), but behind: unseen
     near = Point(3, 0).buffer(0.5, 64)  # in view from pose 0, never captured
     s = sight_to_capture(poses, [(ahead, 3), (behind, None), (near, None)], body)
     # captured at 3, seen from 2: 3 - 2 + 1 = 2; near: censored at n - 0 = 4; behind: unseen
@@ -218,6 +218,11 @@ def test_sought_capture_by_hand() -> None:
     assert not sought_capture(poses, contact, 3, t, body, habit=-5.0)
     poses, t = _approach(20.0, (4, 3))
     assert sought_capture(poses, contact, 3, t, body, habit=-5.0)
+    # a contact in step 0: step 1 is its reflex turn (40 degrees towards the target), not the
+    # network's; the approach starts at pose 2 and its 5 degrees are not seeking
+    poses = _drive([0.0, 40.0, 5.0, 5.0], speed=1.0)
+    bumped = np.array([-1, 0, 0, 1], dtype=np.int8)
+    assert not sought_capture(poses, bumped, 3, Point(4, 3).buffer(0.5, 64), body, habit=0.0)
     # the same turn away from the target (it lies to the right): negative, not sought
     poses, t = _approach(20.0, (4, -3))
     assert not sought_capture(poses, contact, 3, t, body, habit=0.0)
