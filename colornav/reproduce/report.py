@@ -26,17 +26,20 @@ INTERPRET = {
     "1a": ("collisions fall as the paper's Fig. 6 a-c shows", "collisions do not fall enough"),
     "1b": ("the last pass is nearly collision-free", "the last pass still collides too often"),
     "1c": (
-        "the robot keeps travelling, it does not avoid walls by circling",
-        "coverage shrinks: the robot settles into a small loop",
+        "the robot keeps travelling, neither circling in place nor bouncing off walls",
+        "little contact-free travel: the robot circles in place or bounces off the walls",
     ),
-    "2": ("avoidance transfers to unseen rooms", "avoidance does not transfer well enough"),
+    "2": (
+        "avoidance transfers to unseen rooms, and the robot still gets around in them",
+        "avoidance does not transfer well enough, or the robot avoids by going nowhere",
+    ),
     "3a": (
-        "seeking appears after a few contacts, as the paper reports",
-        "seeking needs more contacts than the paper's two or three",
+        "seeking appears after a few contacts with each target, as the paper reports",
+        "targets are not sought after the paper's two or three contacts each",
     ),
     "3b": (
-        "the trained robot collects targets well above the control's rate",
-        "captures do not reach 3x the control's",
+        "once it sees a target the trained robot takes it well faster than the control",
+        "a seen target is not taken 3x faster than by the control",
     ),
     "4": (
         "the robot learned which hue to seek and which to avoid",
@@ -316,6 +319,14 @@ def _setup(specs: dict[str, Any], meta: dict[str, Any]) -> list[str]:
         "12 degrees of its bearing) was active, so that turns made to avoid walls are not "
         "taken for seeking. "
         "'Attractive contacts before seeking' counts captures before the first reactive one.",
+        "- **Motion metrics** (colornav/reproduce/metrics_motion.py): claim 1c's travel is the "
+        "mean over windows of 20 robot radii driven of displacement / path length, 0 for a "
+        "window holding a contact; claim 2 counts a seed whose brain visits fewer than half "
+        "the control's cells as no better than the control; claim 3a counts per target the "
+        "captures before its first sought one (from first sight, contact-free, a target "
+        "straight driving would have missed, turned towards beyond the robot's habitual "
+        "turn); claim 3b is the control's restricted mean time from first sight to capture "
+        "over the trained brain's (Kaplan-Meier, uncaptured targets censored).",
         "- **Intervals and verdicts**: median over seeds (share of seeds for claim 5; for 6a "
         "and 6a-distance the pooled share of (seed, arrangement) pairs, a seed's arrangements "
         "resampled together) with a 95% percentile bootstrap interval over seeds "
