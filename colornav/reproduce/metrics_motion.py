@@ -2,7 +2,7 @@
 
 Per pass (`motion_row`, added to `run_pass`'s row) and per seed (the `claimset` metrics):
 
-- **circling** (claim 1c-laps): laps per 1000 iterations, |net heading change| / 360 deg per
+- **circling** (shown beside claim 1c): laps per 1000 iterations, |net heading change| / 360 deg per
   1000 iterations. A robot circling in place at the full turn makes 1000 * max_turn / 360
   laps (about 42 at 15 deg); a lane follower in a loop corridor makes one lap per circuit (a
   few); a bouncer's reflex turns go both ways and cancel. Also reported: the share of
