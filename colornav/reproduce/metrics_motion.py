@@ -2,16 +2,17 @@
 
 Per pass (`motion_row`, added to `run_pass`'s row) and per seed (the `claimset` metrics):
 
-- **circling** (shown beside claim 1c): laps per 1000 iterations, |net heading change| / 360 deg per
-  1000 iterations. A robot circling in place at the full turn makes 1000 * max_turn / 360
-  laps (about 42 at 15 deg); a lane follower in a loop corridor makes one lap per circuit (a
-  few); a bouncer's reflex turns go both ways and cancel. Also reported: the share of
-  iterations at the full turn (|heading change| >= `FULL_TURN` * max_turn).
+- **circling** (shown beside claim 1c): laps per 1000 iterations, |net heading change| / 360
+  degrees per 1000 iterations. A robot circling in place at the full turn makes
+  1000 * max_turn / 360 laps (about 42 at 15 deg); a lane follower in a loop corridor makes one
+  lap per circuit (a few); a bouncer's reflex turns go both ways and cancel. Also reported:
+  the share of iterations at the full turn (|heading change| >= `FULL_TURN` * max_turn).
 - **travel** (claim 1c): how far the robot gets, not how much it moves: over every window of
   `travel_window` iterations (the time to drive `TRAVEL_RADII` robot radii), the straight-line
-  displacement over the path length driven, averaged over windows. 1 for a straight run, near 1
-  for a lane follower (corners cost a little), near 0 for a circler (it comes back to where it
-  was every lap) and low for a bouncer (its runs between contacts go back and forth).
+  displacement over the path length driven, averaged over windows, a window holding a contact
+  counting 0. 1 for a straight run, near 1 for a lane follower (corners cost a little), near 0
+  for a circler (it comes back to where it was every lap) and for a bouncer (the literal
+  preset ricochets down the corridors, travel 0.92 without the contact rule, 0.06 with it).
 - **coverage** (claim 2): free cells visited in the transfer rooms, trained over control. A
   brain circling in a corner avoids collisions by going nowhere: a seed whose coverage ratio is
   below `COVERAGE_MIN` counts its collision ratio as at least 1 (no better than the control),
