@@ -153,67 +153,88 @@ claims:
     group: "1"
     paper: *paper1
     statement: >-
-      The robot keeps travelling through the corridors (no circling in place): the last pass
-      visits at least half as large a share of the free area as the first pass
-    metric: coverage_ratio
+      The robot keeps travelling through the corridors, neither circling in place nor bouncing
+      off the walls: in the last corridor pass, over a stretch of 20 robot radii driven without
+      a contact, it gets on average at least 0.6 of that distance from where it was
+    metric: last_pass_travel
     description: >-
-      median over seeds of coverage(last pass) / coverage(first pass), coverage =
-      cells_visited / free cells (cells one robot diameter wide)
+      median over seeds of the last corridor pass's travel: the mean over windows of 20 robot
+      radii of driving of displacement / path length, 0 for a window holding a contact (1
+      straight, near 1 a lane follower, near 0 a circler and a bouncer); laps per 1000
+      iterations and the share at full turn beside it (issue 15, motion; docs/model.md D33)
     variant: main
     test: training
-    threshold: 0.5
+    threshold: 0.6
     direction: ">="
-    nulls: [literal]
+    # the nulls helper's random walk and hue-blind avoider belong here too once merged (the
+    # loader refuses a variant it does not know)
+    nulls: [literal, no-colour]
   - id: "2"
     group: "2"
     paper: >-
       "... evidence the generalization capacity for navigation in distinct environments."
     statement: >-
       Generalisation: in the unseen transfer rooms, learning off, the trained brain has at most
-      50% of the control's collisions per 1000 iterations
-    metric: transfer_ratio
+      50% of the control's collisions per 1000 iterations while it still gets around (it visits
+      at least half as many free cells as the control)
+    metric: transfer_ratio_covered
     description: >-
-      median over seeds of (collisions trained + 1) / (collisions control + 1) in ../transfer.yaml
+      median over seeds of (collisions trained + 1) / (collisions control + 1) in
+      ../transfer.yaml; a seed whose trained brain visits fewer than half the control's cells
+      (e.g. it circles in a corner) counts at least 1, no better than the control (issue 15,
+      motion; docs/model.md D34)
     variant: main
     test: transfer
     threshold: 0.5
     direction: "<="
+    # the nulls helper's random walk and hue-blind avoider belong here too once merged (the
+    # loader refuses a variant it does not know)
     nulls: [literal]
   - id: "3a"
     group: "3"
     paper: &paper3 >-
       "The robot needs touching two or three times each target until it reactively seeks them."
-    statement: Reactive target seeking appears after at most 3 attractive contacts
-    metric: contacts_before_seeking
+    statement: >-
+      Reactive target seeking appears after at most 3 contacts with each target: the median
+      target's captures before its first sought capture is at most 3
+    metric: contacts_per_target
     description: >-
-      median over seeds of the attractive contacts during training before the first reactive
-      capture
+      median over seeds of the median over target ids of the captures of that target during
+      training before its first sought capture (inf if never sought). Sought: from first sight,
+      contact-free, driving straight on would have missed the target and the robot turned
+      towards it at least 15 degrees more than its habitual turn predicts (issue 15, motion;
+      docs/model.md D35)
     variant: main
     test: training
     threshold: 3.0
     direction: "<="
+    # the hue-blind brain of the nulls helper belongs here too once merged
     nulls: [no-colour, u-frozen, literal]
   - id: "3b"
     group: "3"
     paper: *paper3
     statement: >-
-      After training, learning off, captures per 1000 iterations are at least 3x the control's
-      (targets world)
-    metric: capture_ratio
+      After training, learning off, once a target is in view the trained brain takes it at
+      least 3x faster than the control (targets world)
+    metric: seek_speed
     description: >-
-      median over seeds of [(captures + 1) per iteration with a target left] trained / the same
-      for the control
+      median over seeds of the control's restricted mean time from a target's first sight to
+      its capture over the trained brain's (Kaplan-Meier over the targets seen, uncaptured ones
+      censored at the pass's end, to a horizon of 10 sensor ranges of driving; issue 15,
+      motion; docs/model.md D36)
     variant: main
     test: targets
     threshold: 3.0
     direction: ">="
+    # the hue-blind brain, random walk and hue-blind avoider belong here too once merged
     nulls: [no-colour, corridors-only, literal]
   - id: "3b-swapped"
     group: "3"
     paper: *paper3
     statement: >-
-      With the hue meanings swapped, captures per 1000 iterations are at least 3x the control's
-    metric: capture_ratio
+      With the hue meanings swapped, once a target is in view the trained brain takes it at
+      least 3x faster than the control
+    metric: seek_speed
     description: as claim 3b, in the swapped targets world
     variant: swapped
     test: targets

@@ -269,11 +269,12 @@ def test_discrimination_ratio_by_hand() -> None:
 REGISTERED = {
     "1a": ("last_over_first", "main", 0.25, "<="),
     "1b": ("last_pass_collisions", "main", 2.0, "<="),
-    "1c": ("coverage_ratio", "main", 0.5, ">="),
-    "2": ("transfer_ratio", "main", 0.5, "<="),
-    "3a": ("contacts_before_seeking", "main", 3.0, "<="),
-    "3b": ("capture_ratio", "main", 3.0, ">="),
-    "3b-swapped": ("capture_ratio", "swapped", 3.0, ">="),
+    # issue 15, motion: 1c, 2, 3a, 3b, 3b-swapped (tests/reproduce/test_motion.py)
+    "1c": ("last_pass_travel", "main", 0.6, ">="),
+    "2": ("transfer_ratio_covered", "main", 0.5, "<="),
+    "3a": ("contacts_per_target", "main", 3.0, "<="),
+    "3b": ("seek_speed", "main", 3.0, ">="),
+    "3b-swapped": ("seek_speed", "swapped", 3.0, ">="),
     "4": ("discrimination_ratio", "main", 5.0, ">="),
     "4-swapped": ("discrimination_ratio", "swapped", 5.0, ">="),
     "5": ("nearest_first", "main", 0.8, ">="),
@@ -281,6 +282,10 @@ REGISTERED = {
     "6a": ("nearest_first_pairs", "u-frozen", 0.65, "<="),
     "6a-distance": ("nearest_first_captured_pairs", "no-proximity", 0.65, "<="),
     "6b": ("discrimination_ratio", "no-colour", 2.0, "<="),
+    # issue 16, item 3 (tests/reproduce/test_lifelong.py)
+    "L1": ("lifelong_worst_after_first", "lifelong", 2.0, "<="),
+    "L2": ("lifelong_last_vs_random", "lifelong", 0.2, "<="),
+    "L3": ("lifelong_captures_vs_random", "lifelong", 1.5, ">="),
     # issue 15, item 5 (tests/reproduce/test_heldout.py)
     "heldout-avoidance": ("heldout_collision_ratio", "main", 0.5, "<="),
     "heldout-seeking": ("heldout_capture_ratio", "main", 3.0, ">="),
