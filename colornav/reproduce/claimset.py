@@ -199,6 +199,12 @@ METRICS: dict[str, Callable[[Metrics], Any]] = {
         trained=_cols(ms, "heldout_trained_collisions_per_1000"),
         control=_cols(ms, "heldout_control_collisions_per_1000"),
     ),
+    "heldout_seek_speed": lambda ms: _with(
+        _col(ms, "heldout_seek_speed"),
+        trained=_cols(ms, "heldout_seek_rmst_trained"),
+        control=_cols(ms, "heldout_seek_rmst_control"),
+        **{"capture ratio (old)": _cols(ms, "heldout_capture_ratio")},
+    ),
     "heldout_capture_ratio": lambda ms: _with(
         _col(ms, "heldout_capture_ratio"),
         trained=_cols(ms, "heldout_trained_captures_per_1000"),

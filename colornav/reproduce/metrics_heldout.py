@@ -11,7 +11,10 @@ thresholds:
 - `heldout_collision_ratio`: (collisions trained + 1) / (collisions control + 1), summed over
   the role's stages (claim 2's `transfer_ratio`);
 - `heldout_capture_ratio`: captures per iteration with a target left, trained over control,
-  with one pseudo-capture on each side (claim 3b's `capture_ratio`, `claims._available`).
+  with one pseudo-capture on each side (claim 3b's old `capture_ratio`, `claims._available`:
+  shown, no longer a claim's metric: a null passed it);
+- `heldout_seek_speed`: claim 3b's metric (`metrics_motion.seek_speed`): the control's
+  restricted mean time from a target's first sight to its capture over the trained brain's.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ from __future__ import annotations
 from typing import Any
 
 from colornav.reproduce.claims import _available, _rate, _sum, ratio
+from colornav.reproduce.metrics_motion import restricted_mean, seek_speed
 
 HELDOUT = "heldout"  # the test role of the held-out worlds
 
@@ -32,7 +36,14 @@ def heldout_seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
     rt, rc = _sum(t, "trained", "collisions"), _sum(t, "control", "collisions")
     ct, cc = _sum(t, "trained", "captures"), _sum(t, "control", "captures")
     at, ac = _available(t, "trained"), _available(t, "control")
-    return {
+    out: dict[str, Any] = {}
+    if all("sight_durations" in e["trained"] for e in t):
+        horizon = float(t[0]["trained"]["seek_horizon"])
+        tr, co = _sights(t, "trained"), _sights(t, "control")
+        out["heldout_seek_rmst_trained"] = restricted_mean(*tr, horizon)
+        out["heldout_seek_rmst_control"] = restricted_mean(*co, horizon)
+        out["heldout_seek_speed"] = seek_speed(tr, co, horizon)
+    return out | {
         "heldout_trained_collisions_per_1000": _rate(rt, it),
         "heldout_control_collisions_per_1000": _rate(rc, it),
         "heldout_collision_ratio": ratio(rt, rc),
@@ -41,3 +52,10 @@ def heldout_seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
         "heldout_capture_count_ratio": ratio(ct, cc),
         "heldout_capture_ratio": ((ct + 1.0) / at) / ((cc + 1.0) / ac),
     }
+
+
+def _sights(entries: list[dict[str, Any]], who: str) -> tuple[list[float], list[bool]]:
+    """Every target sighting of the role's stages: time to capture (or censoring), captured."""
+    d = [float(x) for e in entries for x in e[who]["sight_durations"]]
+    c = [bool(x) for e in entries for x in e[who]["sight_captured"]]
+    return d, c

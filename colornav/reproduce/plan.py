@@ -56,6 +56,7 @@ METRIC_NEEDS: dict[str, tuple[str, str]] = {
     # issue 15, item 5: the held-out worlds (colornav.reproduce.metrics_heldout)
     "heldout_collision_ratio": ("heldout", "median"),
     "heldout_capture_ratio": ("heldout", "median"),
+    "heldout_seek_speed": ("heldout", "median"),
     # issue 15, motion (colornav.reproduce.metrics_motion)
     "last_pass_travel": (TRAINING, "median"),
     "transfer_ratio_covered": ("transfer", "median"),

@@ -419,11 +419,13 @@ claims:
     paper: *paperH
     statement: >-
       Held-out geometry: in the held-out worlds with the shipped hues, learning off, the trained
-      brain's capture rate is at least 3x the control's (claim 3b's threshold)
-    metric: heldout_capture_ratio
+      brain takes a target it sees at least 3x as fast as the control (claim 3b's metric and
+      threshold)
+    metric: heldout_seek_speed
     description: >-
-      median over seeds of [(captures + 1) per iteration with a target left] trained / the same
-      for the control, over the target stages of heldout/shipped-hues.yaml
+      median over seeds of the control's restricted mean time from a target's first sight to its
+      capture / the trained brain's (claim 3b's seek_speed), over the target stages of
+      heldout/shipped-hues.yaml
     variant: main
     test: heldout
     threshold: 3.0
@@ -465,10 +467,10 @@ claims:
     statement: >-
       Learning from scratch in the held-out maze: then, learning off, its capture rate is at
       least 3x the control's (claim 3b's threshold)
-    metric: heldout_capture_ratio
+    metric: heldout_seek_speed
     description: >-
-      median over seeds of [(captures + 1) per iteration with a target left] trained / the same
-      for the control, in heldout/maze-targets.yaml
+      median over seeds of the control's restricted mean time from a target's first sight to its
+      capture / the trained brain's (claim 3b's seek_speed), in heldout/maze-targets.yaml
     variant: scratch-maze
     test: heldout
     threshold: 3.0
@@ -510,10 +512,10 @@ claims:
     statement: >-
       Learning from scratch in the held-out hall: then, learning off, its capture rate is at
       least 3x the control's (claim 3b's threshold)
-    metric: heldout_capture_ratio
+    metric: heldout_seek_speed
     description: >-
-      median over seeds of [(captures + 1) per iteration with a target left] trained / the same
-      for the control, in heldout/hall-targets.yaml
+      median over seeds of the control's restricted mean time from a target's first sight to its
+      capture / the trained brain's (claim 3b's seek_speed), in heldout/hall-targets.yaml
     variant: scratch-hall
     test: heldout
     threshold: 3.0
@@ -555,10 +557,10 @@ claims:
     statement: >-
       Learning from scratch in the held-out octagon: then, learning off, its capture rate is at
       least 3x the control's (claim 3b's threshold)
-    metric: heldout_capture_ratio
+    metric: heldout_seek_speed
     description: >-
-      median over seeds of [(captures + 1) per iteration with a target left] trained / the same
-      for the control, in heldout/octagon-targets.yaml
+      median over seeds of the control's restricted mean time from a target's first sight to its
+      capture / the trained brain's (claim 3b's seek_speed), in heldout/octagon-targets.yaml
     variant: scratch-octagon
     test: heldout
     threshold: 3.0

@@ -162,6 +162,14 @@ def _row(**kw: Any) -> dict[str, Any]:
         "capture_order": [],
         "capture_iterations": [],
         "reactive": [],
+        # the motion metrics' per-pass keys (colornav.reproduce.metrics_motion.motion_row)
+        "travel": 0.9,
+        "laps_per_1000": 0.0,
+        "full_turn_share": 0.0,
+        "sought": [],
+        "sight_durations": [10.0],
+        "sight_captured": [True],
+        "seek_horizon": 286.0,
     }
     return {**base, **kw}
 
@@ -288,14 +296,14 @@ REGISTERED = {
     "L3": ("lifelong_captures_vs_random", "lifelong", 1.5, ">="),
     # issue 15, item 5 (tests/reproduce/test_heldout.py)
     "heldout-avoidance": ("heldout_collision_ratio", "main", 0.5, "<="),
-    "heldout-seeking": ("heldout_capture_ratio", "main", 3.0, ">="),
+    "heldout-seeking": ("heldout_seek_speed", "main", 3.0, ">="),
     **{
         f"heldout-{kind}-{w}": (metric, f"scratch-{w}", threshold, direction)
         for w in ("maze", "hall", "octagon")
         for kind, metric, threshold, direction in (
             ("learning", "last_over_first", 0.25, "<="),
             ("avoidance", "heldout_collision_ratio", 0.5, "<="),
-            ("seeking", "heldout_capture_ratio", 3.0, ">="),
+            ("seeking", "heldout_seek_speed", 3.0, ">="),
         )
     },
 }

@@ -277,10 +277,20 @@ def test_held_out_numbers_by_hand() -> None:
     assert heldout_seed_metrics({"tests": {"targets": []}}) == {}
 
 
-# the untrained control: 20 collisions, no capture in 2000 iterations
-CONTROL_ROW = _row(collisions=20)
-# a brain that learnt: 1 collision and 5 of the 6 targets (one left: the whole stage counts)
-LEARNT = _row(collisions=1, captures=5, capture_iterations=[10, 20, 30, 40, 50])
+# the untrained control: 20 collisions, no capture in 2000 iterations; it saw 5 targets and
+# took none within the seek horizon of 100 iterations (censored: restricted mean 100)
+SIGHTS = {"seek_horizon": 100.0}
+CONTROL_ROW = _row(collisions=20, sight_durations=[100.0] * 5, sight_captured=[False] * 5, **SIGHTS)
+# a brain that learnt: 1 collision and 5 of the 6 targets (one left: the whole stage counts),
+# each 10 iterations after it first saw it (restricted mean 10)
+LEARNT = _row(
+    collisions=1,
+    captures=5,
+    capture_iterations=[10, 20, 30, 40, 50],
+    sight_durations=[10.0] * 5,
+    sight_captured=[True] * 5,
+    **SIGHTS,
+)
 
 
 def _sources(variant: str, learnt: bool) -> Sources:
@@ -295,9 +305,10 @@ def _sources(variant: str, learnt: bool) -> Sources:
     return Sources({variant: recs, **{n: nulls for n in names}}, {})
 
 
-# learnt: avoidance (1 + 1) / (20 + 1) = 2/21 <= 0.5; seeking (5 + 1) / (0 + 1) = 6 >= 3;
-# training 4 / 40 = 0.1 <= 0.25. Not learnt: 1 (the control's own numbers), 1 and 40 / 40 = 1.
-LEARNT_VALUES = {"avoidance": 2 / 21, "seeking": 6.0, "learning": 0.1}
+# learnt: avoidance (1 + 1) / (20 + 1) = 2/21 <= 0.5; seeking (claim 3b's seek speed) 100 / 10
+# = 10 >= 3; training 4 / 40 = 0.1 <= 0.25. Not learnt: 1 (the control's own numbers), 1 and
+# 40 / 40 = 1.
+LEARNT_VALUES = {"avoidance": 2 / 21, "seeking": 10.0, "learning": 0.1}
 
 
 @pytest.mark.parametrize(
