@@ -64,7 +64,15 @@ QUIET_OPTIONS: dict[str, tuple[Any, ...] | None] = {
     "ci_reasoning": ("argmin", "accepted"),
     "pi_map_rate": None,
     "capture_input": ("current", "previous"),
-    "ablation": ("none", "proximity_flat", "proximity_frozen", "proximity_ar", "colour"),
+    # hue_blind: the hue arrives mapped (Brain.read_hue); the kernel never sees the option
+    "ablation": (
+        "none",
+        "proximity_flat",
+        "proximity_frozen",
+        "proximity_ar",
+        "colour",
+        "hue_blind",
+    ),
     "preset": None,
 }
 LEARNING_ONLY = frozenset(

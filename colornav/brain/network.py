@@ -44,6 +44,10 @@ IntArray = NDArray[np.int64]
 
 _SINCE_MAX = np.iinfo(np.int64).max // 2
 
+BLIND_HUE = 0.5
+"""The one hue a hue-blind brain (ablation hue_blind, docs/model.md D33) reads for every object
+it sees: any value in [0, 1] would do, since all objects then share it."""
+
 
 @dataclass(frozen=True)
 class StepTrace:
@@ -159,6 +163,10 @@ class Brain:
         self._acceptance_in_reasoning = p.ci_reasoning == "accepted"
         self._rr_inhibits = p.ar_rr == "rr_inhibits"
         self._ar_flat = p.ablation == "proximity_ar"
+        # hue_blind: the hue is mapped once (`read_hue`) before any kernel sees it, in
+        # `_as_observation` and, for quiet spans that sense inside one compiled call, in the
+        # world's hue table (colornav.run.fastloop); the kernels themselves are unchanged.
+        self._hue_blind = p.ablation == "hue_blind"
         self._map_rate = np.full(q, p.pi_map_rate * p.eta)
         # Compiled twins of the hot steps (colornav/brain/compiled.py), same results as NumPy.
         self._compiled = resolve_kernel(None) == "numba"
@@ -354,7 +362,21 @@ class Brain:
                 f"brain.step: distance, hue and contact must have shape ({n},), got "
                 f"{distance.shape}, {hue.shape}, {contact.shape}"
             )
-        return distance, hue, contact
+        return distance, self.read_hue(hue), contact
+
+    @property
+    def hue_blind(self) -> bool:
+        """True under the hue_blind ablation (D33): `read_hue` maps every seen hue to one."""
+        return self._hue_blind
+
+    def read_hue(self, hue: FloatArray) -> FloatArray:
+        """Hues as this brain reads them: unchanged, or (hue_blind) BLIND_HUE for every seen
+        object, NO_HUE and NaN kept. Applied to a sweep or to a world's hue table alike
+        (`colornav.run.fastloop` maps the table its spans sense with): indexing commutes
+        with it, so both give the same bits."""
+        if not self._hue_blind:
+            return hue
+        return np.where(hue >= 0.0, BLIND_HUE, hue)
 
     def _check_finite(
         self, distance: FloatArray, hue: FloatArray, contact: FloatArray, innate: int

@@ -243,14 +243,16 @@ class BrainParams(BaseModel):
     )
 
     # --- ablations (issue 5, claim 6): switch one learning mechanism off ---
-    ablation: Literal["none", "proximity_flat", "proximity_frozen", "proximity_ar", "colour"] = (
-        Field(
-            "none",
-            description="proximity_flat: eq. (10) gives every neuron of the column the winner's "
-            "increment (u carries no distance); proximity_frozen: u stays u(0); proximity_ar: AR "
-            "takes its column's mean u instead of the PI winner's (attraction carries no "
-            "distance; RR and eq. 10 unchanged); colour: no CI/AR/RR learning (11)-(13)",
-        )
+    ablation: Literal[
+        "none", "proximity_flat", "proximity_frozen", "proximity_ar", "colour", "hue_blind"
+    ] = Field(
+        "none",
+        description="proximity_flat: eq. (10) gives every neuron of the column the winner's "
+        "increment (u carries no distance); proximity_frozen: u stays u(0); proximity_ar: AR "
+        "takes its column's mean u instead of the PI winner's (attraction carries no "
+        "distance; RR and eq. 10 unchanged); colour: no CI/AR/RR learning (11)-(13); "
+        "hue_blind: every sensor that sees an object reads the one hue BLIND_HUE, so the "
+        "brain learns from contacts but cannot tell classes apart by hue (issue 15, D33)",
     )
 
     @model_validator(mode="before")

@@ -101,7 +101,7 @@ def run_quiet(
         record,
         obs,
         world._near,
-        world._sense_args,
+        _sense_args(brain, world),
         world._move_args,
         *brain.quiet_args(learn),
     )
@@ -112,6 +112,16 @@ def run_quiet(
     if end > t:
         world._pose[0], world._pose[1], world._pose[2] = x, y, heading
     return Span(end, status, None)
+
+
+def _sense_args(brain: Brain, world: World) -> tuple[Any, ...]:
+    """The world's sense arguments with its hue table as the brain reads it (`Brain.read_hue`:
+    the hue_blind ablation, D33), so the span senses what `brain.step` would be given."""
+    if not brain.hue_blind:
+        return world._sense_args
+    table = world._edge_hue
+    read = brain.read_hue(table)
+    return tuple(read if a is table else a for a in world._sense_args)
 
 
 @jit
