@@ -91,6 +91,9 @@ class VariantSpec(_Model):
     train: list[str] = Field(min_length=1)
     tests: dict[str, str] = Field(default_factory=dict)
     test_stage: dict[str, str] = Field(default_factory=dict)
+    # who drives: the brain (default) or a null agent that is not one (random walk, hue-blind
+    # avoider: colornav.reproduce.null_agents); an agent has no brain block of its own
+    agent: Literal["brain", "random", "avoider"] = "brain"
 
 
 class ClaimSpec(_Model):
@@ -143,6 +146,15 @@ def _cross_problems(p: Protocol) -> Problems:
         out.append((("variants",), "a variant named 'main' is required"))
     if p.side_by_side is not None and p.side_by_side not in p.variants:
         out.append((("side_by_side",), f"unknown variant '{p.side_by_side}'"))
+    for name, v in p.variants.items():
+        if v.agent != "brain" and v.brain:
+            msg = f"agent '{v.agent}' drives instead of a brain: it takes no brain block"
+            out.append((("variants", name, "brain"), msg))
+    main = p.variants.get("main")
+    if main is not None and main.agent != "brain":
+        out.append((("variants", "main", "agent"), "the main variant is the brain"))
+    if p.side_by_side in p.variants and p.variants[p.side_by_side].agent != "brain":
+        out.append((("side_by_side",), f"variant '{p.side_by_side}' is not a brain"))
     seen: set[str] = set()
     for i, c_ in enumerate(p.claims):
         where = ("claims", i)

@@ -31,8 +31,9 @@ from shapely.geometry import Point, Polygon, box
 from colornav.brain import Brain
 from colornav.brain.params import preset_params
 from colornav.reproduce.claims import reactive_capture
+from colornav.reproduce.null_agents import NullAgent, make_null_agent
 from colornav.run import rundir
-from colornav.run.driver import Driver
+from colornav.run.driver import Driver, Trace
 from colornav.run.state import Tally
 from colornav.run.training import seed_streams
 from colornav.scenario import Scenario, StageSpec
@@ -57,18 +58,26 @@ def free_cells(world: World) -> int:
     return int(np.count_nonzero(contains_xy(free, gx.ravel(), gy.ravel())))
 
 
-def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[str, Any]:
+def run_pass(
+    brain: Brain | NullAgent, world: World, iterations: int, learn: bool
+) -> dict[str, Any]:
     """One pass from the stage's start: the paper's loop, with everything the claims need.
 
     The iterations run through `colornav.run.driver` (quiet ones in compiled spans when the
     brain and the world have the compiled path; the same bits either way,
     tests/run/test_fastloop.py), the whole pass into one trace: the reactive-capture test looks
-    back along it.
+    back along it. A null agent (`colornav.reproduce.null_agents`: random walk, avoider) drives
+    the same loop step by step (`agent_trace`); it has no AR, so its captures are judged
+    reactive by the turning test alone.
     """
     world.reset()
-    bits = np.left_shift(np.int64(1), np.arange(brain.params.columns, dtype=np.int64))
-    tr = Driver(brain, world, learn, iterations, bits).run(iterations)
-    poses, turns, moved, contact, attract = tr.poses, tr.turns, tr.moved, tr.behaviour, tr.attract
+    if isinstance(brain, Brain):
+        bits = np.left_shift(np.int64(1), np.arange(brain.params.columns, dtype=np.int64))
+        tr = Driver(brain, world, learn, iterations, bits).run(iterations)
+        ar: tuple[np.ndarray, np.ndarray] | None = (tr.attract, brain.column_angles)
+    else:
+        tr, ar = agent_trace(brain, world, iterations), None
+    poses, turns, moved, contact = tr.poses, tr.turns, tr.moved, tr.behaviour
     collisions = [t for t, step in tr.contacts if step.collision]
     captures = [(t, int(step.captured)) for t, step in tr.contacts if step.captured >= 0]
     tally = Tally()
@@ -91,7 +100,7 @@ def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[s
             objs.geoms[k],
             world.radius,
             world.range,
-            (attract, brain.column_angles),
+            ar,
         )
         for t, k in captures
     ]
@@ -111,6 +120,27 @@ def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[s
         "capture_ids": np.asarray([objs.ids[k] for _, k in captures], dtype=np.str_),
     }
     return {"row": row, "traj": traj}
+
+
+def agent_trace(agent: NullAgent, world: World, iterations: int) -> Trace:
+    """A pass of `agent` in `world` (already reset), recorded as `Driver.run` records a brain's:
+    sense -> turn -> world.step, the next iteration's innate signal the step's behaviour."""
+    tr = Trace.empty(iterations)
+    tr.poses[0] = world.pose
+    innate = 0
+    for i in range(iterations):
+        turn = agent.turn(world.sense() if agent.senses else None, innate)
+        step = world.step(turn)
+        tr.poses[i + 1] = world.pose
+        tr.turns[i], tr.moved[i] = turn, step.moved
+        innate = int(step.behaviour)
+        tr.behaviour[i] = innate
+        if step.contact_obj >= 0 or step.captured >= 0:
+            tr.contacts.append((i, step))
+            tr.collisions += int(step.collision)
+            tr.captures += int(step.captured >= 0)
+    tr.n = iterations
+    return tr
 
 
 def nearest_target(world: World) -> str | None:
@@ -141,14 +171,19 @@ def run_protocol(
     out_dir: Path,
     keep: Callable[[str, str, int, int], bool],
 ) -> dict[str, Any]:
-    """Train and test one brain; `spec` = {"brain", "train": [Scenario], "tests": {role: Scenario}}.
+    """Train and test one brain; `spec` = {"brain", "train": [Scenario], "tests": {role: Scenario}}
+    and optionally "agent" (`random` / `avoider`: that null agent drives instead of the brain;
+    the control is still the untrained brain of the seed, built from "brain").
 
     `keep(phase, stage, pass_no, n_passes)` says which passes' trajectories to write under
     `out_dir/traj/` (phase: "train" or "<role>-trained" / "<role>-control").
     """
     train: list[Scenario] = spec["train"]
-    brain = make_brain(train[0], spec["brain"], seed)
+    brain: Brain | NullAgent = make_brain(train[0], spec["brain"], seed)
     control = copy.deepcopy(brain)  # the untrained brain; it never learns
+    agent = spec.get("agent", "brain")
+    if agent != "brain":  # a null agent drives in the brain's place; the control stays a brain
+        brain = make_null_agent(agent, train[0].robot, seed)
     (out_dir / TRAJ).mkdir(parents=True, exist_ok=True)
 
     def save(name: str, traj: dict[str, np.ndarray]) -> None:

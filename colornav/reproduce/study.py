@@ -70,6 +70,8 @@ class Variant:
     )
     # a test "role:stage" restricts that test to one stage of its scenario
     test_stage: dict[str, str] = field(default_factory=dict)
+    # who drives: the brain, or a null agent (colornav.reproduce.null_agents: random, avoider)
+    agent: str = "brain"
 
 
 def variants(
@@ -99,6 +101,7 @@ def variants(
                 tests={role: str((base / f).resolve()) for role, f in v.tests.items()},
                 repeats=dict(p.repeats),
                 test_stage=dict(v.test_stage),
+                agent=v.agent,
             )
         )
     return out
@@ -136,7 +139,7 @@ def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[s
 
     block = dict(v.brain)
     resolved = preset_params(str(block.pop("preset", "default")), **block).model_dump()
-    return {
+    out = {
         "variant": v.name,
         "label": v.label,
         "brain": v.brain,
@@ -154,6 +157,9 @@ def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[s
             for role, f in v.tests.items()
         },
     }
+    if v.agent != "brain":  # only then: the jobs of brain variants keep their ids
+        out["agent"] = v.agent
+    return out
 
 
 def make_jobs(vs: list[Variant], seeds: list[int], out: Path, quick: bool) -> list[Job]:
@@ -188,6 +194,7 @@ def run_reproduce_job(job: Job) -> dict[str, Any]:
     spec = json.loads(job.scenario_text)
     protocol = {
         "brain": spec["brain"],
+        "agent": spec.get("agent", "brain"),
         "train": [parse_scenario(t, f"{job.scenario_source}:train") for t in spec["train"]],
         "tests": {
             r: parse_scenario(t, f"{job.scenario_source}:{r}") for r, t in spec["tests"].items()

@@ -70,6 +70,42 @@ variants:
     skip_when_preset: literal
     train: [../corridors.yaml, ../targets.yaml]
     tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml}
+  # --- nulls of issue 15 item 3 (docs/model.md D33): a brain that cannot tell hues apart, and
+  # two drivers that are no brain at all (colornav.reproduce.null_agents); each runs the same
+  # passes and tests as the brain it stands beside, its control the untrained brain of the seed
+  hue-blind:
+    label: "null: hue-blind brain (every object seen has one hue; learns from contacts)"
+    brain: {ablation: hue_blind}
+    train: [../corridors.yaml, ../targets.yaml]
+    tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml}
+  random:
+    label: "null: random walk (turns uniform on +-max_turn, no sensing, no learning)"
+    agent: random
+    train: [../corridors.yaml, ../targets.yaml]
+    tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml}
+  avoider:
+    label: "null: hue-blind reactive avoider (turns away from every object, no learning)"
+    agent: avoider
+    train: [../corridors.yaml, ../targets.yaml]
+    tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml}
+  hue-blind-swapped:
+    label: "null: hue-blind brain trained on swapped.yaml"
+    brain: {ablation: hue_blind}
+    train: [../swapped.yaml]
+    tests: {targets: ../swapped.yaml}
+    test_stage: {targets: targets}
+  random-swapped:
+    label: "null: random walk in swapped.yaml"
+    agent: random
+    train: [../swapped.yaml]
+    tests: {targets: ../swapped.yaml}
+    test_stage: {targets: targets}
+  avoider-swapped:
+    label: "null: hue-blind reactive avoider in swapped.yaml"
+    agent: avoider
+    train: [../swapped.yaml]
+    tests: {targets: ../swapped.yaml}
+    test_stage: {targets: targets}
 
 # claims 1-5 of `main` are also evaluated on this variant (claims_literal.json)
 side_by_side: literal
@@ -91,7 +127,7 @@ claims:
     test: training
     threshold: 0.25
     direction: "<="
-    nulls: [literal]
+    nulls: [literal, random, avoider]
   - id: "1b"
     group: "1"
     paper: *paper1
@@ -102,7 +138,7 @@ claims:
     test: training
     threshold: 2.0
     direction: "<="
-    nulls: [literal]
+    nulls: [literal, random, avoider]
   - id: "1c"
     group: "1"
     paper: *paper1
@@ -117,7 +153,7 @@ claims:
     test: training
     threshold: 0.5
     direction: ">="
-    nulls: [literal]
+    nulls: [literal, random, avoider]
   - id: "2"
     group: "2"
     paper: >-
@@ -132,7 +168,7 @@ claims:
     test: transfer
     threshold: 0.5
     direction: "<="
-    nulls: [literal]
+    nulls: [literal, random, avoider]
   - id: "3a"
     group: "3"
     paper: &paper3 >-
@@ -146,7 +182,7 @@ claims:
     test: training
     threshold: 3.0
     direction: "<="
-    nulls: [no-colour, u-frozen, literal]
+    nulls: [no-colour, u-frozen, literal, hue-blind, random, avoider]
   - id: "3b"
     group: "3"
     paper: *paper3
@@ -161,7 +197,7 @@ claims:
     test: targets
     threshold: 3.0
     direction: ">="
-    nulls: [no-colour, corridors-only, literal]
+    nulls: [no-colour, corridors-only, literal, hue-blind, random, avoider]
   - id: "3b-swapped"
     group: "3"
     paper: *paper3
@@ -173,6 +209,7 @@ claims:
     test: targets
     threshold: 3.0
     direction: ">="
+    nulls: [control, hue-blind-swapped, random-swapped, avoider-swapped]
   - id: "4"
     group: "4"
     paper: &paper4 >-
@@ -189,7 +226,7 @@ claims:
     test: targets
     threshold: 5.0
     direction: ">="
-    nulls: [no-colour, corridors-only, literal]
+    nulls: [control, no-colour, corridors-only, literal, hue-blind, random, avoider]
   - id: "4-swapped"
     group: "4"
     paper: *paper4
@@ -202,6 +239,7 @@ claims:
     test: targets
     threshold: 5.0
     direction: ">="
+    nulls: [control, hue-blind-swapped, random-swapped, avoider-swapped]
   # one claim per two-target stage of the spatial world: 5-<stage>
   - id: "5"
     group: "5"
@@ -218,7 +256,7 @@ claims:
     test: spatial
     threshold: 0.8
     direction: ">="
-    nulls: [control, no-colour, u-frozen, corridors-only, literal]
+    nulls: [control, no-colour, u-frozen, corridors-only, literal, random, avoider]
   # one claim per one-target stage of the spatial world: 5-<stage>
   - id: "5-alone"
     group: "5"
@@ -232,7 +270,7 @@ claims:
     test: spatial
     threshold: 0.8
     direction: ">="
-    nulls: [control, no-colour, u-frozen, corridors-only, literal]
+    nulls: [control, no-colour, u-frozen, corridors-only, literal, random, avoider]
   - id: "6a"
     group: "6"
     paper: &paper6 >-
@@ -250,7 +288,7 @@ claims:
     test: spatial
     threshold: 0.65
     direction: "<="
-    nulls: [control, no-colour]
+    nulls: [control, no-colour, random, avoider]
     references: [main]
   - id: "6a-distance"
     group: "6"
@@ -267,7 +305,7 @@ claims:
     test: spatial
     threshold: 0.65
     direction: "<="
-    nulls: [no-colour, corridors-only]
+    nulls: [no-colour, corridors-only, random, avoider]
     references: [main]
   - id: "6b"
     group: "6"
@@ -280,5 +318,5 @@ claims:
     test: targets
     threshold: 2.0
     direction: "<="
-    nulls: [literal]
+    nulls: [literal, hue-blind, random, avoider]
     references: [main]

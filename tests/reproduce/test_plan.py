@@ -33,8 +33,18 @@ def _problems(text: str) -> list[str]:
         ),
         ('confirmation: "100:140"', 'confirmation: "30:60"', "seeds.confirmation", "overlaps"),
         ("retired: []", 'retired: ["120:130"]', "seeds.retired[0]", "reuses these retired"),
-        ("nulls: [literal]", "nulls: [literall]", "claims[0].nulls[0]", "unknown variant"),
-        ("nulls: [literal]", "nulls: [control]", "claims[0].nulls[0]", "does not train"),
+        (
+            "nulls: [literal, random, avoider]",
+            "nulls: [literall, random, avoider]",
+            "claims[0].nulls[0]",
+            "unknown variant",
+        ),
+        (
+            "nulls: [literal, random, avoider]",
+            "nulls: [control, random, avoider]",
+            "claims[0].nulls[0]",
+            "does not train",
+        ),
         ("    test: training", "    test: transfer", "claims[0].test", "measured on 'training'"),
         (
             "    threshold: 0.25",

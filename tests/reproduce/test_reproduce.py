@@ -67,13 +67,26 @@ def test_claims_json_schema(run: Path) -> None:
             assert c["ci_high"] is None or c["value"] <= c["ci_high"] + 1e-12
     # every claim of the trained brain has its nulls beside it
     by_id = {c["id"]: c for c in data["claims"]}
-    assert {n["name"] for n in by_id["4"]["nulls"]} == {"no-colour", "corridors-only", "literal"}
+    agents = {"random", "avoider"}  # issue 15 item 3: the null agents beside every claim
+    assert {n["name"] for n in by_id["4"]["nulls"]} == {
+        "control",
+        "no-colour",
+        "corridors-only",
+        "literal",
+        "hue-blind",
+    } | agents
     assert {n["name"] for n in by_id["5-near-left"]["nulls"]} == {
         "control",
         "no-colour",
         "u-frozen",
         "corridors-only",
         "literal",
+    } | agents
+    assert {n["name"] for n in by_id["4-swapped"]["nulls"]} == {
+        "control",
+        "hue-blind-swapped",
+        "random-swapped",
+        "avoider-swapped",
     }
     lit = json.loads((run / "claims_literal.json").read_text())
     assert sorted(lit) == TOP
