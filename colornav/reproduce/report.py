@@ -94,12 +94,15 @@ def _ci(x: Any) -> str:
 
 
 def _nulls_cell(c: Claim) -> str:
-    """The nulls in one table cell; a null that passes is flagged (the metric cannot tell)."""
-    parts = []
-    for n in c.nulls:
-        flag = " **passes!**" if n.verdict == "pass" else ""
-        parts.append(f"{n.name} {_ci(n)}{flag}")
-    return "; ".join(parts) if parts else "-"
+    """The nulls in one table cell grouped by verdict, those that pass first and in bold (the
+    metric cannot tell them apart): with six or seven nulls a claim's row stays readable."""
+    groups = []
+    for verdict_ in ("pass", "inconclusive", "fail"):
+        names = [f"{n.name} {_ci(n)}" for n in c.nulls if n.verdict == verdict_]
+        if names:
+            text = f"{verdict_}: {'; '.join(names)}"
+            groups.append(f"**{text}**" if verdict_ == "pass" else text)
+    return " · ".join(groups) if groups else "-"
 
 
 def _row(c: Claim) -> str:

@@ -249,3 +249,27 @@ def test_every_claim_stands_beside_the_shipped_nulls_of_issue_15() -> None:
         assert spec.variants[name].train == spec.variants["swapped"].train
         assert spec.variants[name].tests == spec.variants["swapped"].tests
     assert spec.variants["hue-blind"].brain == BLIND
+
+
+def test_the_summary_cell_groups_nulls_by_verdict_those_that_pass_first() -> None:
+    from types import SimpleNamespace
+
+    from colornav.reproduce.claims import Null
+    from colornav.reproduce.report import _nulls_cell
+
+    def null(name: str, value: float, verdict: str) -> Null:
+        return Null(name, name, value, value - 0.5, value + 0.5, verdict, [value])
+
+    c = SimpleNamespace(
+        nulls=[
+            null("control", 1.0, "fail"),
+            null("avoider", 4.0, "pass"),
+            null("random", 2.0, "inconclusive"),
+            null("literal", 0.25, "fail"),
+        ]
+    )
+    assert _nulls_cell(c) == (  # type: ignore[arg-type]
+        "**pass: avoider 4 [3.5, 4.5]** · inconclusive: random 2 [1.5, 2.5] · "
+        "fail: control 1 [0.5, 1.5]; literal 0.25 [-0.25, 0.75]"
+    )
+    assert _nulls_cell(SimpleNamespace(nulls=[])) == "-"  # type: ignore[arg-type]
