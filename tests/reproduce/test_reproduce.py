@@ -115,7 +115,8 @@ def test_rerun_reuses_every_job(run: Path) -> None:
     res = CliRunner().invoke(app, args)
     assert res.exit_code == 0, res.output
     assert "Wall time" in (run / "report.md").read_text()
-    assert "0 of 14 jobs computed now" in (run / "report.md").read_text()
+    jobs = 2 * len(load_protocol().spec.variants)  # every variant of the protocol, two seeds
+    assert f"0 of {jobs} jobs computed now" in (run / "report.md").read_text()
 
 
 def _straight(n: int, heading: float = 90.0) -> tuple[np.ndarray, np.ndarray]:
