@@ -113,6 +113,9 @@ class VariantSpec(_Model):
     tests: dict[str, str] = Field(default_factory=dict)
     test_stage: dict[str, str] = Field(default_factory=dict)
     lifelong: LifelongSpec | None = None  # required with a `lifelong` test
+    # who drives: the brain (default) or a null agent that is not one (random walk, hue-blind
+    # avoider: colornav.reproduce.null_agents); an agent has no brain block of its own
+    agent: Literal["brain", "random", "avoider"] = "brain"
 
 
 class ClaimSpec(_Model):
@@ -169,6 +172,14 @@ def _cross_problems(p: Protocol) -> Problems:
         if ("lifelong" in v.tests) != (v.lifelong is not None):
             msg = "a 'lifelong' test and a 'lifelong' block go together"
             out.append((("variants", name, "lifelong"), msg))
+        if v.agent != "brain" and v.brain:
+            msg = f"agent '{v.agent}' drives instead of a brain: it takes no brain block"
+            out.append((("variants", name, "brain"), msg))
+    main = p.variants.get("main")
+    if main is not None and main.agent != "brain":
+        out.append((("variants", "main", "agent"), "the main variant is the brain"))
+    if p.side_by_side in p.variants and p.variants[p.side_by_side].agent != "brain":
+        out.append((("side_by_side",), f"variant '{p.side_by_side}' is not a brain"))
     seen: set[str] = set()
     for i, c_ in enumerate(p.claims):
         where = ("claims", i)

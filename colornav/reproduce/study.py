@@ -73,6 +73,8 @@ class Variant:
     test_stage: dict[str, str] = field(default_factory=dict)
     # the lifelong test's {"iterations", "bins", "seeds"} (colornav.reproduce.lifelong)
     lifelong: dict[str, Any] | None = None
+    # who drives: the brain, or a null agent (colornav.reproduce.null_agents: random, avoider)
+    agent: str = "brain"
 
 
 def variants(
@@ -103,6 +105,7 @@ def variants(
                 repeats=dict(p.repeats),
                 test_stage=dict(v.test_stage),
                 lifelong=v.lifelong.model_dump() if v.lifelong is not None else None,
+                agent=v.agent,
             )
         )
     return out
@@ -140,7 +143,7 @@ def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[s
 
     block = dict(v.brain)
     resolved = preset_params(str(block.pop("preset", "default")), **block).model_dump()
-    return {
+    out = {
         "variant": v.name,
         "label": v.label,
         "brain": v.brain,
@@ -170,6 +173,9 @@ def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[s
             else {}
         ),
     }
+    if v.agent != "brain":  # only then: the jobs of brain variants keep their ids
+        out["agent"] = v.agent
+    return out
 
 
 def make_jobs(vs: list[Variant], seeds: list[int], out: Path, quick: bool) -> list[Job]:
@@ -206,6 +212,7 @@ def run_reproduce_job(job: Job) -> dict[str, Any]:
     protocol = {
         "brain": spec["brain"],
         "lifelong": spec.get("lifelong"),
+        "agent": spec.get("agent", "brain"),
         "train": [parse_scenario(t, f"{job.scenario_source}:train") for t in spec["train"]],
         "tests": {
             r: parse_scenario(t, f"{job.scenario_source}:{r}") for r, t in spec["tests"].items()

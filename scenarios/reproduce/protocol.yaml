@@ -116,6 +116,45 @@ variants:
     train: [../corridors.yaml, ../targets.yaml]  # for the frozen reference only
     tests: {lifelong: ../paper.yaml}
     lifelong: {iterations: 300000, bins: 10, seeds: 20}
+  # --- nulls of issue 15 item 3 (docs/model.md D37): a brain that cannot tell hues apart, and
+  # two drivers that are no brain at all (colornav.reproduce.null_agents); each runs the same
+  # passes and tests as the brain it stands beside, its control the untrained brain of the seed
+  hue-blind:
+    label: "null: hue-blind brain (every object seen has one hue; learns from contacts)"
+    brain: {ablation: hue_blind}
+    train: [../corridors.yaml, ../targets.yaml]
+    tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml,
+            heldout: heldout/shipped-hues.yaml}
+  random:
+    label: "null: random walk (turns uniform on +-max_turn, no sensing, no learning)"
+    agent: random
+    train: [../corridors.yaml, ../targets.yaml]
+    tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml,
+            heldout: heldout/shipped-hues.yaml}
+  avoider:
+    label: "null: hue-blind reactive avoider (turns away from every object, no learning)"
+    agent: avoider
+    train: [../corridors.yaml, ../targets.yaml]
+    tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml,
+            heldout: heldout/shipped-hues.yaml}
+  hue-blind-swapped:
+    label: "null: hue-blind brain trained on swapped.yaml"
+    brain: {ablation: hue_blind}
+    train: [../swapped.yaml]
+    tests: {targets: ../swapped.yaml}
+    test_stage: {targets: targets}
+  random-swapped:
+    label: "null: random walk in swapped.yaml"
+    agent: random
+    train: [../swapped.yaml]
+    tests: {targets: ../swapped.yaml}
+    test_stage: {targets: targets}
+  avoider-swapped:
+    label: "null: hue-blind reactive avoider in swapped.yaml"
+    agent: avoider
+    train: [../swapped.yaml]
+    tests: {targets: ../swapped.yaml}
+    test_stage: {targets: targets}
 
 # claims 1-5 of `main` are also evaluated on this variant (claims_literal.json)
 side_by_side: literal
@@ -137,7 +176,7 @@ claims:
     test: training
     threshold: 0.25
     direction: "<="
-    nulls: [literal]
+    nulls: [literal, random, avoider]
   - id: "1b"
     group: "1"
     paper: *paper1
@@ -148,7 +187,7 @@ claims:
     test: training
     threshold: 2.0
     direction: "<="
-    nulls: [literal]
+    nulls: [literal, random, avoider]
   - id: "1c"
     group: "1"
     paper: *paper1
@@ -166,9 +205,7 @@ claims:
     test: training
     threshold: 0.6
     direction: ">="
-    # the nulls helper's random walk and hue-blind avoider belong here too once merged (the
-    # loader refuses a variant it does not know)
-    nulls: [literal, no-colour]
+    nulls: [literal, no-colour, random, avoider]
   - id: "2"
     group: "2"
     paper: >-
@@ -187,9 +224,7 @@ claims:
     test: transfer
     threshold: 0.5
     direction: "<="
-    # the nulls helper's random walk and hue-blind avoider belong here too once merged (the
-    # loader refuses a variant it does not know)
-    nulls: [literal]
+    nulls: [literal, random, avoider]
   - id: "3a"
     group: "3"
     paper: &paper3 >-
@@ -208,8 +243,7 @@ claims:
     test: training
     threshold: 3.0
     direction: "<="
-    # the hue-blind brain of the nulls helper belongs here too once merged
-    nulls: [no-colour, u-frozen, literal]
+    nulls: [no-colour, u-frozen, literal, hue-blind, random, avoider]
   - id: "3b"
     group: "3"
     paper: *paper3
@@ -226,8 +260,7 @@ claims:
     test: targets
     threshold: 3.0
     direction: ">="
-    # the hue-blind brain, random walk and hue-blind avoider belong here too once merged
-    nulls: [no-colour, corridors-only, literal]
+    nulls: [no-colour, corridors-only, literal, hue-blind, random, avoider]
   - id: "3b-swapped"
     group: "3"
     paper: *paper3
@@ -240,6 +273,7 @@ claims:
     test: targets
     threshold: 3.0
     direction: ">="
+    nulls: [control, hue-blind-swapped, random-swapped, avoider-swapped]
   - id: "4"
     group: "4"
     paper: &paper4 >-
@@ -256,7 +290,7 @@ claims:
     test: targets
     threshold: 5.0
     direction: ">="
-    nulls: [no-colour, corridors-only, literal]
+    nulls: [control, no-colour, corridors-only, literal, hue-blind, random, avoider]
   - id: "4-swapped"
     group: "4"
     paper: *paper4
@@ -269,6 +303,7 @@ claims:
     test: targets
     threshold: 5.0
     direction: ">="
+    nulls: [control, hue-blind-swapped, random-swapped, avoider-swapped]
   # one claim per two-target stage of the spatial world: 5-<stage>
   - id: "5"
     group: "5"
@@ -285,7 +320,7 @@ claims:
     test: spatial
     threshold: 0.8
     direction: ">="
-    nulls: [control, no-colour, u-frozen, corridors-only, literal]
+    nulls: [control, no-colour, u-frozen, corridors-only, literal, random, avoider]
   # one claim per one-target stage of the spatial world: 5-<stage>
   - id: "5-alone"
     group: "5"
@@ -299,7 +334,7 @@ claims:
     test: spatial
     threshold: 0.8
     direction: ">="
-    nulls: [control, no-colour, u-frozen, corridors-only, literal]
+    nulls: [control, no-colour, u-frozen, corridors-only, literal, random, avoider]
   - id: "6a"
     group: "6"
     paper: &paper6 >-
@@ -317,7 +352,7 @@ claims:
     test: spatial
     threshold: 0.65
     direction: "<="
-    nulls: [control, no-colour]
+    nulls: [control, no-colour, random, avoider]
     references: [main]
   - id: "6a-distance"
     group: "6"
@@ -334,7 +369,7 @@ claims:
     test: spatial
     threshold: 0.65
     direction: "<="
-    nulls: [no-colour, corridors-only]
+    nulls: [no-colour, corridors-only, random, avoider]
     references: [main]
   - id: "6b"
     group: "6"
@@ -347,7 +382,7 @@ claims:
     test: targets
     threshold: 2.0
     direction: "<="
-    nulls: [literal]
+    nulls: [literal, hue-blind, random, avoider]
     references: [main]
   # issue 16: the robot "continuously learns" (learning is never switched off in the paper)
   - id: "L1"
@@ -413,7 +448,7 @@ claims:
     test: heldout
     threshold: 0.5
     direction: "<="
-    nulls: [literal]
+    nulls: [literal, random, avoider]
   - id: "heldout-seeking"
     group: "heldout"
     paper: *paperH
@@ -430,7 +465,7 @@ claims:
     test: heldout
     threshold: 3.0
     direction: ">="
-    nulls: [no-colour, corridors-only, literal]
+    nulls: [no-colour, corridors-only, literal, hue-blind, random, avoider]
   - id: "heldout-learning-maze"
     group: "heldout"
     paper: *paperH

@@ -301,7 +301,8 @@ def _sources(variant: str, learnt: bool) -> Sources:
         for s in range(10)
     ]
     nulls = [_record(s, CONTROL_ROW, CONTROL_ROW, 40) for s in range(10)]
-    names = [f"{variant}-literal", "literal", "no-colour", "corridors-only"]
+    names = [f"{variant}-literal", "literal", "no-colour", "corridors-only", "hue-blind"]
+    names += ["random", "avoider"]
     return Sources({variant: recs, **{n: nulls for n in names}}, {})
 
 
