@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from colornav.brain import actuator as act
 from colornav.brain import compiled
+from colornav.brain import compiled_contact as cc
 from colornav.brain import compiled_learn as cl
 from colornav.brain import compiled_quiet as cq
 from colornav.brain import equations as eq
@@ -186,6 +187,20 @@ class Brain:
             thresh=np.empty((q, n_neur)),
         )
         self._qbuf_args = tuple(self._qbuf)  # what quiet_step takes (see quiet_args)
+        # A contact iteration in two compiled calls (compiled_contact) when the options allow.
+        self._contact_fast = self._quiet and cc.contact_supported(p)
+        self._cwiring = tuple(
+            cc.ContactWiring(
+                self._sensor_column,
+                self._sensor_angles,
+                self.column_angles,
+                self._window_centre.astype(np.int64),
+                *cc.packed(p, self.max_turn),
+            )
+        )
+        self._cbuf = cc.buffers(q, n_neur, m, r)
+        self._cbuf_args = tuple(self._cbuf)
+        self._no_rows = np.empty((0, n_neur))  # (11)'s distances when no column learns colour
 
         # Learned state. PI and CI prototypes start anywhere in the input range [0, 1].
         self._pi_w: FloatArray = rng.uniform(0.0, 1.0, (q, n_neur, m))
@@ -305,6 +320,11 @@ class Brain:
                 self.quiet_done(1, turn)
                 return turn
             # NaN: a near-tie or a non-finite input; the step below decides (or raises)
+        elif self._contact_fast and (innate == 1 or innate == -1):
+            fast = self._contact_step(distance, hue, contact, int(innate), bool(learn))
+            if fast is not None:
+                return fast
+            # None: something the kernels do not decide exactly; the step below does
         self._check_finite(distance, hue, contact, innate)
         p = self.params
         x_d, x_h, silent = self._inputs(distance, hue)
@@ -339,6 +359,41 @@ class Brain:
         self._last_reflex = innate != 0
         self._last_contact_col = contact_col
         self._last_learning_cols = learning_cols
+        return turn
+
+    def _contact_step(
+        self, distance: FloatArray, hue: FloatArray, contact: FloatArray, innate: int, learn: bool
+    ) -> float | None:
+        """`step` for a contact iteration in the compiled kernels (`compiled_contact`): the
+        turn, or None (nothing changed) when the NumPy step must run it."""
+        quiet = self.quiet_args(learn)
+        scalars = (self._reflex_dir, self._since, self._run, self._steps, self._learned_turn)
+        obs = (distance, hue, contact)
+        if cc.decide(obs, innate, learn, scalars, quiet, self._cwiring, self._cbuf_args) != cc.OK:
+            return None
+        cb = self._cbuf
+        io, fo = cb.iout, cb.fout
+        mode, n_colour = int(io[cc.O_MODE]), int(io[cc.O_N_COLOUR])
+        d = self._no_rows
+        if mode and n_colour and self.params.ablation != "colour":
+            cols = cb.colour[:n_colour]  # (11): NumPy's distances, as compiled_learn.ci_learn
+            d = np.sqrt(eq.squared_distances_einsum(self._ci_w[cols], cb.lx_h[cols]))
+        if cc.apply((distance, hue), innate, learn, d, quiet, self._cwiring, self._cbuf_args):
+            return None
+        self._since = int(io[cc.O_SINCE])
+        self._run = int(io[cc.O_RUN])
+        self._reflex_dir = float(fo[cc.O_REFLEX_DIR])
+        self._steps += 1
+        self._last = _IN_BUFFERS
+        turn = float(fo[cc.O_TURN])
+        self._last_turn = turn
+        self._learned_turn = float(fo[cc.O_LEARNED_TURN])
+        self._last_reflex = True
+        self._last_contact_col = int(io[cc.O_COLUMN])
+        if mode:
+            self._last_learning_cols = cb.colour[:n_colour].copy()
+        else:
+            self._last_learning_cols = np.zeros(0, dtype=np.int64)
         return turn
 
     def _as_observation(
@@ -593,7 +648,7 @@ class Brain:
             return self._last
         b = self._qbuf
         q = self.params.columns
-        return _Reasoning(b.pi_win, b.ci_win, b.out[:q], b.out[q:], b.y, self._last_turn)
+        return _Reasoning(b.pi_win, b.ci_win, b.out[:q], b.out[q:], b.y, self._learned_turn)
 
     def last_ar(self) -> FloatArray | None:
         """The last step's AR outputs (q,) (a copy; `last.ar` without building the trace)."""

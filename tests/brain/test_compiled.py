@@ -13,6 +13,7 @@ from pydantic import ValidationError
 
 from colornav.brain import Brain, BrainParams, compiled, preset_params
 from colornav.brain import actuator as act
+from colornav.brain import compiled_contact as cc
 from colornav.brain import compiled_learn as cl
 from colornav.brain import compiled_quiet as cq
 from colornav.brain import equations as eq
@@ -213,6 +214,14 @@ def test_a_brain_decides_a_near_tie_without_falling_back(monkeypatch: pytest.Mon
         return got
 
     monkeypatch.setattr(cq, "associate", counting)
+    real_decide = cc.decide
+
+    def deciding(*args: Any) -> int:  # the contact step's reasoning (compiled_contact)
+        status = int(real_decide(*args))
+        fallbacks.append(status == cc.FALLBACK)
+        return status
+
+    monkeypatch.setattr(cc, "decide", deciding)
     contact = np.zeros(67)
     contact[30] = 1.0
     assert fast.step(distance, hue, contact, -1) == ref.step(distance, hue, contact, -1)
