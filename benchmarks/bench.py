@@ -17,6 +17,7 @@ file and os.replace); a short table is printed. No timing is asserted anywhere: 
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import os
 import platform
@@ -40,6 +41,7 @@ from colornav.brain import Brain  # noqa: E402
 from colornav.brain.params import BrainParams  # noqa: E402
 from colornav.jit import ENV_VAR  # noqa: E402
 from colornav.run import fastloop  # noqa: E402
+from colornav.run.driver import Driver  # noqa: E402
 from colornav.scenario import load_scenario  # noqa: E402
 from colornav.world.arena import World  # noqa: E402
 
@@ -51,6 +53,8 @@ TARGETS = {
     "shapely_ratio": 100.0,
     "growth_10000_over_400": 4.0,
     "irsim_ratio": 30.0,
+    "irsim_eval_ratio": 100.0,
+    "lifelong_300k_s_per_seed": 15.0,
     "peak_rss_mb_1m": 300.0,
     "reproduce_20_s": 60.0,
 }
@@ -210,8 +214,88 @@ def bench_calibration() -> dict[str, Any]:
     }
 
 
+def _eval_pass(driver: Driver, steps: int) -> None:
+    driver.world.reset()
+    driver.begin()
+    driver.run(steps)
+
+
+def eval_untrained(stage: Any, steps: int) -> dict[str, Any]:
+    """`eval --untrained`'s loop on `stage`: the untrained brain, learning off, through the pass
+    driver (quiet spans, contacts in the compiled contact step), passes of `steps` from the
+    start; and the same with the contact iterations in Python (the compiled contact step off,
+    as before it existed). CPU seconds per iteration, median of 5, and the contact share."""
+    out: dict[str, Any] = {}
+    for label, fast in (("eval", True), ("eval_python_contacts", False)):
+        world = World(stage, CLASSES, ROBOT)
+        brain = new_brain()
+        brain._contact_fast = brain._contact_fast and fast
+        driver = Driver(brain, world, False, steps)
+        one = functools.partial(_eval_pass, driver, steps)
+        one()
+        contact = float(np.count_nonzero(driver.trace.behaviour[: driver.trace.n])) / steps
+        cpu, wall = median_time(one, 5)
+        out[f"{label}_step_s"] = cpu / steps
+        out[f"{label}_steps_per_s"] = steps / cpu
+        out[f"{label}_steps_per_s_wall"] = steps / wall
+        out["eval_contact_fraction"] = contact
+    return out
+
+
+def lifelong_plan(total: int) -> list[tuple[int, int]]:
+    """(stage index, iterations) of a lifelong run of the paper curriculum: every stage's
+    passes in curriculum order, cycled until `total` iterations (the last pass cut short), as
+    experiments/lifelong_probe.py walks it."""
+    sc = load_scenario(ROOT / "scenarios" / "paper.yaml")
+    plan, t = [], 0
+    while t < total:
+        for i, st in enumerate(sc.curriculum):
+            for _ in range(st.repeat):
+                n = min(st.iterations, total - t)
+                if n > 0:
+                    plan.append((i, n))
+                t += max(n, 0)
+    return plan
+
+
+def bench_lifelong(quick: bool, seeds: int = 1) -> dict[str, Any]:
+    """CPU seconds of a 300,000-iteration lifelong run of the paper curriculum per seed (one
+    brain learning across every pass, `colornav reproduce`'s pass loop), with the compiled
+    contact step and with contact iterations in Python. --quick runs the first 100,000
+    iterations and scales the time by 3 (an estimate: contacts are not spread evenly)."""
+    from colornav.reproduce.protocol import make_brain, run_pass
+
+    sc = load_scenario(ROOT / "scenarios" / "paper.yaml")
+    total = 100_000 if quick else 300_000
+    plan = lifelong_plan(total)
+    worlds = [World(st, sc.classes, sc.robot) for st in sc.curriculum]
+
+    def run(seed: int, fast: bool) -> tuple[float, float, int]:
+        brain = make_brain(sc, {}, seed)
+        brain._contact_fast = brain._contact_fast and fast
+        c, w = time.process_time(), time.perf_counter()
+        collisions = 0
+        for i, n in plan:
+            collisions += int(run_pass(brain, worlds[i], n, learn=True)["row"]["collisions"])
+        return time.process_time() - c, time.perf_counter() - w, collisions
+
+    run(0, True)  # compile / load every kernel
+    out: dict[str, Any] = {"iterations": total, "seeds": seeds, "scale": 300_000 / total}
+    for label, fast in (("compiled", True), ("python_contacts", False)):
+        got = [run(seed, fast) for seed in range(seeds)]
+        cpu = float(np.median([g[0] for g in got]))
+        out[f"{label}_cpu_s"] = cpu
+        out[f"{label}_wall_s"] = float(np.median([g[1] for g in got]))
+        out[f"{label}_s_per_seed_300k"] = cpu * 300_000 / total
+        out[f"{label}_collisions"] = [g[2] for g in got]
+    return out
+
+
 def bench_irsim(quick: bool) -> dict[str, Any]:
-    """IR-SIM side by side with colornav on the 400-edge world (20 polygons), or why not."""
+    """IR-SIM side by side with colornav on the 400-edge world (20 polygons), or why not; the
+    simulator alone, the learning loop, and `eval --untrained`'s contact-heavy loop."""
+    stage = random_stage(400, "constant")
+    steps = 300 if quick else 2000
     python = os.environ.get("COLORNAV_IRSIM_PYTHON")
     if python is None:
         try:
@@ -219,9 +303,8 @@ def bench_irsim(quick: bool) -> dict[str, Any]:
 
             python = sys.executable
         except ImportError:
-            return {"skipped": "ir-sim not importable and COLORNAV_IRSIM_PYTHON not set"}
-    stage = random_stage(400, "constant")
-    steps = 300 if quick else 2000
+            why = "ir-sim not importable and COLORNAV_IRSIM_PYTHON not set"
+            return {"skipped": why, **eval_untrained(stage, steps)}
     desc = {
         "size": list(stage.world.size),
         "radius": ROBOT.radius,
@@ -244,7 +327,8 @@ def bench_irsim(quick: bool) -> dict[str, Any]:
             check=False,
         )
     if proc.returncode != 0:
-        return {"skipped": f"ir-sim run failed: {proc.stderr.strip().splitlines()[-1:]}"}
+        why = f"ir-sim run failed: {proc.stderr.strip().splitlines()[-1:]}"
+        return {"skipped": why, **eval_untrained(stage, steps)}
     got = json.loads(proc.stdout.strip().splitlines()[-1])
     # colornav on the same world, same run: the simulator alone (sense + move, random turns)
     # and the whole training step with the brain.
@@ -263,7 +347,11 @@ def bench_irsim(quick: bool) -> dict[str, Any]:
     runner.run(300)
     full_cpu, full_wall = median_time(lambda: runner.run(steps), 5)
     irsim_step = got["cpu_s"] / got["steps"]
+    ev = eval_untrained(stage, steps)
     return {
+        **ev,
+        "ratio_eval": irsim_step / ev["eval_step_s"],
+        "ratio_eval_python_contacts": irsim_step / ev["eval_python_contacts_step_s"],
         "irsim_version": got["version"],
         "irsim_steps_per_s": 1.0 / irsim_step,
         "irsim_steps_per_s_wall": got["steps"] / got["wall_s"],
@@ -383,6 +471,9 @@ def summary(res: dict[str, Any]) -> dict[str, Any]:
     put("growth_10000_over_400", growth, True)
     ir = res.get("irsim", {})
     put("irsim_ratio", ir.get("ratio_sim"), False)
+    put("irsim_eval_ratio", ir.get("ratio_eval"), False)
+    life = res.get("lifelong", {})
+    put("lifelong_300k_s_per_seed", life.get("compiled_s_per_seed_300k"), True)
     mem = res.get("memory", {})
     put("peak_rss_mb_1m", mem.get("peak_rss_mb"), True)
     rep = res.get("reproduce", {})
@@ -452,13 +543,28 @@ def table(res: dict[str, Any]) -> str:
         rows.append("")
         if "skipped" in ir:
             rows.append(f"IR-SIM: skipped ({ir['skipped']})")
-        else:
+        if "eval_steps_per_s" in ir:
+            rows.append(
+                f"eval --untrained (learning off, {ir['eval_contact_fraction']:.1%} contact "
+                f"iterations): {ir['eval_steps_per_s']:.0f} steps/s; contacts in Python "
+                f"{ir['eval_python_contacts_steps_per_s']:.0f}"
+            )
+        if "skipped" not in ir:
             rows.append(
                 f"IR-SIM {ir['irsim_version']}: {ir['irsim_steps_per_s']:.0f} steps/s; colornav "
                 f"{ir['colornav_sim_steps_per_s']:.0f} (simulator), "
                 f"{ir['colornav_full_steps_per_s']:.0f} (with brain): "
-                f"{ir['ratio_sim']:.0f}x / {ir['ratio_full']:.0f}x"
+                f"{ir['ratio_sim']:.0f}x / {ir['ratio_full']:.0f}x; eval --untrained "
+                f"{ir['ratio_eval']:.0f}x (contacts in Python "
+                f"{ir['ratio_eval_python_contacts']:.0f}x)"
             )
+    life = res.get("lifelong")
+    if life:
+        rows.append(
+            f"lifelong paper curriculum, {life['iterations']} it x {life['scale']:g}: "
+            f"{life['compiled_s_per_seed_300k']:.1f} s per seed per 300k "
+            f"(contacts in Python {life['python_contacts_s_per_seed_300k']:.1f} s)"
+        )
     if res.get("train"):
         rows.append("")
         for name, t in res["train"].items():
@@ -487,6 +593,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--quick", action="store_true", help="fewer repeats (a smoke run)")
     ap.add_argument("--memory", action="store_true", help="only the 1M-iteration peak RSS run")
     ap.add_argument("--reproduce", type=int, metavar="SEEDS", help="only `colornav reproduce`")
+    ap.add_argument(
+        "--speed",
+        action="store_true",
+        help="only the lifelong 300k run and IR-SIM / eval --untrained (issue 16 item 5)",
+    )
     args = ap.parse_args(argv)
     res: dict[str, Any] = {}
     if args.out.exists():
@@ -496,10 +607,14 @@ def main(argv: list[str] | None = None) -> int:
         res["memory"] = bench_memory()
     elif args.reproduce is not None:
         res["reproduce"] = bench_reproduce(args.reproduce)
+    elif args.speed:
+        res["irsim"] = bench_irsim(args.quick)
+        res["lifelong"] = bench_lifelong(args.quick)
     else:
         res["calibration"] = bench_calibration()
         res["worlds"] = [bench_world(n, fam, args.quick) for fam in FAMILIES for n in SIZES]
         res["irsim"] = bench_irsim(args.quick)
+        res["lifelong"] = bench_lifelong(args.quick)
         res["train"] = bench_train(args.quick)
     res["machine"]["load_avg_end"] = os.getloadavg()
     res["summary"] = summary(res)
