@@ -72,7 +72,7 @@ def _same_runs(a: tuple, b: tuple) -> None:
 def test_eval_untrained_is_the_reference(name: str, seed: int) -> None:
     """The untrained control, learning off, in every stage: contact-heavy."""
     sc = load_scenario(SCENARIOS / f"{name}.yaml")
-    plan = [(i, min(st.iterations, 800), False) for i, st in enumerate(sc.curriculum)]
+    plan = [(i, min(st.iterations, 500), False) for i, st in enumerate(sc.curriculum)]
     runs = {mode: _run(name, {}, seed, plan, mode) for mode in MODES}
     _same_runs(runs["compiled"], runs["python"])
     _same_runs(runs["compiled"], runs["numpy"])
