@@ -77,7 +77,15 @@ CONTACT_OPTIONS: dict[str, tuple[Any, ...] | None] = {
 CREDIT = {"all_active": 0, "contact": 1, "learning": 2, "near": 3}
 PI_MODES = {"contact": 0, "hue": 1, "near": 2}
 REPEL_TARGETS = {"reflex": 0, "away_from_contact": 1, "away_from_column": 2}
-ABLATIONS = {"none": 0, "proximity_flat": 1, "proximity_frozen": 2, "proximity_ar": 3, "colour": 4}
+# hue_blind learns as "none": its hue is mapped before any kernel sees it (Brain.read_hue, D37)
+ABLATIONS = {
+    "none": 0,
+    "proximity_flat": 1,
+    "proximity_frozen": 2,
+    "proximity_ar": 3,
+    "colour": 4,
+    "hue_blind": 0,
+}
 
 # Packed parameters (floats, switches) and the scalar outputs of `decide`.
 F_MAG, F_ETA, F_HUE_TOL, F_NEAR, F_SURPRISE, F_U_DEP, F_MAX_TURN = range(7)

@@ -167,3 +167,15 @@ def test_an_unsupported_case_changes_nothing_and_numpy_decides() -> None:
     _same_brains(fast, ref)
     with pytest.raises(ValueError, match="no contact sensor"):
         fast.step(distance, hue, np.zeros(N_SENSORS), -1)
+
+
+def test_every_ablation_has_a_contact_kernel_code() -> None:
+    # a new ablation value must be classified for the compiled contact step (hue_blind: as
+    # "none", its hue being mapped before the kernel; merge of issue 15's nulls with issue 16)
+    from typing import get_args
+
+    from colornav.brain import compiled_contact
+    from colornav.brain.params import BrainParams
+
+    values = set(get_args(BrainParams.model_fields["ablation"].annotation))
+    assert values == set(compiled_contact.ABLATIONS)
