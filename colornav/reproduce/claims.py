@@ -50,6 +50,8 @@ from numpy.typing import NDArray
 from scipy import stats
 from shapely.geometry.base import BaseGeometry
 
+from colornav.reproduce.metrics_hue import seed_metrics_hue
+
 APPROACH_RADII = 3.0
 AR_ANGLE_TOL = 12.0  # degrees: about 1.5 column spacings (25 columns over 180 degrees)
 TURN_MIN = 5.0  # degrees: a third of the paper's 15-degree maximum turn per iteration
@@ -504,6 +506,7 @@ def seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
         m["discrimination_ratio"] = discrimination_ratio(ct, rt, cc, rc)
         m["test_reactive_share_trained"] = _share_reactive([e["trained"] for e in t])
         m["test_reactive_share_control"] = _share_reactive([e["control"] for e in t])
+    m.update(seed_metrics_hue(tests))  # claims 4, 5, 6a, 6b (issue 15, hue)
     if "spatial" in tests:
         spatial: dict[str, Any] = {}
         for e in tests["spatial"]:

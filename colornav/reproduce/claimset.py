@@ -28,6 +28,7 @@ from colornav.reproduce.claims import (
     share,
     verdict,
 )
+from colornav.reproduce.metrics_hue import METRICS_HUE, Values
 from colornav.reproduce.plan import CONTROL, METRIC_NEEDS, PER_STAGE, ClaimSpec, LoadedProtocol
 
 CONTROL_LABEL = "untrained control (the same seed's initial brain, learning off)"
@@ -179,6 +180,21 @@ METRICS: dict[str, Callable[[Metrics], Any]] = {
     "nearest_first_pairs": _pairs(captured_only=False),
     "nearest_first_captured_pairs": _pairs(captured_only=True),
 }
+
+
+def _of_values(fn: Callable[[Metrics], Any]) -> Callable[[Metrics], Any]:
+    """A metric of another module (its `Values`, or {stage: Values}) as Series."""
+
+    def wrapped(ms: Metrics) -> Any:
+        got = fn(ms)
+        if isinstance(got, Values):
+            return Series(*got)
+        return {k: Series(*v) for k, v in got.items()}
+
+    return wrapped
+
+
+METRICS.update({name: _of_values(fn) for name, fn in METRICS_HUE.items()})  # issue 15, hue
 STATS: dict[str, Callable[[Any], float] | None] = {"median": None, "share": share, "pooled": None}
 
 

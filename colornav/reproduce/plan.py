@@ -50,8 +50,18 @@ METRIC_NEEDS: dict[str, tuple[str, str]] = {
     "alone_captured": ("spatial", "share"),
     "nearest_first_pairs": ("spatial", "pooled"),
     "nearest_first_captured_pairs": ("spatial", "pooled"),
+    # issue 15, hue (colornav.reproduce.metrics_hue)
+    "hue_share": ("hue", "pooled"),
+    "hue_share_ablated": ("hue", "pooled"),
+    "hue_share_swapped": ("hue-swapped", "pooled"),
+    "nearest_first_angle": ("angle", "share"),
+    "nearest_first_angle_captured": ("angle", "pooled"),
 }
-PER_STAGE = {"nearest_first", "alone_captured"}  # one claim per spatial stage of that kind
+PER_STAGE = {
+    "nearest_first",
+    "alone_captured",
+    "nearest_first_angle",
+}  # one claim per spatial stage of that kind
 
 _NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
 _RANGE = re.compile(r"^\s*(\d+)\s*:\s*(\d+)\s*$")
@@ -83,6 +93,14 @@ class BootstrapSpec(_Model):
     confidence: float = Field(gt=0.0, lt=1.0)
 
 
+class RecolourSpec(_Model):
+    """A test world's hues taken from a training scenario by behaviour (`hueworld.recolour`);
+    `swap`: the objects' classes take the other behaviour's hue (meanings swapped at test time)."""
+
+    from_: str = Field(alias="from", min_length=1)
+    swap: bool = False
+
+
 class VariantSpec(_Model):
     label: str = Field(min_length=1)
     brain: dict[str, Any] = Field(default_factory=dict)
@@ -91,6 +109,7 @@ class VariantSpec(_Model):
     train: list[str] = Field(min_length=1)
     tests: dict[str, str] = Field(default_factory=dict)
     test_stage: dict[str, str] = Field(default_factory=dict)
+    recolour: dict[str, RecolourSpec] = Field(default_factory=dict)  # test role -> its hues
 
 
 class ClaimSpec(_Model):
@@ -236,6 +255,12 @@ def parse_protocol(text: str, source: str) -> LoadedProtocol:
             worlds: list[tuple[tuple[str | int, ...], str]]
             worlds = [(("train", i), f) for i, f in enumerate(v.train)]
             worlds += [(("tests", role), f) for role, f in v.tests.items()]
+            worlds += [(("recolour", role, "from"), r.from_) for role, r in v.recolour.items()]
+            cross += [
+                (("variants", name, "recolour", role), f"no test '{role}' to recolour")
+                for role in v.recolour
+                if role not in v.tests
+            ]
             for at, f in worlds:
                 if not (base / f).is_file():
                     cross.append((("variants", name, *at), f"no scenario file {f}"))

@@ -31,6 +31,7 @@ from shapely.geometry import Point, Polygon, box
 from colornav.brain import Brain
 from colornav.brain.params import preset_params
 from colornav.reproduce.claims import reactive_capture
+from colornav.reproduce.hueworld import views
 from colornav.run import rundir
 from colornav.run.driver import Driver
 from colornav.run.state import Tally
@@ -102,6 +103,9 @@ def run_pass(brain: Brain, world: World, iterations: int, learn: bool) -> dict[s
         reactive=reactive,
         free_cells=free_cells(world),
     )
+    if not learn:  # test passes: per object, first seen and first touched (claim 4, issue 15)
+        touches = [(t, s.captured if s.captured >= 0 else s.contact_obj) for t, s in tr.contacts]
+        row["views"] = views(world, poses[: tr.n + 1], [(t, k) for t, k in touches if k >= 0])
     traj = {
         "x": poses[:, 0].astype(np.float32),
         "y": poses[:, 1].astype(np.float32),

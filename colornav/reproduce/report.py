@@ -39,17 +39,18 @@ INTERPRET = {
         "captures do not reach 3x the control's",
     ),
     "4": (
-        "the robot learned which hue to seek and which to avoid",
-        "hue discrimination is weaker than required",
+        "among identical discs the robot approaches the attractive hue, and follows the hue when "
+        "the meanings are swapped at test time",
+        "approach by hue alone is weaker than required (or the robot approaches no disc)",
     ),
     "5": (
         "the robot prefers the nearer target / reaches the lone far target",
         "the preference or the reach is not reliable enough",
     ),
     "6a": (
-        "without proximity learning claim 5 no longer holds (see the far-alone shares: a brain "
-        "that reaches nothing has lost the seeking, not only the preference)",
-        "the preference survives without proximity learning",
+        "without the proximity in attraction the ablated brain still captures, but no longer "
+        "the nearer target first (far image at least as large as the near one's)",
+        "the nearer-first preference survives without the proximity in attraction",
     ),
     "6a-distance": (
         "without u's distance in attraction the preference is lost: the proximity code carries it",
@@ -57,8 +58,9 @@ INTERPRET = {
         "larger image (more columns see it) carries it, not the proximity code",
     ),
     "6b": (
-        "without colour learning discrimination is gone",
-        "discrimination survives without colour learning",
+        "without colour learning the robot still approaches discs, of either hue alike",
+        "discrimination survives without colour learning, or the ablated robot approaches no "
+        "disc (nothing to judge)",
     ),
 }
 

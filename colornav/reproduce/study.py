@@ -27,6 +27,7 @@ from typing import Any
 from colornav.brain.params import preset_params
 from colornav.reproduce.claimset import evaluate_claims
 from colornav.reproduce.figures import write_figures
+from colornav.reproduce.hueworld import recolour
 from colornav.reproduce.plan import LoadedProtocol, load_protocol, resolve_seeds
 from colornav.reproduce.protocol import run_protocol
 from colornav.reproduce.report import write_report
@@ -70,6 +71,8 @@ class Variant:
     )
     # a test "role:stage" restricts that test to one stage of its scenario
     test_stage: dict[str, str] = field(default_factory=dict)
+    # a test role -> (training scenario whose hues it takes, swapped?) (hueworld.recolour)
+    recolour: dict[str, tuple[str, bool]] = field(default_factory=dict)
 
 
 def variants(
@@ -99,6 +102,10 @@ def variants(
                 tests={role: str((base / f).resolve()) for role, f in v.tests.items()},
                 repeats=dict(p.repeats),
                 test_stage=dict(v.test_stage),
+                recolour={
+                    role: (str((base / r.from_).resolve()), r.swap)
+                    for role, r in v.recolour.items()
+                },
             )
         )
     return out
@@ -136,7 +143,7 @@ def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[s
 
     block = dict(v.brain)
     resolved = preset_params(str(block.pop("preset", "default")), **block).model_dump()
-    return {
+    out: dict[str, Any] = {
         "variant": v.name,
         "label": v.label,
         "brain": v.brain,
@@ -154,6 +161,11 @@ def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[s
             for role, f in v.tests.items()
         },
     }
+    for role, (source, swap) in v.recolour.items():  # the hues of the trained scenario
+        test = parse_scenario(out["tests"][role], f"reproduce:{v.name}:{role}")
+        recoloured = recolour(test, load_scenario(scenarios / source), swap)
+        out["tests"][role] = dump_scenario_yaml(recoloured)
+    return out
 
 
 def make_jobs(vs: list[Variant], seeds: list[int], out: Path, quick: bool) -> list[Job]:

@@ -38,30 +38,54 @@ variants:
   main:
     label: "{preset} preset"
     train: [../corridors.yaml, ../targets.yaml]
-    tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml}
+    tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml,
+            hue: hue-only.yaml, hue-swapped: hue-only.yaml, angle: spatial-angle.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      hue: {from: ../targets.yaml}
+      hue-swapped: {from: ../targets.yaml, swap: true}
+      angle: {from: ../targets.yaml}
   u-frozen:
     label: "ablation: PI proximity learning off (u frozen at u(0), eq. 10 off)"
     brain: {ablation: proximity_frozen}
     train: [../corridors.yaml, ../targets.yaml]
-    tests: {spatial: ../spatial.yaml}
+    tests: {spatial: ../spatial.yaml, angle: spatial-angle.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      angle: {from: ../targets.yaml}
   no-proximity:
     label: "ablation: PI proximity off in attraction (AR takes its column's mean u; D28)"
     brain: {ablation: proximity_ar}
     train: [../corridors.yaml, ../targets.yaml]
-    tests: {targets: ../targets.yaml, spatial: ../spatial.yaml}
+    tests: {targets: ../targets.yaml, spatial: ../spatial.yaml,
+            hue: hue-only.yaml, hue-swapped: hue-only.yaml, angle: spatial-angle.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      hue: {from: ../targets.yaml}
+      hue-swapped: {from: ../targets.yaml, swap: true}
+      angle: {from: ../targets.yaml}
   no-colour:
     label: "ablation: CI/AR/RR learning off"
     brain: {ablation: colour}
     train: [../corridors.yaml, ../targets.yaml]
-    tests: {targets: ../targets.yaml, spatial: ../spatial.yaml}
+    tests: {targets: ../targets.yaml, spatial: ../spatial.yaml,
+            hue: hue-only.yaml, hue-swapped: hue-only.yaml, angle: spatial-angle.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      hue: {from: ../targets.yaml}
+      hue-swapped: {from: ../targets.yaml, swap: true}
+      angle: {from: ../targets.yaml}
   corridors-only:
     label: "null: trained on the corridors only (never touched a target)"
     train: [../corridors.yaml]
-    tests: {targets: ../targets.yaml, spatial: ../spatial.yaml}
+    tests: {targets: ../targets.yaml, spatial: ../spatial.yaml,
+            hue: hue-only.yaml, hue-swapped: hue-only.yaml, angle: spatial-angle.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      hue: {from: ../targets.yaml}
+      hue-swapped: {from: ../targets.yaml, swap: true}
+      angle: {from: ../targets.yaml}
   swapped:
     label: "hue meanings swapped (swapped.yaml)"
     train: [../swapped.yaml]
-    tests: {targets: ../swapped.yaml}
+    tests: {targets: ../swapped.yaml, hue: hue-only.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      hue: {from: ../swapped.yaml}
     test_stage: {targets: targets}
   literal:
     label: "literal preset (the paper's values)"
@@ -69,7 +93,12 @@ variants:
     inherit: false
     skip_when_preset: literal
     train: [../corridors.yaml, ../targets.yaml]
-    tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml}
+    tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml,
+            hue: hue-only.yaml, hue-swapped: hue-only.yaml, angle: spatial-angle.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      hue: {from: ../targets.yaml}
+      hue-swapped: {from: ../targets.yaml, swap: true}
+      angle: {from: ../targets.yaml}
 
 # claims 1-5 of `main` are also evaluated on this variant (claims_literal.json)
 side_by_side: literal
@@ -179,28 +208,46 @@ claims:
       "... it learns to discriminate distinct classes of objects (attractive and repulsive)";
       no colour is special.
     statement: >-
-      Object discrimination by hue: the ratio of attractive to repulsive contacts is at least
-      5x the control's (targets world, learning off)
-    metric: discrimination_ratio
+      Object discrimination by hue alone: among identical discs that differ only in hue, at
+      least 75% of the discs the robot approaches carry the attractive hue (chance 50%)
+    metric: hue_share
     description: >-
-      median over seeds of [(captures+1)/(collisions+1)] trained / the same for the control
-      (1 for a seed that touches nothing)
+      share of the approached discs (touched after being in view) that carry the trained
+      attractive hue, in hue-only.yaml recoloured with the trained hues (learning off), pooled
+      over the seeds' four arrangements, seeds resampled with their outcomes; a seed that
+      approaches no disc adds one 0 (no discrimination shown)
     variant: main
-    test: targets
-    threshold: 5.0
+    test: hue
+    threshold: 0.75
     direction: ">="
-    nulls: [no-colour, corridors-only, literal]
+    nulls: [control, no-colour, corridors-only, literal]
+  - id: "4-inverted"
+    group: "4"
+    paper: *paper4
+    statement: >-
+      The discrimination follows the hue: in the same world with the classes' hues exchanged at
+      test time, at most 25% of the approached discs are of the attractive class
+    metric: hue_share_swapped
+    description: >-
+      as claim 4, in hue-only.yaml with the two disc classes' hues exchanged (the walls keep
+      theirs): the share of approached discs of the attractive class (now showing the
+      repulsive hue); a seed that approaches no disc adds one 1 (no inversion shown)
+    variant: main
+    test: hue-swapped
+    threshold: 0.25
+    direction: "<="
+    nulls: [control, no-colour, corridors-only, literal]
   - id: "4-swapped"
     group: "4"
     paper: *paper4
     statement: >-
-      With the hue meanings swapped (swapped.yaml), discrimination is learned to the same
-      threshold (at least 5x the control's attractive/repulsive contact ratio)
-    metric: discrimination_ratio
-    description: as claim 4, in the swapped targets world
+      With the hue meanings swapped in training (swapped.yaml), discrimination by hue is learned
+      to the same threshold (at least 75% of the approached discs carry its attractive hue)
+    metric: hue_share
+    description: as claim 4, for the brain trained on swapped.yaml (hue world in its hues)
     variant: swapped
-    test: targets
-    threshold: 5.0
+    test: hue
+    threshold: 0.75
     direction: ">="
   # one claim per two-target stage of the spatial world: 5-<stage>
   - id: "5"
@@ -209,13 +256,15 @@ claims:
       "The trajectory exhibited at Fig. 7 (b) indicates that the robot behavior prioritises the
       closest object ... (d) ... indicates the preference for the closest object."
     statement: >-
-      Spatial discrimination ({stage}): the closer target is captured first in at least 80% of
-      seeds (chance 50%)
-    metric: nearest_first
+      Spatial discrimination ({stage}): with the far target's image at least as large as the
+      near one's, the closer target is captured first in at least 80% of seeds
+    metric: nearest_first_angle
     description: >-
-      share of seeds whose first capture (learning off) is the target nearest the start
+      share of seeds whose first capture (learning off) is the target nearest the start, in
+      spatial-angle.yaml (far target at the same visual angle, "equal", or 1.5 times it,
+      "larger"); chance beside it: half the share of seeds capturing anything
     variant: main
-    test: spatial
+    test: angle
     threshold: 0.8
     direction: ">="
     nulls: [control, no-colour, u-frozen, corridors-only, literal]
@@ -239,15 +288,16 @@ claims:
       "... neuron models with inner dynamics provide the learning of spatial proximity concept,
       which makes possible ... prioritising the attractive closest objects."
     statement: >-
-      With PI proximity learning off (u frozen at u(0); eq. 10 off), the closer-first
-      preference of claim 5 falls towards chance
-    metric: nearest_first_pairs
+      With the proximity taken out of attraction only (ablation proximity_ar, D28: the brain
+      still learns to seek), the closer-first preference of claim 5 falls towards chance
+    metric: nearest_first_angle_captured
     description: >-
-      share of (seed, arrangement) pairs whose first capture (learning off) is the nearer
-      target, as in claim 5 (no capture counts as not nearer-first), seeds resampled with
-      their arrangements; passes at <= 0.65 (chance 0.5)
-    variant: u-frozen
-    test: spatial
+      share of nearest-first captures among the ablated brain's (seed, arrangement) pairs with
+      a capture in spatial-angle.yaml (image size equal or favouring the far target), seeds
+      resampled with their arrangements; passes at <= 0.65 (chance 0.5); the share of
+      arrangements with a capture is shown beside it
+    variant: no-proximity
+    test: angle
     threshold: 0.65
     direction: "<="
     nulls: [control, no-colour]
@@ -273,12 +323,16 @@ claims:
     group: "6"
     paper: *paper6
     statement: >-
-      With CI/AR/RR learning off, the hue discrimination of claim 4 falls to the control
-    metric: discrimination_ratio
-    description: "as claim 4 for the ablated brain; passes at <= 2 (control: 1)"
+      With CI/AR/RR learning off, the hue discrimination of claim 4 falls to chance: at most
+      65% of the discs the ablated brain approaches carry the attractive hue
+    metric: hue_share_ablated
+    description: >-
+      as claim 4 for the ablated brain; passes at <= 0.65 (chance 0.5); a seed that approaches
+      no disc adds one 1 (no loss of discrimination shown), so a brain that circles or touches
+      nothing cannot pass
     variant: no-colour
-    test: targets
-    threshold: 2.0
+    test: hue
+    threshold: 0.65
     direction: "<="
     nulls: [literal]
     references: [main]

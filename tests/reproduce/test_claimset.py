@@ -274,13 +274,15 @@ REGISTERED = {
     "3a": ("contacts_before_seeking", "main", 3.0, "<="),
     "3b": ("capture_ratio", "main", 3.0, ">="),
     "3b-swapped": ("capture_ratio", "swapped", 3.0, ">="),
-    "4": ("discrimination_ratio", "main", 5.0, ">="),
-    "4-swapped": ("discrimination_ratio", "swapped", 5.0, ">="),
-    "5": ("nearest_first", "main", 0.8, ">="),
+    # issue 15, hue: claims 4, 5, 6a, 6b on the hue-only and equal-visual-angle test worlds
+    "4": ("hue_share", "main", 0.75, ">="),
+    "4-inverted": ("hue_share_swapped", "main", 0.25, "<="),
+    "4-swapped": ("hue_share", "swapped", 0.75, ">="),
+    "5": ("nearest_first_angle", "main", 0.8, ">="),
     "5-alone": ("alone_captured", "main", 0.8, ">="),
-    "6a": ("nearest_first_pairs", "u-frozen", 0.65, "<="),
+    "6a": ("nearest_first_angle_captured", "no-proximity", 0.65, "<="),
     "6a-distance": ("nearest_first_captured_pairs", "no-proximity", 0.65, "<="),
-    "6b": ("discrimination_ratio", "no-colour", 2.0, "<="),
+    "6b": ("hue_share_ablated", "no-colour", 0.65, "<="),
 }
 
 
@@ -315,6 +317,7 @@ def test_shipped_protocol_registers_the_claims() -> None:
 
 SEEDS = list(range(10))
 STAGES = {"nearest-first": ["near-left", "near-right"], "alone": ["far-alone"]}
+ANGLE_STAGES = ["equal-left", "equal-right", "larger-left", "larger-right"]
 
 
 def _fake(metric: str, value: float) -> list[dict[str, Any]]:
@@ -326,6 +329,11 @@ def _fake(metric: str, value: float) -> list[dict[str, Any]]:
             m.update(first_pass_coverage=0.5, last_pass_coverage=0.5 * value)
         elif metric == "last_pass_collisions":
             m["last_pass_collisions_per_1000"] = value
+        elif METRIC_NEEDS[metric][0] in ("hue", "hue-swapped"):
+            counts = {"seen+": 2, "approached+": 1, "seen-": 2, "approached-": 1}
+            m[METRIC_NEEDS[metric][0]] = {"outcomes": [value, value], "counts": counts}
+        elif METRIC_NEEDS[metric][0] == "angle":
+            m["angle"] = {st: {"nearest": value, "any": True} for st in ANGLE_STAGES}
         elif metric in PER_STAGE or METRIC_NEEDS[metric][1] == "pooled":
             sp: dict[str, Any] = {}
             for kind, names in STAGES.items():
@@ -364,20 +372,23 @@ def test_each_claim_passes_and_fails_on_fixed_input(spec: ClaimSpec) -> None:
     assert passing and len(passing) == len(failing)
     assert all(c.verdict == PASS and c.passed for c in passing), [c.public() for c in passing]
     assert all(c.verdict == FAIL and not c.passed for c in failing), [c.public() for c in failing]
-    if spec.metric in PER_STAGE:
+    if spec.metric == "nearest_first_angle":
+        assert [c.id for c in passing] == [f"{spec.group}-{st}" for st in sorted(ANGLE_STAGES)]
+    elif spec.metric in PER_STAGE:
         kind = "nearest-first" if spec.metric == "nearest_first" else "alone"
         assert [c.id for c in passing] == [f"{spec.group}-{st}" for st in sorted(STAGES[kind])]
 
 
 def test_a_null_is_measured_with_the_claims_rule_and_paired() -> None:
-    (spec,) = [c for c in PROTOCOL.spec.claims if c.id == "4"]
+    # (claim 3b since issue 15 replaced claim 4's ratio; the same median rule, threshold 3)
+    (spec,) = [c for c in PROTOCOL.spec.claims if c.id == "3b"]
     # the trained brain 10x the control in every seed; the no-colour null at 1 (fails), the
     # literal null at 8 (passes: the metric would not tell)
     (c,) = _claims(
         spec,
-        _fake("discrimination_ratio", 10.0),
-        no_colour=_fake("discrimination_ratio", 1.0),
-        literal=_fake("discrimination_ratio", 8.0),
+        _fake("capture_ratio", 10.0),
+        no_colour=_fake("capture_ratio", 1.0),
+        literal=_fake("capture_ratio", 8.0),
     )
     nulls = {n.name: n for n in c.nulls}
     assert nulls["no-colour"].verdict == FAIL and nulls["no-colour"].value == 1.0
@@ -389,7 +400,10 @@ def test_a_null_is_measured_with_the_claims_rule_and_paired() -> None:
 
 
 def test_control_null_reads_the_control_rows() -> None:
-    (spec,) = [c for c in PROTOCOL.spec.claims if c.id == "5"]
+    # the spatial world's nearest-first metric (claim 5 before issue 15 moved it to the
+    # equal-visual-angle world), with claim 5-alone's nulls
+    (alone,) = [c for c in PROTOCOL.spec.claims if c.id == "5-alone"]
+    spec = alone.model_copy(update={"id": "5", "metric": "nearest_first"})
     (near_left, _) = _claims(spec, _fake("nearest_first", 1.0), **{CONTROL: []})
     assert not near_left.nulls  # no data: no null, not a made-up one
     records = {"main": [{**_record(), "seed": s} for s in SEEDS]}
@@ -435,7 +449,10 @@ def _spatial_seed(near_first: dict[str, bool | None], alone: dict[str, bool]) ->
 
 
 def test_u_frozen_counts_a_seed_without_capture_as_not_nearer_first() -> None:
-    (spec,) = [c for c in PROTOCOL.spec.claims if c.id == "6a"]
+    # the metric of claim 6a before issue 15 (kept: nearest_first_pairs counts no capture as
+    # not nearer-first; the u-frozen brain captures nothing, so 6a now uses no-proximity)
+    (d,) = [c for c in PROTOCOL.spec.claims if c.id == "6a-distance"]
+    spec = d.model_copy(update={"id": "6a", "metric": "nearest_first_pairs", "variant": "u-frozen"})
     blind = [
         {"seed": s, **_spatial_seed({"near-left": None, "near-right": None}, {"far": False})}
         for s in range(4)
@@ -445,27 +462,18 @@ def test_u_frozen_counts_a_seed_without_capture_as_not_nearer_first() -> None:
     assert c.extra["pairs with any capture"] == [0.0] * 8
 
 
-def test_colour_ablation_that_touches_nothing_falls_to_the_control() -> None:
+def test_colour_ablation_that_touches_nothing_cannot_pass() -> None:
+    # issue 15: the old ratio passed 6b through "touches nothing = 1x"; the hue share counts a
+    # seed that approaches no disc against the claim (one outcome 1: no loss of discrimination
+    # shown), so nine such seeds fail; nine seeds approaching one disc of each hue pass
     (spec,) = [c for c in PROTOCOL.spec.claims if c.id == "6b"]
-    ms = [
-        {
-            "seed": s,
-            "discrimination_ratio": discrimination_ratio(a, b, 2, 49),
-            "discrimination_trained": 1.0,
-            "discrimination_control": 0.06,
-            "discrimination_contacts": float(a + b),
-        }
-        for s, (a, b) in enumerate([(0, 0), (0, 0), (0, 0), (1, 2), (4, 499)])
-    ]
-    (c,) = _claims(spec, ms)
-    # per seed 1, 1, 1, (2/3) / (3/50) = 11.1, (5/500) / (3/50) = 0.167: median 1, as before;
-    # but a resample's median is 11.1 when 3 of its 5 draws are that seed (P = 0.058 > 0.025),
-    # so the interval reaches 11.1 > 2 and, by the interval, the claim is inconclusive
-    assert c.id == "6b" and c.value == 1.0
-    assert c.ci_high == pytest.approx(100 / 9) and c.ci_low == pytest.approx(1 / 6)
-    assert c.verdict == INCONCLUSIVE
-    (c,) = _claims(spec, ms[:3] * 3)  # nine seeds that touch nothing: 1 [1, 1]
-    assert (c.value, c.ci_low, c.ci_high, c.verdict) == (1.0, 1.0, 1.0, PASS)
+    counts = {"seen+": 1, "approached+": 0, "seen-": 1, "approached-": 0}
+    nothing = [{"seed": s, "hue": {"outcomes": [], "counts": counts}} for s in range(9)]
+    (c,) = _claims(spec, nothing)
+    assert c.id == "6b" and (c.value, c.ci_low, c.ci_high, c.verdict) == (1.0, 1.0, 1.0, FAIL)
+    both = [{"seed": s, "hue": {"outcomes": [1.0, 0.0], "counts": counts}} for s in range(9)]
+    (c,) = _claims(spec, both)
+    assert (c.value, c.verdict) == (0.5, PASS)
 
 
 def test_evaluate_claims_orders_and_sides_by_side() -> None:
@@ -476,7 +484,8 @@ def test_evaluate_claims_orders_and_sides_by_side() -> None:
     out = evaluate_claims(records, PROTOCOL)
     ids = [c.id for c in out["main"]]
     # the record has no swapped, u-frozen, no-proximity or no-colour runs: those claims are
-    # absent; claim 5's stages sit together, sorted
+    # absent; claim 5's stages sit together, sorted; nor hue or angle tests: claims 4 and
+    # 4-inverted are there but not measurable (inconclusive), claim 5's angle stages absent
     assert ids == [
         "1a",
         "1b",
@@ -485,9 +494,8 @@ def test_evaluate_claims_orders_and_sides_by_side() -> None:
         "3a",
         "3b",
         "4",
+        "4-inverted",
         "5-far-alone",
-        "5-near-left",
-        "5-near-right",
     ]
     assert [c.id for c in out["literal"]] == ids
     one = {c.id: c for c in out["main"]}

@@ -99,6 +99,9 @@ def test_protocol_worlds_resolve_beside_the_file(tmp_path: Path) -> None:
     )
     for f in PROTOCOL.parent.parent.glob("*.yaml"):
         (tmp_path / f.name).write_text(f.read_text())
+    for f in PROTOCOL.parent.glob("*.yaml"):  # the test worlds beside the protocol (issue 15)
+        if f != PROTOCOL:
+            (tmp_path / "w" / f.name).write_text(f.read_text())
     vs2 = variants(protocol=load_protocol(tmp_path / "w" / "p.yaml"))
     assert Path(vs2[0].train[0]) == tmp_path / "corridors.yaml"
 

@@ -50,9 +50,11 @@ def test_claims_json_schema(run: Path) -> None:
     }
     assert isinstance(data["git"]["dirty"], bool) and len(data["git"]["commit"]) == 40
     ids = [c["id"] for c in data["claims"]]
-    for want in ("1a", "1b", "1c", "2", "3a", "3b", "4", "4-swapped", "6a", "6a-distance", "6b"):
+    for want in ("1a", "1b", "1c", "2", "3a", "3b", "4", "4-inverted", "4-swapped", "6a", "6b"):
         assert want in ids
-    assert sum(i.startswith("5-") for i in ids) == 4  # the four spatial stages
+    assert "6a-distance" in ids
+    # the four equal-visual-angle stages and the spatial world's two far-alone stages
+    assert sum(i.startswith("5-") for i in ids) == 6
     for c in data["claims"]:
         assert sorted(c) == KEYS
         assert isinstance(c["passed"], bool)
@@ -67,8 +69,13 @@ def test_claims_json_schema(run: Path) -> None:
             assert c["ci_high"] is None or c["value"] <= c["ci_high"] + 1e-12
     # every claim of the trained brain has its nulls beside it
     by_id = {c["id"]: c for c in data["claims"]}
-    assert {n["name"] for n in by_id["4"]["nulls"]} == {"no-colour", "corridors-only", "literal"}
-    assert {n["name"] for n in by_id["5-near-left"]["nulls"]} == {
+    assert {n["name"] for n in by_id["4"]["nulls"]} == {
+        "control",
+        "no-colour",
+        "corridors-only",
+        "literal",
+    }
+    assert {n["name"] for n in by_id["5-equal-left"]["nulls"]} == {
         "control",
         "no-colour",
         "u-frozen",

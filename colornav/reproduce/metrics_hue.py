@@ -1,0 +1,152 @@
+"""Metrics of claims 4, 5, 6a and 6b measured fairly (issue 15, hue).
+
+- **Claim 4 / 6b, `hue_share`** (test world scenarios/reproduce/hue-only.yaml: identical discs
+  that differ only in hue, recoloured with the trained hues): per seed, one outcome per disc the
+  robot *approached*, i.e. touched after it had been in view (`hueworld.views`): 1 when the disc
+  carries the attractive hue, 0 when it carries the repulsive one. The claim's value is the
+  pooled share over the seeds' outcomes, seeds resampled with their outcomes. Chance (a
+  hue-blind approacher) is 0.5: the layouts show as many discs of each hue, mirrored. A brain
+  that touches nothing has no outcome at all: its share is not measurable (nan, inconclusive),
+  never "no discrimination" (the fault of the old 6b) nor "discrimination" (the old claim 4).
+- **`hue_share_swapped`**: the same share of approached discs *of the attractive class* in the
+  same world with the classes' hues exchanged at test time: a brain that discriminates by hue
+  follows the hue, so this share inverts (falls towards 0).
+- P(approach | in view) per hue is recorded beside them (`extra`): approached / seen discs of
+  each hue, pooled over seeds.
+- **Claim 5, `nearest_first_angle`** (scenarios/reproduce/spatial-angle.yaml: the far target at
+  the same visual angle as the near one, and larger): per stage, the share of seeds whose first
+  capture is the nearer target; `chance` beside it is half the share of seeds capturing anything
+  (a brain that picks one of the two at random when it captures).
+- **Claim 6a, `nearest_first_angle_captured`**: among a seed's arrangements in that world with a
+  capture, 1 when the nearer target came first; pooled, seeds resampled with their arrangements;
+  chance 0.5. The ablation keeps seeking, so its captures are there to be judged.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any, NamedTuple
+
+import numpy as np
+
+HUE, HUE_SWAPPED, ANGLE = "hue", "hue-swapped", "angle"  # the test roles these metrics read
+
+
+def approached(v: dict[str, Any]) -> list[tuple[int, bool]]:
+    """(behaviour, approached?) of each disc in view during a pass (`hueworld.views`): approached
+    = touched at or after the first iteration it was in view."""
+    return [
+        (int(b), 0 <= s <= t)
+        for b, s, t in zip(v["behaviours"], v["seen"], v["touched"], strict=True)
+        if s >= 0
+    ]
+
+
+def hue_outcomes(entries: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """One seed's outcomes in the hue world: 1 per approached disc of the attractive class, 0 per
+    approached disc of the repulsive class; and the seen / approached counts per class."""
+    out: list[float] = []
+    counts = {"seen+": 0, "approached+": 0, "seen-": 0, "approached-": 0}
+    for e in entries:
+        for b, ok in approached(e["trained"]["views"]):
+            sign = "+" if b > 0 else "-"
+            counts["seen" + sign] += 1
+            counts["approached" + sign] += int(ok)
+            if ok:
+                out.append(1.0 if b > 0 else 0.0)
+    return {"outcomes": out, "counts": counts}
+
+
+def angle_outcomes(entries: Sequence[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Per two-target stage: {"nearest": 1.0 if the first capture was the nearer target,
+    "any": whether anything was captured}."""
+    out = {}
+    for e in entries:
+        if e["targets"] < 2:
+            continue
+        order = e["trained"]["capture_order"]
+        out[e["stage"]] = {
+            "nearest": float(bool(order) and order[0] == e["nearest"]),
+            "any": bool(order),
+        }
+    return out
+
+
+def seed_metrics_hue(tests: dict[str, Any]) -> dict[str, Any]:
+    """The per-seed numbers of this module's metrics, from one record's tests."""
+    m: dict[str, Any] = {}
+    for role in (HUE, HUE_SWAPPED):
+        if role in tests:
+            m[role] = hue_outcomes(tests[role])
+    if ANGLE in tests:
+        m[ANGLE] = angle_outcomes(tests[ANGLE])
+    return m
+
+
+class Values(NamedTuple):
+    """One claim's data from one variant, as `claimset.Series` takes it (claimset wraps it)."""
+
+    seeds: list[int]
+    per_seed: list[float]
+    groups: list[list[float]] | None
+    extra: dict[str, Any]
+
+
+def _series(seeds: list[int], groups: list[list[float]], extra: dict[str, Any]) -> Values:
+    return Values(seeds, [x for g in groups for x in g], groups, extra)
+
+
+def _hue(role: str, nothing: float) -> Callable[[Sequence[dict[str, Any]]], Values]:
+    """The share of approached discs of the attractive class in `role`'s world; a seed that
+    approached no disc adds the one outcome `nothing`: the value against its claim's direction
+    (0 for a claim that the share is high, 1 for one that it is low), so a brain that touches
+    nothing can pass neither."""
+
+    def fn(ms: Sequence[dict[str, Any]]) -> Values:
+        rows = [m for m in ms if role in m]
+        keys = ("seen+", "approached+", "seen-", "approached-")
+        tot = {k: sum(m[role]["counts"][k] for m in rows) for k in keys}
+        p = lambda a, s: a / s if s else float("nan")  # noqa: E731
+        extra = {
+            "P(approach | in view), attractive class": p(tot["approached+"], tot["seen+"]),
+            "P(approach | in view), repulsive class": p(tot["approached-"], tot["seen-"]),
+            "approached discs per seed": [float(len(m[role]["outcomes"])) for m in rows],
+            "chance": 0.5,
+        }
+        groups = [list(m[role]["outcomes"]) or [nothing] for m in rows]
+        return _series([m["seed"] for m in rows], groups, extra)
+
+    return fn
+
+
+def _angle_per_stage(ms: Sequence[dict[str, Any]]) -> dict[str, Values]:
+    rows = [m for m in ms if ANGLE in m]
+    stages = sorted({st for m in rows for st in m[ANGLE]})
+    out = {}
+    for st in stages:
+        have = [m for m in rows if st in m[ANGLE]]
+        near = [m[ANGLE][st]["nearest"] for m in have]
+        captured = float(np.mean([m[ANGLE][st]["any"] for m in have]))
+        extra = {"chance": 0.5 * captured, "seeds with a capture": captured}
+        out[st] = Values([m["seed"] for m in have], near, None, extra)
+    return out
+
+
+def _angle_captured(ms: Sequence[dict[str, Any]]) -> Values:
+    rows = [m for m in ms if ANGLE in m]
+    groups = [[v["nearest"] for v in m[ANGLE].values() if v["any"]] for m in rows]
+    pairs = [float(v["any"]) for m in rows for v in m[ANGLE].values()]
+    extra = {
+        "chance": 0.5,
+        "share of arrangements with a capture": float(np.mean(pairs)) if pairs else float("nan"),
+    }
+    return _series([m["seed"] for m in rows], groups, extra)
+
+
+METRICS_HUE: dict[str, Callable[[Sequence[dict[str, Any]]], Any]] = {
+    "hue_share": _hue(HUE, 0.0),  # claims 4, 4-swapped: at least a threshold
+    "hue_share_ablated": _hue(HUE, 1.0),  # claim 6b: at most a threshold
+    "hue_share_swapped": _hue(HUE_SWAPPED, 1.0),  # claim 4-inverted: at most a threshold
+    "nearest_first_angle": _angle_per_stage,
+    "nearest_first_angle_captured": _angle_captured,
+}
