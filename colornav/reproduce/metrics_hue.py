@@ -14,9 +14,11 @@
 - P(approach | in view) per hue is recorded beside them (`extra`): approached / seen discs of
   each hue, pooled over seeds.
 - **Claim 5, `nearest_first_angle`** (scenarios/reproduce/spatial-angle.yaml: the far target at
-  the same visual angle as the near one, and larger): per stage, the share of seeds whose first
-  capture is the nearer target; `chance` beside it is half the share of seeds capturing anything
-  (a brain that picks one of the two at random when it captures).
+  the same visual angle as the near one, and larger): per condition (equal, larger), the pooled
+  share of a seed's two arrangements (near target left and right) whose first capture is the
+  nearer target, seeds resampled with their arrangements (a brain that always turns one way
+  scores 0.5); `chance` beside it is half the share of arrangements with a capture (a brain that
+  picks one of the two at random when it captures), and each side's share.
 - **Claim 6a, `nearest_first_angle_captured`**: among a seed's arrangements in that world with a
   capture, 1 when the nearer target came first; pooled, seeds resampled with their arrangements;
   chance 0.5. The ablation keeps seeking, so its captures are there to be judged.
@@ -119,16 +121,31 @@ def _hue(role: str, nothing: float) -> Callable[[Sequence[dict[str, Any]]], Valu
     return fn
 
 
-def _angle_per_stage(ms: Sequence[dict[str, Any]]) -> dict[str, Values]:
+def condition(stage: str) -> str:
+    """A spatial-angle stage's condition: its name less the side ("equal-left" -> "equal")."""
+    head, _, side = stage.rpartition("-")
+    return head if head and side in ("left", "right") else stage
+
+
+def _angle_per_condition(ms: Sequence[dict[str, Any]]) -> dict[str, Values]:
+    """{condition: pooled nearest-first outcomes of its stages (both sides), per seed}: a brain
+    that always turns one way takes the nearer target first on one side only (0.5)."""
     rows = [m for m in ms if ANGLE in m]
     stages = sorted({st for m in rows for st in m[ANGLE]})
     out = {}
-    for st in stages:
-        have = [m for m in rows if st in m[ANGLE]]
-        near = [m[ANGLE][st]["nearest"] for m in have]
-        captured = float(np.mean([m[ANGLE][st]["any"] for m in have]))
-        extra = {"chance": 0.5 * captured, "seeds with a capture": captured}
-        out[st] = Values([m["seed"] for m in have], near, None, extra)
+    for cond in sorted({condition(st) for st in stages}):
+        mine = [st for st in stages if condition(st) == cond]
+        have = [m for m in rows if any(st in m[ANGLE] for st in mine)]
+        groups = [[m[ANGLE][st]["nearest"] for st in mine if st in m[ANGLE]] for m in have]
+        anyc = [float(m[ANGLE][st]["any"]) for m in have for st in mine if st in m[ANGLE]]
+        extra: dict[str, Any] = {
+            "chance": 0.5 * float(np.mean(anyc)),
+            "share of arrangements with a capture": float(np.mean(anyc)),
+        }
+        for st in mine:  # each side's share of seeds beside the pooled one
+            side = [m[ANGLE][st]["nearest"] for m in have if st in m[ANGLE]]
+            extra[f"nearest first, {st}"] = float(np.mean(side))
+        out[cond] = _series([m["seed"] for m in have], groups, extra)
     return out
 
 
@@ -147,6 +164,6 @@ METRICS_HUE: dict[str, Callable[[Sequence[dict[str, Any]]], Any]] = {
     "hue_share": _hue(HUE, 0.0),  # claims 4, 4-swapped: at least a threshold
     "hue_share_ablated": _hue(HUE, 1.0),  # claim 6b: at most a threshold
     "hue_share_swapped": _hue(HUE_SWAPPED, 1.0),  # claim 4-inverted: at most a threshold
-    "nearest_first_angle": _angle_per_stage,
+    "nearest_first_angle": _angle_per_condition,
     "nearest_first_angle_captured": _angle_captured,
 }

@@ -54,7 +54,7 @@ METRIC_NEEDS: dict[str, tuple[str, str]] = {
     "hue_share": ("hue", "pooled"),
     "hue_share_ablated": ("hue", "pooled"),
     "hue_share_swapped": ("hue-swapped", "pooled"),
-    "nearest_first_angle": ("angle", "share"),
+    "nearest_first_angle": ("angle", "pooled"),
     "nearest_first_angle_captured": ("angle", "pooled"),
 }
 PER_STAGE = {

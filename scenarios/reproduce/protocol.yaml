@@ -249,20 +249,22 @@ claims:
     test: hue
     threshold: 0.75
     direction: ">="
-  # one claim per two-target stage of the spatial world: 5-<stage>
+  # one claim per condition of the spatial-angle world (both sides pooled): 5-<condition>
   - id: "5"
     group: "5"
     paper: &paper5 >-
       "The trajectory exhibited at Fig. 7 (b) indicates that the robot behavior prioritises the
       closest object ... (d) ... indicates the preference for the closest object."
     statement: >-
-      Spatial discrimination ({stage}): with the far target's image at least as large as the
-      near one's, the closer target is captured first in at least 80% of seeds
+      Spatial discrimination ({stage}): with the far target's image as large as the near
+      one's ("equal") or larger ("larger"), the closer target is captured first in at least
+      80% of the arrangements (near target left and right)
     metric: nearest_first_angle
     description: >-
-      share of seeds whose first capture (learning off) is the target nearest the start, in
-      spatial-angle.yaml (far target at the same visual angle, "equal", or 1.5 times it,
-      "larger"); chance beside it: half the share of seeds capturing anything
+      pooled share of a seed's two arrangements (near target left, right) whose first capture
+      (learning off) is the target nearest the start, in spatial-angle.yaml, seeds resampled
+      with their arrangements; chance beside it: half the share of arrangements with a
+      capture; each side's share beside it
     variant: main
     test: angle
     threshold: 0.8

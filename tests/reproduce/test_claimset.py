@@ -372,8 +372,8 @@ def test_each_claim_passes_and_fails_on_fixed_input(spec: ClaimSpec) -> None:
     assert passing and len(passing) == len(failing)
     assert all(c.verdict == PASS and c.passed for c in passing), [c.public() for c in passing]
     assert all(c.verdict == FAIL and not c.passed for c in failing), [c.public() for c in failing]
-    if spec.metric == "nearest_first_angle":
-        assert [c.id for c in passing] == [f"{spec.group}-{st}" for st in sorted(ANGLE_STAGES)]
+    if spec.metric == "nearest_first_angle":  # both sides pooled per condition
+        assert [c.id for c in passing] == [f"{spec.group}-equal", f"{spec.group}-larger"]
     elif spec.metric in PER_STAGE:
         kind = "nearest-first" if spec.metric == "nearest_first" else "alone"
         assert [c.id for c in passing] == [f"{spec.group}-{st}" for st in sorted(STAGES[kind])]

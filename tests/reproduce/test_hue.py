@@ -250,6 +250,8 @@ def _ms(groups: list[list[float]], role: str = "hue") -> list[dict]:  # type: ig
 
 def _judge(metric: str, ms: list[dict], threshold: float, direction: str) -> tuple[float, str]:  # type: ignore[type-arg]
     s = METRICS[metric](ms)
+    if isinstance(s, dict):  # a per-condition metric: its one condition
+        (s,) = s.values()
     value, lo, hi = estimate(s.per_seed, None, s.groups, HOW)
     return value, verdict(lo, hi, threshold, direction)
 
@@ -316,21 +318,71 @@ def test_angle_outcomes_and_claim5_chance_worked_by_hand() -> None:
         "larger-left": {"nearest": 0.0, "any": False},
     }
     assert set(seed_metrics_hue({"angle": entries})) == {"angle"}
-    # four seeds at equal-left: near first, far first, nothing, near first
-    orders = [["near"], ["far", "near"], [], ["near"]]
-    ms = [
-        {"seed": i, **seed_metrics_hue({"angle": [_angle_entry("equal-left", o)]})}
-        for i, o in enumerate(orders)
+    # four seeds, (left, right): near first both; far first left, near right; nothing left,
+    # near right; near left, far first right
+    orders = [
+        (["near"], ["near", "far"]),
+        (["far", "near"], ["near"]),
+        ([], ["near"]),
+        (["near"], ["far"]),
     ]
-    s = METRICS["nearest_first_angle"](ms)["equal-left"]
-    assert s.per_seed == [1.0, 0.0, 0.0, 1.0]
-    assert s.extra["chance"] == pytest.approx(0.5 * 3 / 4)
-    # 6a: the captured arrangements only: 1, 0, 1 -> 2 / 3
+    ms = [
+        {
+            "seed": i,
+            **seed_metrics_hue(
+                {"angle": [_angle_entry("equal-left", a), _angle_entry("equal-right", b)]}
+            ),
+        }
+        for i, (a, b) in enumerate(orders)
+    ]
+    (s,) = METRICS["nearest_first_angle"](ms).values()
+    assert s.groups == [[1.0, 1.0], [0.0, 1.0], [0.0, 1.0], [1.0, 0.0]]
+    # pooled: 5 of 8; chance = half of the 7 of 8 arrangements with a capture
+    assert estimate(s.per_seed, None, s.groups, HOW)[0] == pytest.approx(5 / 8)
+    assert s.extra["chance"] == pytest.approx(0.5 * 7 / 8)
+    assert s.extra["nearest first, equal-left"] == pytest.approx(2 / 4)
+    assert s.extra["nearest first, equal-right"] == pytest.approx(3 / 4)
+    assert list(METRICS["nearest_first_angle"](ms)) == ["equal"]
+    # 6a: the captured arrangements only: 1, 1 | 0, 1 | 1 | 1, 0 -> 5 / 7
     pooled = METRICS["nearest_first_angle_captured"](ms)
-    assert pooled.groups == [[1.0], [0.0], [], [1.0]]
+    assert pooled.groups == [[1.0, 1.0], [0.0, 1.0], [1.0], [1.0, 0.0]]
     value, lo, hi = estimate(pooled.per_seed, None, pooled.groups, HOW)
-    assert value == pytest.approx(2 / 3)
-    assert pooled.extra["share of arrangements with a capture"] == pytest.approx(0.75)
+    assert value == pytest.approx(5 / 7)
+    assert pooled.extra["share of arrangements with a capture"] == pytest.approx(7 / 8)
+
+
+def test_claim5_a_brain_that_always_turns_one_way_does_not_pass() -> None:
+    # near target first on the right only (the trained brain's side bias in seeds 0-1): 0.5
+    one_way = [
+        {
+            "seed": i,
+            **seed_metrics_hue(
+                {
+                    "angle": [
+                        _angle_entry("equal-left", ["far", "near"]),
+                        _angle_entry("equal-right", ["near", "far"]),
+                    ]
+                }
+            ),
+        }
+        for i in range(10)
+    ]
+    assert _judge("nearest_first_angle", one_way, 0.8, ">=") == (0.5, "fail")
+    both = [
+        {
+            "seed": i,
+            **seed_metrics_hue(
+                {
+                    "angle": [
+                        _angle_entry("equal-left", ["near"]),
+                        _angle_entry("equal-right", ["near"]),
+                    ]
+                }
+            ),
+        }
+        for i in range(10)
+    ]
+    assert _judge("nearest_first_angle", both, 0.8, ">=") == (1.0, "pass")
 
 
 def test_claim6a_fixed_inputs_pass_and_fail() -> None:

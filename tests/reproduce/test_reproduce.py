@@ -53,8 +53,8 @@ def test_claims_json_schema(run: Path) -> None:
     for want in ("1a", "1b", "1c", "2", "3a", "3b", "4", "4-inverted", "4-swapped", "6a", "6b"):
         assert want in ids
     assert "6a-distance" in ids
-    # the four equal-visual-angle stages and the spatial world's two far-alone stages
-    assert sum(i.startswith("5-") for i in ids) == 6
+    # the equal-visual-angle world's two conditions and the spatial world's two far-alone stages
+    assert sum(i.startswith("5-") for i in ids) == 4
     for c in data["claims"]:
         assert sorted(c) == KEYS
         assert isinstance(c["passed"], bool)
@@ -75,7 +75,7 @@ def test_claims_json_schema(run: Path) -> None:
         "corridors-only",
         "literal",
     }
-    assert {n["name"] for n in by_id["5-equal-left"]["nulls"]} == {
+    assert {n["name"] for n in by_id["5-equal"]["nulls"]} == {
         "control",
         "no-colour",
         "u-frozen",
