@@ -1,16 +1,16 @@
 """Metrics of claims 4, 5, 6a and 6b measured fairly (issue 15, hue).
 
-- **Claim 4 / 6b, `hue_share`** (test world scenarios/reproduce/hue-only.yaml: identical discs
-  that differ only in hue, recoloured with the trained hues): per seed, one outcome per disc the
-  robot *approached*, i.e. touched after it had been in view (`hueworld.views`): 1 when the disc
-  carries the attractive hue, 0 when it carries the repulsive one. The claim's value is the
-  pooled share over the seeds' outcomes, seeds resampled with their outcomes. Chance (a
-  hue-blind approacher) is 0.5: the layouts show as many discs of each hue, mirrored. A brain
-  that touches nothing has no outcome at all: its share is not measurable (nan, inconclusive),
-  never "no discrimination" (the fault of the old 6b) nor "discrimination" (the old claim 4).
-- **`hue_share_swapped`**: the same share of approached discs *of the attractive class* in the
-  same world with the classes' hues exchanged at test time: a brain that discriminates by hue
-  follows the hue, so this share inverts (falls towards 0).
+- **Claim 4 / 6b, `hue_contrast`** (test world scenarios/reproduce/hue-only.yaml: identical
+  discs at the same places, stages with attractive discs only and with repulsive discs only,
+  recoloured with the trained hues): a disc is *approached* when touched at or after it was
+  first in view (`hueworld.views`); per seed, P(approach | in view) of the attractive class minus
+  that of the repulsive class, over its stages; median over seeds. A hue-blind brain scores 0
+  (same discs, same places), a pure avoider of the repulsive hue only its chance contacts with
+  the other (the discs lie off its path), a seeker that avoids up to 1. Touching nothing scores
+  0; for claim 6b (a low contrast) such a seed scores 1, against the claim.
+- **`hue_contrast_swapped`**: the same contrast (by class) in the same world with the classes'
+  hues exchanged at test time: a brain that discriminates by hue follows the hue, so the
+  contrast inverts (towards -1).
 - P(approach | in view) per hue is recorded beside them (`extra`): approached / seen discs of
   each hue, pooled over seeds.
 - **Claim 5, `nearest_first_angle`** (scenarios/reproduce/spatial-angle.yaml: the far target at
@@ -26,6 +26,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from typing import Any, NamedTuple
 
@@ -98,25 +99,36 @@ def _series(seeds: list[int], groups: list[list[float]], extra: dict[str, Any]) 
     return Values(seeds, [x for g in groups for x in g], groups, extra)
 
 
+def contrast(counts: dict[str, int]) -> float:
+    """P(approach | in view) of the attractive class minus that of the repulsive class (nan
+    when a class was never in view)."""
+    if not counts["seen+"] or not counts["seen-"]:
+        return math.nan
+    return counts["approached+"] / counts["seen+"] - counts["approached-"] / counts["seen-"]
+
+
 def _hue(role: str, nothing: float) -> Callable[[Sequence[dict[str, Any]]], Values]:
-    """The share of approached discs of the attractive class in `role`'s world; a seed that
-    approached no disc adds the one outcome `nothing`: the value against its claim's direction
-    (0 for a claim that the share is high, 1 for one that it is low), so a brain that touches
-    nothing can pass neither."""
+    """Per seed, `contrast` in `role`'s world; a seed that approached no disc (or never saw a
+    class) scores `nothing`: the value against its claim (0 for a claim that the contrast is
+    high, where 0 is also what touching nothing gives; 1 for a claim that it is low), so a
+    brain that touches nothing can pass neither."""
 
     def fn(ms: Sequence[dict[str, Any]]) -> Values:
         rows = [m for m in ms if role in m]
         keys = ("seen+", "approached+", "seen-", "approached-")
         tot = {k: sum(m[role]["counts"][k] for m in rows) for k in keys}
-        p = lambda a, s: a / s if s else float("nan")  # noqa: E731
+        p = lambda a, s: a / s if s else math.nan  # noqa: E731
+        per_seed = []
+        for m in rows:
+            c = contrast(m[role]["counts"])
+            per_seed.append(nothing if not m[role]["outcomes"] or math.isnan(c) else c)
         extra = {
             "P(approach | in view), attractive class": p(tot["approached+"], tot["seen+"]),
             "P(approach | in view), repulsive class": p(tot["approached-"], tot["seen-"]),
             "approached discs per seed": [float(len(m[role]["outcomes"])) for m in rows],
-            "chance": 0.5,
+            "chance": 0.0,
         }
-        groups = [list(m[role]["outcomes"]) or [nothing] for m in rows]
-        return _series([m["seed"] for m in rows], groups, extra)
+        return Values([m["seed"] for m in rows], per_seed, None, extra)
 
     return fn
 
@@ -161,9 +173,9 @@ def _angle_captured(ms: Sequence[dict[str, Any]]) -> Values:
 
 
 METRICS_HUE: dict[str, Callable[[Sequence[dict[str, Any]]], Any]] = {
-    "hue_share": _hue(HUE, 0.0),  # claims 4, 4-swapped: at least a threshold
-    "hue_share_ablated": _hue(HUE, 1.0),  # claim 6b: at most a threshold
-    "hue_share_swapped": _hue(HUE_SWAPPED, 1.0),  # claim 4-inverted: at most a threshold
+    "hue_contrast": _hue(HUE, 0.0),  # claims 4, 4-swapped: at least a threshold
+    "hue_contrast_ablated": _hue(HUE, 1.0),  # claim 6b: at most a threshold
+    "hue_contrast_swapped": _hue(HUE_SWAPPED, 0.0),  # claim 4-inverted: at most a (negative) one
     "nearest_first_angle": _angle_per_condition,
     "nearest_first_angle_captured": _angle_captured,
 }

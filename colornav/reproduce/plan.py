@@ -51,9 +51,9 @@ METRIC_NEEDS: dict[str, tuple[str, str]] = {
     "nearest_first_pairs": ("spatial", "pooled"),
     "nearest_first_captured_pairs": ("spatial", "pooled"),
     # issue 15, hue (colornav.reproduce.metrics_hue)
-    "hue_share": ("hue", "pooled"),
-    "hue_share_ablated": ("hue", "pooled"),
-    "hue_share_swapped": ("hue-swapped", "pooled"),
+    "hue_contrast": ("hue", "median"),
+    "hue_contrast_ablated": ("hue", "median"),
+    "hue_contrast_swapped": ("hue-swapped", "median"),
     "nearest_first_angle": ("angle", "pooled"),
     "nearest_first_angle_captured": ("angle", "pooled"),
 }

@@ -304,9 +304,10 @@ def _setup(specs: dict[str, Any], meta: dict[str, Any]) -> list[str]:
         "- **Contacts** are contact episodes: collisions (repulsive) and captures (attractive; a "
         "touched target is collected at once). Ratios of counts use one pseudo-event on each "
         "side, (a + 1) / (b + 1), which shrinks them towards 1 (conservative). Claims 4, "
-        "4-inverted and 6b count the identical discs of hue-only.yaml the robot approached "
-        "(touched after seeing them); a seed that approached none adds one outcome against "
-        "the claim, so touching nothing can pass neither. With u(0) = 0 "
+        "4-inverted and 6b compare P(approach | in view) of the two classes of identical "
+        "discs in hue-only.yaml (approached: touched after it was seen); a seed that "
+        "approached none scores against the claim, so touching nothing can pass neither. "
+        "With u(0) = 0 "
         "(default preset) the control "
         "is the same for every seed: its random initial weights never act (AR and RR stay "
         "below threshold), so only the trained brain varies over seeds.",
@@ -319,9 +320,9 @@ def _setup(specs: dict[str, Any], meta: dict[str, Any]) -> list[str]:
         "12 degrees of its bearing) was active, so that turns made to avoid walls are not "
         "taken for seeking. "
         "'Attractive contacts before seeking' counts captures before the first reactive one.",
-        "- **Intervals and verdicts**: median over seeds (share of seeds for claim 5; for 4, "
-        "4-inverted, 6a, 6a-distance and 6b the pooled share of a seed's outcomes, a seed's "
-        "outcomes resampled together) with a 95% percentile bootstrap interval over seeds "
+        "- **Intervals and verdicts**: median over seeds (for 5, 6a and 6a-distance the "
+        "pooled share of (seed, arrangement) outcomes, a seed's arrangements resampled "
+        "together) with a 95% percentile bootstrap interval over seeds "
         "(`scipy.stats.bootstrap`, the protocol's resamples and seeded Generator). A claim "
         "passes when the whole interval lies on its side of the threshold, fails when it lies "
         "wholly on the other side, and is inconclusive otherwise.",

@@ -208,17 +208,18 @@ claims:
       "... it learns to discriminate distinct classes of objects (attractive and repulsive)";
       no colour is special.
     statement: >-
-      Object discrimination by hue alone: among identical discs that differ only in hue, at
-      least 75% of the discs the robot approaches carry the attractive hue (chance 50%)
-    metric: hue_share
+      Object discrimination by hue alone: among identical discs that differ only in hue, the
+      robot approaches those of the attractive hue at least 0.5 more often than those of the
+      repulsive hue (P(approach | in view), chance 0)
+    metric: hue_contrast
     description: >-
-      share of the approached discs (touched after being in view) that carry the trained
-      attractive hue, in hue-only.yaml recoloured with the trained hues (learning off), pooled
-      over the seeds' four arrangements, seeds resampled with their outcomes; a seed that
-      approaches no disc adds one 0 (no discrimination shown)
+      median over seeds of P(approach | in view, attractive class) - P(approach | in view,
+      repulsive class) in hue-only.yaml recoloured with the trained hues (learning off; a disc
+      is approached when touched after it was in view; stages with one class only, at the same
+      places); a seed that approaches no disc scores 0
     variant: main
     test: hue
-    threshold: 0.75
+    threshold: 0.5
     direction: ">="
     nulls: [control, no-colour, corridors-only, literal]
   - id: "4-inverted"
@@ -226,15 +227,15 @@ claims:
     paper: *paper4
     statement: >-
       The discrimination follows the hue: in the same world with the classes' hues exchanged at
-      test time, at most 25% of the approached discs are of the attractive class
-    metric: hue_share_swapped
+      test time, the contrast by class inverts to at most -0.5
+    metric: hue_contrast_swapped
     description: >-
       as claim 4, in hue-only.yaml with the two disc classes' hues exchanged (the walls keep
-      theirs): the share of approached discs of the attractive class (now showing the
-      repulsive hue); a seed that approaches no disc adds one 1 (no inversion shown)
+      theirs): P(approach | in view) of the attractive class (now showing the repulsive hue)
+      minus that of the repulsive class; a seed that approaches no disc scores 0
     variant: main
     test: hue-swapped
-    threshold: 0.25
+    threshold: -0.5
     direction: "<="
     nulls: [control, no-colour, corridors-only, literal]
   - id: "4-swapped"
@@ -242,12 +243,12 @@ claims:
     paper: *paper4
     statement: >-
       With the hue meanings swapped in training (swapped.yaml), discrimination by hue is learned
-      to the same threshold (at least 75% of the approached discs carry its attractive hue)
-    metric: hue_share
+      to the same threshold (contrast at least 0.5)
+    metric: hue_contrast
     description: as claim 4, for the brain trained on swapped.yaml (hue world in its hues)
     variant: swapped
     test: hue
-    threshold: 0.75
+    threshold: 0.5
     direction: ">="
   # one claim per condition of the spatial-angle world (both sides pooled): 5-<condition>
   - id: "5"
@@ -325,16 +326,16 @@ claims:
     group: "6"
     paper: *paper6
     statement: >-
-      With CI/AR/RR learning off, the hue discrimination of claim 4 falls to chance: at most
-      65% of the discs the ablated brain approaches carry the attractive hue
-    metric: hue_share_ablated
+      With CI/AR/RR learning off, the hue discrimination of claim 4 falls towards chance: the
+      ablated brain's contrast is at most 0.25 (chance 0), while it still approaches discs
+    metric: hue_contrast_ablated
     description: >-
-      as claim 4 for the ablated brain; passes at <= 0.65 (chance 0.5); a seed that approaches
-      no disc adds one 1 (no loss of discrimination shown), so a brain that circles or touches
-      nothing cannot pass
+      as claim 4 for the ablated brain; passes at <= 0.25; a seed that approaches no disc
+      scores 1 (no loss of discrimination shown), so a brain that circles or touches nothing
+      cannot pass
     variant: no-colour
     test: hue
-    threshold: 0.65
+    threshold: 0.25
     direction: "<="
     nulls: [literal]
     references: [main]

@@ -275,14 +275,14 @@ REGISTERED = {
     "3b": ("capture_ratio", "main", 3.0, ">="),
     "3b-swapped": ("capture_ratio", "swapped", 3.0, ">="),
     # issue 15, hue: claims 4, 5, 6a, 6b on the hue-only and equal-visual-angle test worlds
-    "4": ("hue_share", "main", 0.75, ">="),
-    "4-inverted": ("hue_share_swapped", "main", 0.25, "<="),
-    "4-swapped": ("hue_share", "swapped", 0.75, ">="),
+    "4": ("hue_contrast", "main", 0.5, ">="),
+    "4-inverted": ("hue_contrast_swapped", "main", -0.5, "<="),
+    "4-swapped": ("hue_contrast", "swapped", 0.5, ">="),
     "5": ("nearest_first_angle", "main", 0.8, ">="),
     "5-alone": ("alone_captured", "main", 0.8, ">="),
     "6a": ("nearest_first_angle_captured", "no-proximity", 0.65, "<="),
     "6a-distance": ("nearest_first_captured_pairs", "no-proximity", 0.65, "<="),
-    "6b": ("hue_share_ablated", "no-colour", 0.65, "<="),
+    "6b": ("hue_contrast_ablated", "no-colour", 0.25, "<="),
 }
 
 
@@ -330,8 +330,10 @@ def _fake(metric: str, value: float) -> list[dict[str, Any]]:
         elif metric == "last_pass_collisions":
             m["last_pass_collisions_per_1000"] = value
         elif METRIC_NEEDS[metric][0] in ("hue", "hue-swapped"):
-            counts = {"seen+": 2, "approached+": 1, "seen-": 2, "approached-": 1}
-            m[METRIC_NEEDS[metric][0]] = {"outcomes": [value, value], "counts": counts}
+            # 8 discs of each class in view; 1 + 8 * max(+-value, 0) approached: contrast value
+            a, r = 1 + round(8 * max(value, 0.0)), 1 + round(8 * max(-value, 0.0))
+            counts = {"seen+": 8, "approached+": a, "seen-": 8, "approached-": r}
+            m[METRIC_NEEDS[metric][0]] = {"outcomes": [1.0] * a + [0.0] * r, "counts": counts}
         elif METRIC_NEEDS[metric][0] == "angle":
             m["angle"] = {st: {"nearest": value, "any": True} for st in ANGLE_STAGES}
         elif metric in PER_STAGE or METRIC_NEEDS[metric][1] == "pooled":
@@ -349,6 +351,9 @@ def _fake(metric: str, value: float) -> list[dict[str, Any]]:
 
 def _values(spec: ClaimSpec) -> tuple[float, float]:
     """(a value on the claim's side, one on the other side) for every seed."""
+    if spec.metric.startswith("hue_contrast"):  # a difference of two shares, in [-1, 1]
+        t = spec.threshold
+        return (t + 0.25, t - 0.25) if spec.direction == ">=" else (t - 0.25, t + 0.25)
     if METRIC_NEEDS[spec.metric][1] != "median":
         return (1.0, 0.0) if spec.direction == ">=" else (0.0, 1.0)
     t = spec.threshold
@@ -463,17 +468,18 @@ def test_u_frozen_counts_a_seed_without_capture_as_not_nearer_first() -> None:
 
 
 def test_colour_ablation_that_touches_nothing_cannot_pass() -> None:
-    # issue 15: the old ratio passed 6b through "touches nothing = 1x"; the hue share counts a
-    # seed that approaches no disc against the claim (one outcome 1: no loss of discrimination
-    # shown), so nine such seeds fail; nine seeds approaching one disc of each hue pass
+    # issue 15: the old ratio passed 6b through "touches nothing = 1x"; a seed that approaches
+    # no disc now scores 1 (no loss of discrimination shown), so nine such seeds fail; nine
+    # seeds approaching one disc of each class in two seen (contrast 0) pass
     (spec,) = [c for c in PROTOCOL.spec.claims if c.id == "6b"]
-    counts = {"seen+": 1, "approached+": 0, "seen-": 1, "approached-": 0}
-    nothing = [{"seed": s, "hue": {"outcomes": [], "counts": counts}} for s in range(9)]
+    seen = {"seen+": 2, "approached+": 0, "seen-": 2, "approached-": 0}
+    nothing = [{"seed": s, "hue": {"outcomes": [], "counts": seen}} for s in range(9)]
     (c,) = _claims(spec, nothing)
     assert c.id == "6b" and (c.value, c.ci_low, c.ci_high, c.verdict) == (1.0, 1.0, 1.0, FAIL)
-    both = [{"seed": s, "hue": {"outcomes": [1.0, 0.0], "counts": counts}} for s in range(9)]
-    (c,) = _claims(spec, both)
-    assert (c.value, c.verdict) == (0.5, PASS)
+    both = {"seen+": 2, "approached+": 1, "seen-": 2, "approached-": 1}
+    alike = [{"seed": s, "hue": {"outcomes": [1.0, 0.0], "counts": both}} for s in range(9)]
+    (c,) = _claims(spec, alike)
+    assert (c.value, c.verdict) == (0.0, PASS)
 
 
 def test_evaluate_claims_orders_and_sides_by_side() -> None:

@@ -12,7 +12,12 @@ import pytest
 from colornav.reproduce.claims import Resampling, estimate, verdict
 from colornav.reproduce.claimset import METRICS
 from colornav.reproduce.hueworld import behaviour_hues, in_view, recolour, views
-from colornav.reproduce.metrics_hue import angle_outcomes, hue_outcomes, seed_metrics_hue
+from colornav.reproduce.metrics_hue import (
+    angle_outcomes,
+    contrast,
+    hue_outcomes,
+    seed_metrics_hue,
+)
 from colornav.reproduce.plan import load_protocol
 from colornav.reproduce.protocol import make_brain, run_pass
 from colornav.scenario import load_scenario, parse_scenario
@@ -54,26 +59,23 @@ def test_spatial_angle_far_target_subtends_the_near_ones_angle_or_more() -> None
 
 def test_hue_world_discs_are_identical_but_for_their_class_and_mirrored() -> None:
     s = load_scenario(ROOT / "reproduce" / "hue-only.yaml")
+    places = {}
     for st in s.curriculum:
         objs = st.world.objects
         assert all(o.circle is not None and o.circle.radius == 0.7 for o in objs)
-        att = [o for o in objs if o.class_ == "attractive"]
-        rep = [o for o in objs if o.class_ == "repulsive"]
-        assert len(att) == len(rep) == len(objs) // 2
-        # every disc at the same distance as its mirror image of the other class
+        # one class per stage (a mixed stage lets avoidance of one hue steer into the other)
+        (cls,) = {o.class_ for o in objs}
+        assert st.name.endswith(cls)
+        centres = sorted(tuple(o.circle.center) for o in objs)
+        # mirrored about the start's heading (up): every disc has its mirror image
         x0 = st.start.x
-        for a in att:
-            mirror = (2 * x0 - a.circle.center[0], a.circle.center[1])
-            assert any(math.dist(mirror, tuple(r.circle.center)) < 1e-3 for r in rep)
-        assert st.world.walls == "wall"
-    # each layout with the attractive discs on either side
-    left = {o.id: o.class_ for o in s.curriculum[0].world.objects}
-    assert left["a1"] == "attractive"
-    assert (
-        s.curriculum[0].world.objects[0].circle.center[0]
-        < 15
-        < (s.curriculum[1].world.objects[1].circle.center[0])
-    )
+        for x, y in centres:
+            assert any(math.dist((2 * x0 - x, y), c) < 1e-3 for c in centres)
+        places.setdefault(st.name.split("-")[0], []).append(centres)
+        assert st.world.walls == "wall" and (st.start.heading, x0) == (90, 15)
+    # each layout once per class, at the same places
+    assert sorted(places) == ["pair", "row"]
+    assert all(len(v) == 2 and v[0] == v[1] for v in places.values())
 
 
 # --------------------------------------------------------------------------- recolouring
@@ -203,7 +205,7 @@ def test_run_pass_records_views_in_test_passes_only() -> None:
     w = World(s.curriculum[0], s.classes, s.robot)
     row = run_pass(brain, w, 60, learn=False)["row"]
     v = row["views"]
-    assert v["ids"] == ["a1", "r1"] and v["behaviours"] == [1, -1]
+    assert v["ids"] == ["d1", "d2"] and v["behaviours"] == [1, 1]
     # heading up with the discs 35 degrees to either side, 5 away: both in view at once
     assert v["seen"] == [0, 0]
     captured = [
@@ -233,18 +235,17 @@ def test_hue_outcomes_worked_by_hand() -> None:
     got = hue_outcomes(entries)
     assert got["outcomes"] == [1.0, 1.0, 0.0]
     assert got["counts"] == {"seen+": 2, "approached+": 2, "seen-": 3, "approached-": 1}
+    # P(approach | in view): 2 / 2 - 1 / 3
+    assert contrast(got["counts"]) == pytest.approx(2 / 3)
+    assert math.isnan(contrast({"seen+": 0, "approached+": 0, "seen-": 3, "approached-": 1}))
 
 
-def _ms(groups: list[list[float]], role: str = "hue") -> list[dict]:  # type: ignore[type-arg]
+def _ms(per_seed: list[tuple[int, int, int, int]], role: str = "hue") -> list[dict]:  # type: ignore[type-arg]
+    """Seeds from (seen+, approached+, seen-, approached-)."""
     out = []
-    for seed, g in enumerate(groups):
-        counts = {
-            "seen+": 2,
-            "approached+": int(sum(g)),
-            "seen-": 2,
-            "approached-": len(g) - int(sum(g)),
-        }
-        out.append({"seed": seed, role: {"outcomes": g, "counts": counts}})
+    for seed, (sa, aa, sr, ar) in enumerate(per_seed):
+        counts = {"seen+": sa, "approached+": aa, "seen-": sr, "approached-": ar}
+        out.append({"seed": seed, role: {"outcomes": [1.0] * aa + [0.0] * ar, "counts": counts}})
     return out
 
 
@@ -256,44 +257,45 @@ def _judge(metric: str, ms: list[dict], threshold: float, direction: str) -> tup
     return value, verdict(lo, hi, threshold, direction)
 
 
-def test_claim4_passes_for_hue_seeking_and_not_for_chance_or_touching_nothing() -> None:
-    # 10 seeds, each approaching 4 attractive discs and 1 repulsive: 40 / 50 = 0.8 everywhere
-    seeking = _ms([[1.0, 1.0, 1.0, 1.0, 0.0]] * 10)
-    assert _judge("hue_share", seeking, 0.75, ">=") == (pytest.approx(0.8), "pass")
-    # a hue-blind approacher: half and half
-    blind = _ms([[1.0, 0.0]] * 10)
-    assert _judge("hue_share", blind, 0.75, ">=") == (pytest.approx(0.5), "fail")
-    # touches nothing: each seed adds one 0 -> 0, fails (the old ratio gave 1x, or passed)
-    nothing = _ms([[]] * 10)
-    assert _judge("hue_share", nothing, 0.75, ">=") == (0.0, "fail")
-    # one lucky seed of ten approaching 3 attractive discs does not carry the claim: 3 / 12
-    lucky = _ms([[1.0, 1.0, 1.0]] + [[]] * 9)
-    assert _judge("hue_share", lucky, 0.75, ">=")[0] == pytest.approx(0.25)
-    s = METRICS["hue_share"](seeking)
-    assert s.extra["P(approach | in view), attractive class"] == pytest.approx(
-        2.0
-    )  # 4 of 2 (fake counts)
+def test_claim4_passes_for_seeking_and_not_for_avoiding_chance_or_nothing() -> None:
+    # 10 seeds approaching 5 of 6 attractive discs and 0 of 6 repulsive: 5/6 everywhere
+    seeking = _ms([(6, 5, 6, 0)] * 10)
+    assert _judge("hue_contrast", seeking, 0.5, ">=") == (pytest.approx(5 / 6), "pass")
+    # a hue-blind approacher: 3 of 6 of each
+    blind = _ms([(6, 3, 6, 3)] * 10)
+    assert _judge("hue_contrast", blind, 0.5, ">=") == (0.0, "fail")
+    # a pure avoider: never the repulsive discs, the others by chance (1 of 6): the old ratio
+    # and a share of approached discs (1 / 1) read this as discrimination
+    avoider = _ms([(6, 1, 6, 0)] * 10)
+    assert _judge("hue_contrast", avoider, 0.5, ">=") == (pytest.approx(1 / 6), "fail")
+    # touches nothing: 0, fails
+    nothing = _ms([(6, 0, 6, 0)] * 10)
+    assert _judge("hue_contrast", nothing, 0.5, ">=") == (0.0, "fail")
+    s = METRICS["hue_contrast"](_ms([(6, 5, 6, 0), (6, 1, 6, 1)]))
+    assert s.per_seed == [pytest.approx(5 / 6), 0.0]
+    assert s.extra["P(approach | in view), attractive class"] == pytest.approx(6 / 12)
+    assert s.extra["P(approach | in view), repulsive class"] == pytest.approx(1 / 12)
 
 
 def test_claim6b_passes_at_chance_and_not_for_touching_nothing() -> None:
-    blind = _ms([[1.0, 0.0]] * 10)
-    assert _judge("hue_share_ablated", blind, 0.65, "<=") == (pytest.approx(0.5), "pass")
-    # touches nothing: each seed adds one 1 -> 1.0, fails (the old "1x" passed here)
-    nothing = _ms([[]] * 10)
-    assert _judge("hue_share_ablated", nothing, 0.65, "<=") == (1.0, "fail")
-    seeking = _ms([[1.0, 1.0, 1.0, 1.0, 0.0]] * 10)
-    assert _judge("hue_share_ablated", seeking, 0.65, "<=")[1] == "fail"
+    blind = _ms([(6, 3, 6, 3)] * 10)
+    assert _judge("hue_contrast_ablated", blind, 0.25, "<=") == (0.0, "pass")
+    # touches nothing: each seed scores 1, fails (the old "1x" passed here)
+    nothing = _ms([(6, 0, 6, 0)] * 10)
+    assert _judge("hue_contrast_ablated", nothing, 0.25, "<=") == (1.0, "fail")
+    seeking = _ms([(6, 5, 6, 0)] * 10)
+    assert _judge("hue_contrast_ablated", seeking, 0.25, "<=")[1] == "fail"
 
 
 def test_claim4_inverted_passes_when_the_preference_follows_the_hue() -> None:
     # hues exchanged: the brain now approaches the repulsive class (showing the attractive hue)
-    follows = _ms([[0.0, 0.0, 0.0, 1.0]] * 10, role="hue-swapped")
-    assert _judge("hue_share_swapped", follows, 0.25, "<=") == (pytest.approx(0.25), "pass")
+    follows = _ms([(6, 0, 6, 5)] * 10, role="hue-swapped")
+    assert _judge("hue_contrast_swapped", follows, -0.5, "<=") == (pytest.approx(-5 / 6), "pass")
     # prefers the attractive class whatever its hue (impossible by hue alone): fails
-    by_class = _ms([[1.0, 1.0, 1.0, 0.0]] * 10, role="hue-swapped")
-    assert _judge("hue_share_swapped", by_class, 0.25, "<=")[1] == "fail"
-    nothing = _ms([[]] * 10, role="hue-swapped")
-    assert _judge("hue_share_swapped", nothing, 0.25, "<=") == (1.0, "fail")
+    by_class = _ms([(6, 5, 6, 0)] * 10, role="hue-swapped")
+    assert _judge("hue_contrast_swapped", by_class, -0.5, "<=")[1] == "fail"
+    nothing = _ms([(6, 0, 6, 0)] * 10, role="hue-swapped")
+    assert _judge("hue_contrast_swapped", nothing, -0.5, "<=") == (0.0, "fail")
 
 
 def _angle_entry(stage: str, order: list[str], targets: int = 2) -> dict:  # type: ignore[type-arg]
