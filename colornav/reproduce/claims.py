@@ -50,6 +50,7 @@ from numpy.typing import NDArray
 from scipy import stats
 from shapely.geometry.base import BaseGeometry
 
+from colornav.reproduce.metrics_hue import seed_metrics_hue
 from colornav.reproduce.metrics_motion import motion_seed_metrics
 
 APPROACH_RADII = 3.0
@@ -508,6 +509,7 @@ def seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
         m["test_reactive_share_control"] = _share_reactive([e["control"] for e in t])
     if "lifelong" in tests:
         m.update(_lifelong_metrics(tests["lifelong"][0]))
+    m.update(seed_metrics_hue(tests))  # claims 4, 5, 6a, 6b (issue 15, hue)
     if "spatial" in tests:
         spatial: dict[str, Any] = {}
         for e in tests["spatial"]:

@@ -62,8 +62,18 @@ METRIC_NEEDS: dict[str, tuple[str, str]] = {
     "transfer_ratio_covered": ("transfer", "median"),
     "contacts_per_target": (TRAINING, "median"),
     "seek_speed": ("targets", "median"),
+    # issue 15, hue (colornav.reproduce.metrics_hue)
+    "hue_contrast": ("hue", "median"),
+    "hue_contrast_ablated": ("hue", "median"),
+    "hue_contrast_swapped": ("hue-swapped", "median"),
+    "nearest_first_angle": ("angle", "pooled"),
+    "nearest_first_angle_captured": ("angle", "pooled"),
 }
-PER_STAGE = {"nearest_first", "alone_captured"}  # one claim per spatial stage of that kind
+PER_STAGE = {
+    "nearest_first",
+    "alone_captured",
+    "nearest_first_angle",
+}  # one claim per spatial stage of that kind
 
 _NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
 _RANGE = re.compile(r"^\s*(\d+)\s*:\s*(\d+)\s*$")
@@ -104,6 +114,14 @@ class LifelongSpec(_Model):
     seeds: int | None = Field(None, ge=1)
 
 
+class RecolourSpec(_Model):
+    """A test world's hues taken from a training scenario by behaviour (`hueworld.recolour`);
+    `swap`: the objects' classes take the other behaviour's hue (meanings swapped at test time)."""
+
+    from_: str = Field(alias="from", min_length=1)
+    swap: bool = False
+
+
 class VariantSpec(_Model):
     label: str = Field(min_length=1)
     brain: dict[str, Any] = Field(default_factory=dict)
@@ -116,6 +134,7 @@ class VariantSpec(_Model):
     # who drives: the brain (default) or a null agent that is not one (random walk, hue-blind
     # avoider: colornav.reproduce.null_agents); an agent has no brain block of its own
     agent: Literal["brain", "random", "avoider"] = "brain"
+    recolour: dict[str, RecolourSpec] = Field(default_factory=dict)  # test role -> its hues
 
 
 class ClaimSpec(_Model):
@@ -273,6 +292,12 @@ def parse_protocol(text: str, source: str) -> LoadedProtocol:
             worlds: list[tuple[tuple[str | int, ...], str]]
             worlds = [(("train", i), f) for i, f in enumerate(v.train)]
             worlds += [(("tests", role), f) for role, f in v.tests.items()]
+            worlds += [(("recolour", role, "from"), r.from_) for role, r in v.recolour.items()]
+            cross += [
+                (("variants", name, "recolour", role), f"no test '{role}' to recolour")
+                for role in v.recolour
+                if role not in v.tests
+            ]
             for at, f in worlds:
                 if not (base / f).is_file():
                     cross.append((("variants", name, *at), f"no scenario file {f}"))

@@ -33,6 +33,7 @@ from shapely.geometry import Point, Polygon, box
 from colornav.brain import Brain
 from colornav.brain.params import preset_params
 from colornav.reproduce.claims import reactive_capture
+from colornav.reproduce.hueworld import views
 from colornav.reproduce.lifelong import LIFELONG, run_lifelong
 from colornav.reproduce.metrics_motion import motion_row
 from colornav.reproduce.null_agents import NullAgent, make_null_agent
@@ -117,6 +118,9 @@ def run_pass(
     )
     # issue 15, motion: circling, travel, time from sight to capture, sought captures
     row.update(motion_row(poses, contact, captures, world))
+    if not learn:  # test passes: per object, first seen and first touched (claim 4, issue 15)
+        touches = [(t, s.captured if s.captured >= 0 else s.contact_obj) for t, s in tr.contacts]
+        row["views"] = views(world, poses[: tr.n + 1], [(t, k) for t, k in touches if k >= 0])
     traj = {
         "x": poses[:, 0].astype(np.float32),
         "y": poses[:, 1].astype(np.float32),
@@ -211,6 +215,8 @@ def run_protocol(
     tests: dict[str, Any] = {}
     for role, sc in spec["tests"].items():
         if role == LIFELONG:
+            if not isinstance(brain, Brain) or not isinstance(control, Brain):
+                raise ValueError("the lifelong test needs a brain, not a null agent")
             life = spec["lifelong"]
             tests[role] = [run_lifelong(sc, control, brain, seed, life["iterations"], life["bins"])]
             continue

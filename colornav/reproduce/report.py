@@ -42,17 +42,18 @@ INTERPRET = {
         "a seen target is not taken 3x faster than by the control",
     ),
     "4": (
-        "the robot learned which hue to seek and which to avoid",
-        "hue discrimination is weaker than required",
+        "among identical discs the robot approaches the attractive hue, and follows the hue when "
+        "the meanings are swapped at test time",
+        "approach by hue alone is weaker than required (or the robot approaches no disc)",
     ),
     "5": (
         "the robot prefers the nearer target / reaches the lone far target",
         "the preference or the reach is not reliable enough",
     ),
     "6a": (
-        "without proximity learning claim 5 no longer holds (see the far-alone shares: a brain "
-        "that reaches nothing has lost the seeking, not only the preference)",
-        "the preference survives without proximity learning",
+        "without the proximity in attraction the ablated brain still captures, but no longer "
+        "the nearer target first (far image at least as large as the near one's)",
+        "the nearer-first preference survives without the proximity in attraction",
     ),
     "6a-distance": (
         "without u's distance in attraction the preference is lost: the proximity code carries it",
@@ -60,8 +61,9 @@ INTERPRET = {
         "larger image (more columns see it) carries it, not the proximity code",
     ),
     "6b": (
-        "without colour learning discrimination is gone",
-        "discrimination survives without colour learning",
+        "without colour learning the robot still approaches discs, of either hue alike",
+        "discrimination survives without colour learning, or the ablated robot approaches no "
+        "disc (nothing to judge)",
     ),
     # issue 15, item 5: every held-out claim ("heldout-...")
     "heldout": (
@@ -365,9 +367,11 @@ def _setup(specs: dict[str, Any], meta: dict[str, Any]) -> list[str]:
         "and RR never fire, so it drives straight between contacts).",
         "- **Contacts** are contact episodes: collisions (repulsive) and captures (attractive; a "
         "touched target is collected at once). Ratios of counts use one pseudo-event on each "
-        "side, (a + 1) / (b + 1), which shrinks them towards 1 (conservative); in claims 4 "
-        "and 6b a seed whose brain touches nothing in the test counts as 1 x the control (no "
-        "evidence either way). With u(0) = 0 "
+        "side, (a + 1) / (b + 1), which shrinks them towards 1 (conservative). Claims 4, "
+        "4-inverted and 6b compare P(approach | in view) of the two classes of identical "
+        "discs in hue-only.yaml (approached: touched after it was seen); a seed that "
+        "approached none scores against the claim, so touching nothing can pass neither. "
+        "With u(0) = 0 "
         "(default preset) the control "
         "is the same for every seed: its random initial weights never act (AR and RR stay "
         "below threshold), so only the trained brain varies over seeds.",
@@ -388,9 +392,9 @@ def _setup(specs: dict[str, Any], meta: dict[str, Any]) -> list[str]:
         "straight driving would have missed, turned towards beyond the robot's habitual "
         "turn); claim 3b is the control's restricted mean time from first sight to capture "
         "over the trained brain's (Kaplan-Meier, uncaptured targets censored).",
-        "- **Intervals and verdicts**: median over seeds (share of seeds for claim 5; for 6a "
-        "and 6a-distance the pooled share of (seed, arrangement) pairs, a seed's arrangements "
-        "resampled together) with a 95% percentile bootstrap interval over seeds "
+        "- **Intervals and verdicts**: median over seeds (for 5, 6a and 6a-distance the "
+        "pooled share of (seed, arrangement) outcomes, a seed's arrangements resampled "
+        "together) with a 95% percentile bootstrap interval over seeds "
         "(`scipy.stats.bootstrap`, the protocol's resamples and seeded Generator). A claim "
         "passes when the whole interval lies on its side of the threshold, fails when it lies "
         "wholly on the other side, and is inconclusive otherwise.",

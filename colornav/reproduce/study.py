@@ -27,6 +27,7 @@ from typing import Any
 from colornav.brain.params import preset_params
 from colornav.reproduce.claimset import evaluate_claims
 from colornav.reproduce.figures import write_figures
+from colornav.reproduce.hueworld import recolour
 from colornav.reproduce.lifelong import LIFELONG
 from colornav.reproduce.plan import LoadedProtocol, load_protocol, resolve_seeds
 from colornav.reproduce.protocol import run_protocol
@@ -75,6 +76,8 @@ class Variant:
     lifelong: dict[str, Any] | None = None
     # who drives: the brain, or a null agent (colornav.reproduce.null_agents: random, avoider)
     agent: str = "brain"
+    # a test role -> (training scenario whose hues it takes, swapped?) (hueworld.recolour)
+    recolour: dict[str, tuple[str, bool]] = field(default_factory=dict)
 
 
 def variants(
@@ -106,6 +109,10 @@ def variants(
                 test_stage=dict(v.test_stage),
                 lifelong=v.lifelong.model_dump() if v.lifelong is not None else None,
                 agent=v.agent,
+                recolour={
+                    role: (str((base / r.from_).resolve()), r.swap)
+                    for role, r in v.recolour.items()
+                },
             )
         )
     return out
@@ -143,7 +150,7 @@ def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[s
 
     block = dict(v.brain)
     resolved = preset_params(str(block.pop("preset", "default")), **block).model_dump()
-    out = {
+    out: dict[str, Any] = {
         "variant": v.name,
         "label": v.label,
         "brain": v.brain,
@@ -175,6 +182,10 @@ def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[s
     }
     if v.agent != "brain":  # only then: the jobs of brain variants keep their ids
         out["agent"] = v.agent
+    for role, (source, swap) in v.recolour.items():  # the hues of the trained scenario
+        test = parse_scenario(out["tests"][role], f"reproduce:{v.name}:{role}")
+        recoloured = recolour(test, load_scenario(scenarios / source), swap)
+        out["tests"][role] = dump_scenario_yaml(recoloured)
     return out
 
 

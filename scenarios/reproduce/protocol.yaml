@@ -39,32 +39,56 @@ variants:
     label: "{preset} preset"
     train: [../corridors.yaml, ../targets.yaml]
     tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml,
-            heldout: heldout/shipped-hues.yaml}
+            heldout: heldout/shipped-hues.yaml, hue: hue-only.yaml, hue-swapped: hue-only.yaml,
+            angle: spatial-angle.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      hue: {from: ../targets.yaml}
+      hue-swapped: {from: ../targets.yaml, swap: true}
+      angle: {from: ../targets.yaml}
   u-frozen:
     label: "ablation: PI proximity learning off (u frozen at u(0), eq. 10 off)"
     brain: {ablation: proximity_frozen}
     train: [../corridors.yaml, ../targets.yaml]
-    tests: {spatial: ../spatial.yaml}
+    tests: {spatial: ../spatial.yaml, angle: spatial-angle.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      angle: {from: ../targets.yaml}
   no-proximity:
     label: "ablation: PI proximity off in attraction (AR takes its column's mean u; D28)"
     brain: {ablation: proximity_ar}
     train: [../corridors.yaml, ../targets.yaml]
-    tests: {targets: ../targets.yaml, spatial: ../spatial.yaml}
+    tests: {targets: ../targets.yaml, spatial: ../spatial.yaml,
+            hue: hue-only.yaml, hue-swapped: hue-only.yaml, angle: spatial-angle.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      hue: {from: ../targets.yaml}
+      hue-swapped: {from: ../targets.yaml, swap: true}
+      angle: {from: ../targets.yaml}
   no-colour:
     label: "ablation: CI/AR/RR learning off"
     brain: {ablation: colour}
     train: [../corridors.yaml, ../targets.yaml]
     tests: {targets: ../targets.yaml, spatial: ../spatial.yaml,
-            heldout: heldout/shipped-hues.yaml}
+            heldout: heldout/shipped-hues.yaml, hue: hue-only.yaml, hue-swapped: hue-only.yaml,
+            angle: spatial-angle.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      hue: {from: ../targets.yaml}
+      hue-swapped: {from: ../targets.yaml, swap: true}
+      angle: {from: ../targets.yaml}
   corridors-only:
     label: "null: trained on the corridors only (never touched a target)"
     train: [../corridors.yaml]
     tests: {targets: ../targets.yaml, spatial: ../spatial.yaml,
-            heldout: heldout/shipped-hues.yaml}
+            heldout: heldout/shipped-hues.yaml, hue: hue-only.yaml, hue-swapped: hue-only.yaml,
+            angle: spatial-angle.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      hue: {from: ../targets.yaml}
+      hue-swapped: {from: ../targets.yaml, swap: true}
+      angle: {from: ../targets.yaml}
   swapped:
     label: "hue meanings swapped (swapped.yaml)"
     train: [../swapped.yaml]
-    tests: {targets: ../swapped.yaml}
+    tests: {targets: ../swapped.yaml, hue: hue-only.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      hue: {from: ../swapped.yaml}
     test_stage: {targets: targets}
   literal:
     label: "literal preset (the paper's values)"
@@ -73,7 +97,12 @@ variants:
     skip_when_preset: literal
     train: [../corridors.yaml, ../targets.yaml]
     tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml,
-            heldout: heldout/shipped-hues.yaml}
+            heldout: heldout/shipped-hues.yaml, hue: hue-only.yaml, hue-swapped: hue-only.yaml,
+            angle: spatial-angle.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      hue: {from: ../targets.yaml}
+      hue-swapped: {from: ../targets.yaml, swap: true}
+      angle: {from: ../targets.yaml}
   # issue 15, item 5: fresh brains learning one held-out world from scratch (heldout/README.md)
   scratch-maze:
     label: "fresh {preset} brain learning the held-out maze from scratch"
@@ -124,36 +153,57 @@ variants:
     brain: {ablation: hue_blind}
     train: [../corridors.yaml, ../targets.yaml]
     tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml,
-            heldout: heldout/shipped-hues.yaml}
+            heldout: heldout/shipped-hues.yaml, hue: hue-only.yaml, hue-swapped: hue-only.yaml,
+            angle: spatial-angle.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      hue: {from: ../targets.yaml}
+      hue-swapped: {from: ../targets.yaml, swap: true}
+      angle: {from: ../targets.yaml}
   random:
     label: "null: random walk (turns uniform on +-max_turn, no sensing, no learning)"
     agent: random
     train: [../corridors.yaml, ../targets.yaml]
     tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml,
-            heldout: heldout/shipped-hues.yaml}
+            heldout: heldout/shipped-hues.yaml, hue: hue-only.yaml, hue-swapped: hue-only.yaml,
+            angle: spatial-angle.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      hue: {from: ../targets.yaml}
+      hue-swapped: {from: ../targets.yaml, swap: true}
+      angle: {from: ../targets.yaml}
   avoider:
     label: "null: hue-blind reactive avoider (turns away from every object, no learning)"
     agent: avoider
     train: [../corridors.yaml, ../targets.yaml]
     tests: {transfer: ../transfer.yaml, targets: ../targets.yaml, spatial: ../spatial.yaml,
-            heldout: heldout/shipped-hues.yaml}
+            heldout: heldout/shipped-hues.yaml, hue: hue-only.yaml, hue-swapped: hue-only.yaml,
+            angle: spatial-angle.yaml}
+    recolour:  # the hue / angle test worlds take the trained hues (issue 15, hue)
+      hue: {from: ../targets.yaml}
+      hue-swapped: {from: ../targets.yaml, swap: true}
+      angle: {from: ../targets.yaml}
   hue-blind-swapped:
     label: "null: hue-blind brain trained on swapped.yaml"
     brain: {ablation: hue_blind}
     train: [../swapped.yaml]
-    tests: {targets: ../swapped.yaml}
+    tests: {targets: ../swapped.yaml, hue: hue-only.yaml}
+    recolour:  # the hue world in the swapped hues (issue 15, hue)
+      hue: {from: ../swapped.yaml}
     test_stage: {targets: targets}
   random-swapped:
     label: "null: random walk in swapped.yaml"
     agent: random
     train: [../swapped.yaml]
-    tests: {targets: ../swapped.yaml}
+    tests: {targets: ../swapped.yaml, hue: hue-only.yaml}
+    recolour:  # the hue world in the swapped hues (issue 15, hue)
+      hue: {from: ../swapped.yaml}
     test_stage: {targets: targets}
   avoider-swapped:
     label: "null: hue-blind reactive avoider in swapped.yaml"
     agent: avoider
     train: [../swapped.yaml]
-    tests: {targets: ../swapped.yaml}
+    tests: {targets: ../swapped.yaml, hue: hue-only.yaml}
+    recolour:  # the hue world in the swapped hues (issue 15, hue)
+      hue: {from: ../swapped.yaml}
     test_stage: {targets: targets}
 
 # claims 1-5 of `main` are also evaluated on this variant (claims_literal.json)
@@ -280,44 +330,67 @@ claims:
       "... it learns to discriminate distinct classes of objects (attractive and repulsive)";
       no colour is special.
     statement: >-
-      Object discrimination by hue: the ratio of attractive to repulsive contacts is at least
-      5x the control's (targets world, learning off)
-    metric: discrimination_ratio
+      Object discrimination by hue alone: among identical discs that differ only in hue, the
+      robot approaches those of the attractive hue at least 0.5 more often than those of the
+      repulsive hue (P(approach | in view), chance 0)
+    metric: hue_contrast
     description: >-
-      median over seeds of [(captures+1)/(collisions+1)] trained / the same for the control
-      (1 for a seed that touches nothing)
+      median over seeds of P(approach | in view, attractive class) - P(approach | in view,
+      repulsive class) in hue-only.yaml recoloured with the trained hues (learning off; a disc
+      is approached when touched after it was in view; stages with one class only, at the same
+      places); a seed that approaches no disc scores 0
     variant: main
-    test: targets
-    threshold: 5.0
+    test: hue
+    threshold: 0.5
     direction: ">="
+    nulls: [control, no-colour, corridors-only, literal, hue-blind, random, avoider]
+  - id: "4-inverted"
+    group: "4"
+    paper: *paper4
+    statement: >-
+      The discrimination follows the hue: in the same world with the classes' hues exchanged at
+      test time, the contrast by class inverts to at most -0.5
+    metric: hue_contrast_swapped
+    description: >-
+      as claim 4, in hue-only.yaml with the two disc classes' hues exchanged (the walls keep
+      theirs): P(approach | in view) of the attractive class (now showing the repulsive hue)
+      minus that of the repulsive class; a seed that approaches no disc scores 0
+    variant: main
+    test: hue-swapped
+    threshold: -0.5
+    direction: "<="
     nulls: [control, no-colour, corridors-only, literal, hue-blind, random, avoider]
   - id: "4-swapped"
     group: "4"
     paper: *paper4
     statement: >-
-      With the hue meanings swapped (swapped.yaml), discrimination is learned to the same
-      threshold (at least 5x the control's attractive/repulsive contact ratio)
-    metric: discrimination_ratio
-    description: as claim 4, in the swapped targets world
+      With the hue meanings swapped in training (swapped.yaml), discrimination by hue is learned
+      to the same threshold (contrast at least 0.5)
+    metric: hue_contrast
+    description: as claim 4, for the brain trained on swapped.yaml (hue world in its hues)
     variant: swapped
-    test: targets
-    threshold: 5.0
+    test: hue
+    threshold: 0.5
     direction: ">="
     nulls: [control, hue-blind-swapped, random-swapped, avoider-swapped]
-  # one claim per two-target stage of the spatial world: 5-<stage>
+  # one claim per condition of the spatial-angle world (both sides pooled): 5-<condition>
   - id: "5"
     group: "5"
     paper: &paper5 >-
       "The trajectory exhibited at Fig. 7 (b) indicates that the robot behavior prioritises the
       closest object ... (d) ... indicates the preference for the closest object."
     statement: >-
-      Spatial discrimination ({stage}): the closer target is captured first in at least 80% of
-      seeds (chance 50%)
-    metric: nearest_first
+      Spatial discrimination ({stage}): with the far target's image as large as the near
+      one's ("equal") or larger ("larger"), the closer target is captured first in at least
+      80% of the arrangements (near target left and right)
+    metric: nearest_first_angle
     description: >-
-      share of seeds whose first capture (learning off) is the target nearest the start
+      pooled share of a seed's two arrangements (near target left, right) whose first capture
+      (learning off) is the target nearest the start, in spatial-angle.yaml, seeds resampled
+      with their arrangements; chance beside it: half the share of arrangements with a
+      capture; each side's share beside it
     variant: main
-    test: spatial
+    test: angle
     threshold: 0.8
     direction: ">="
     nulls: [control, no-colour, u-frozen, corridors-only, literal, random, avoider]
@@ -341,15 +414,16 @@ claims:
       "... neuron models with inner dynamics provide the learning of spatial proximity concept,
       which makes possible ... prioritising the attractive closest objects."
     statement: >-
-      With PI proximity learning off (u frozen at u(0); eq. 10 off), the closer-first
-      preference of claim 5 falls towards chance
-    metric: nearest_first_pairs
+      With the proximity taken out of attraction only (ablation proximity_ar, D28: the brain
+      still learns to seek), the closer-first preference of claim 5 falls towards chance
+    metric: nearest_first_angle_captured
     description: >-
-      share of (seed, arrangement) pairs whose first capture (learning off) is the nearer
-      target, as in claim 5 (no capture counts as not nearer-first), seeds resampled with
-      their arrangements; passes at <= 0.65 (chance 0.5)
-    variant: u-frozen
-    test: spatial
+      share of nearest-first captures among the ablated brain's (seed, arrangement) pairs with
+      a capture in spatial-angle.yaml (image size equal or favouring the far target), seeds
+      resampled with their arrangements; passes at <= 0.65 (chance 0.5); the share of
+      arrangements with a capture is shown beside it
+    variant: no-proximity
+    test: angle
     threshold: 0.65
     direction: "<="
     nulls: [control, no-colour, random, avoider]
@@ -375,12 +449,16 @@ claims:
     group: "6"
     paper: *paper6
     statement: >-
-      With CI/AR/RR learning off, the hue discrimination of claim 4 falls to the control
-    metric: discrimination_ratio
-    description: "as claim 4 for the ablated brain; passes at <= 2 (control: 1)"
+      With CI/AR/RR learning off, the hue discrimination of claim 4 falls towards chance: the
+      ablated brain's contrast is at most 0.25 (chance 0), while it still approaches discs
+    metric: hue_contrast_ablated
+    description: >-
+      as claim 4 for the ablated brain; passes at <= 0.25; a seed that approaches no disc
+      scores 1 (no loss of discrimination shown), so a brain that circles or touches nothing
+      cannot pass
     variant: no-colour
-    test: targets
-    threshold: 2.0
+    test: hue
+    threshold: 0.25
     direction: "<="
     nulls: [literal, hue-blind, random, avoider]
     references: [main]

@@ -51,9 +51,11 @@ def test_claims_json_schema(run: Path) -> None:
     }
     assert isinstance(data["git"]["dirty"], bool) and len(data["git"]["commit"]) == 40
     ids = [c["id"] for c in data["claims"]]
-    for want in ("1a", "1b", "1c", "2", "3a", "3b", "4", "4-swapped", "6a", "6a-distance", "6b"):
+    for want in ("1a", "1b", "1c", "2", "3a", "3b", "4", "4-inverted", "4-swapped", "6a", "6b"):
         assert want in ids
-    assert sum(i.startswith("5-") for i in ids) == 4  # the four spatial stages
+    assert "6a-distance" in ids
+    # the equal-visual-angle world's two conditions and the spatial world's two far-alone stages
+    assert sum(i.startswith("5-") for i in ids) == 4
     for c in data["claims"]:
         assert sorted(c) == KEYS
         assert isinstance(c["passed"], bool)
@@ -76,7 +78,7 @@ def test_claims_json_schema(run: Path) -> None:
         "literal",
         "hue-blind",
     } | agents
-    assert {n["name"] for n in by_id["5-near-left"]["nulls"]} == {
+    assert {n["name"] for n in by_id["5-equal"]["nulls"]} == {
         "control",
         "no-colour",
         "u-frozen",
