@@ -49,11 +49,13 @@ bench: $(STAMP)
 bench-memory: $(STAMP)
 	$(BIN)/python benchmarks/bench.py --memory
 
-# Wall time of `colornav reproduce --seeds 20` into results/bench.json (a fresh output folder).
+# Wall time of the confirmation run (`colornav reproduce`: 40 seeds, every claim and null) into
+# results/bench.json (a fresh output folder); BENCH_SEEDS=20 for the first 20 tuning seeds.
+BENCH_SEEDS ?= confirmation
 bench-reproduce: $(STAMP)
-	$(BIN)/python benchmarks/bench.py --reproduce 20
+	$(BIN)/python benchmarks/bench.py --reproduce $(BENCH_SEEDS)
 
-# The paper's claims over 20 seeds (resumable: a rerun skips finished jobs).
+# The paper's claims on the protocol's confirmation seeds (resumable: a rerun skips finished jobs).
 reproduce: $(STAMP)
 	$(BIN)/colornav reproduce --out results/reproduce
 

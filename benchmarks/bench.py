@@ -5,8 +5,9 @@ per-sweep and per-step times of the compiled kernel and of the NumPy reference, 
 shapely sweep (one intersection per ray and polygon, the test oracle) on the same states, the
 full training step (sense, brain with learning, move); IR-SIM's steps per second on an equivalent
 world when ir-sim can be run; `train` iterations per second on every shipped scenario. With
---memory: peak RSS of a 1,000,000-iteration training run (a subprocess). With --reproduce: the
-wall time of `colornav reproduce --seeds 20`.
+--memory: peak RSS of a 1,000,000-iteration training run (a subprocess). With --reproduce SEEDS:
+the wall time of `colornav reproduce --seeds SEEDS` in a fresh folder (`make bench-reproduce`:
+the confirmation set, every claim and null, issue 15 item 10's <= 10 minutes).
 
 Times are medians over repeats, in CPU seconds of this process (`time.process_time`): this is a
 shared 2-core machine, and wall clock also counts the time other processes hold the CPU. Wall
@@ -57,6 +58,7 @@ TARGETS = {
     "lifelong_300k_s_per_seed": 15.0,
     "peak_rss_mb_1m": 300.0,
     "reproduce_20_s": 60.0,
+    "reproduce_confirmation_s": 600.0,  # 40 seeds, every claim and null (issue 15 item 10)
 }
 
 
@@ -419,7 +421,7 @@ def bench_memory() -> dict[str, Any]:
     }
 
 
-def bench_reproduce(seeds: int) -> dict[str, Any]:
+def bench_reproduce(seeds: str) -> dict[str, Any]:
     colornav = shutil.which("colornav", path=str(Path(sys.executable).parent))
     cmd = [colornav or "colornav", "reproduce", "--seeds", str(seeds), "--quiet"]
     probe = subprocess.run([*cmd[:2], "--help"], capture_output=True, text=True, check=False)
@@ -477,7 +479,12 @@ def summary(res: dict[str, Any]) -> dict[str, Any]:
     mem = res.get("memory", {})
     put("peak_rss_mb_1m", mem.get("peak_rss_mb"), True)
     rep = res.get("reproduce", {})
-    put("reproduce_20_s", rep.get("wall_s") if rep.get("seeds") == 20 else None, True)
+    put("reproduce_20_s", rep.get("wall_s") if rep.get("seeds") == "20" else None, True)
+    put(
+        "reproduce_confirmation_s",
+        rep.get("wall_s") if rep.get("seeds") == "confirmation" else None,
+        True,
+    )
     return out
 
 
@@ -592,7 +599,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "bench.json")
     ap.add_argument("--quick", action="store_true", help="fewer repeats (a smoke run)")
     ap.add_argument("--memory", action="store_true", help="only the 1M-iteration peak RSS run")
-    ap.add_argument("--reproduce", type=int, metavar="SEEDS", help="only `colornav reproduce`")
+    ap.add_argument("--reproduce", metavar="SEEDS", help="only `colornav reproduce --seeds SEEDS`")
     ap.add_argument(
         "--speed",
         action="store_true",

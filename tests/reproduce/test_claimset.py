@@ -416,9 +416,9 @@ def test_a_null_is_measured_with_the_claims_rule_and_paired() -> None:
     # literal null at 8 (passes: the metric would not tell)
     (c,) = _claims(
         spec,
-        _fake("capture_ratio", 10.0),
-        no_colour=_fake("capture_ratio", 1.0),
-        literal=_fake("capture_ratio", 8.0),
+        _fake("seek_speed", 10.0),
+        no_colour=_fake("seek_speed", 1.0),
+        literal=_fake("seek_speed", 8.0),
     )
     nulls = {n.name: n for n in c.nulls}
     assert nulls["no-colour"].verdict == FAIL and nulls["no-colour"].value == 1.0
@@ -515,8 +515,8 @@ def test_evaluate_claims_orders_and_sides_by_side() -> None:
     out = evaluate_claims(records, PROTOCOL)
     ids = [c.id for c in out["main"]]
     # the record has no swapped, u-frozen, no-proximity or no-colour runs: those claims are
-    # absent; claim 5's stages sit together, sorted; nor hue or angle tests: claims 4 and
-    # 4-inverted are there but not measurable (inconclusive), claim 5's angle stages absent
+    # absent; claim 5's stages sit together, sorted; nor hue or angle tests: claims 4,
+    # 4-inverted and claim 5's angle stages are absent too (a metric no seed has gives no claim)
     assert ids == [
         "1a",
         "1b",
@@ -524,8 +524,6 @@ def test_evaluate_claims_orders_and_sides_by_side() -> None:
         "2",
         "3a",
         "3b",
-        "4",
-        "4-inverted",
         "5-far-alone",
     ]
     assert [c.id for c in out["literal"]] == ids

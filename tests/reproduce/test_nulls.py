@@ -54,7 +54,11 @@ def _two_worlds(block: dict[str, Any], seed: int) -> list[dict[str, Any]]:
         passes = [run_pass(brain, world, st.iterations, learn) for learn in (True, False)]
         out.append(
             {
-                "rows": [json.dumps(p["row"]) for p in passes],
+                # a test pass's per-object record names each object's hue (claim 4's views):
+                # the world's, not what the brain saw; the rest of the row must be identical
+                "rows": [
+                    json.dumps({k: v for k, v in p["row"].items() if k != "views"}) for p in passes
+                ],
                 "x": [p["traj"]["x"] for p in passes],
                 "state": brain.state_dict(),
             }
