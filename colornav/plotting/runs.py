@@ -2,14 +2,16 @@
 
 - `trajectories_<stage>.png`: chosen passes of a stage side by side, as the paper's Fig. 6/7: the
   world as it was at the end of the pass (objects in their class hues; captured targets as dashed
-  outlines where they stood), the trajectory as a black line, collisions as open circles,
-  captures as filled black circles, the robot as a semicircle at its final pose.
+  outlines where they stood), the trajectory as a black line, collisions as open and captures
+  as filled marks in the colour and marker of the class hit (events.csv), the robot as a
+  semicircle at its final pose.
 - `learning_curves.png`: collisions and captures per 1000 iterations of every metrics window
-  over the whole training, stage boundaries as solid lines, pass boundaries dotted.
+  over the whole training (and per class, where two or more classes add to a total), stage
+  boundaries as solid lines, pass boundaries dotted.
 - `brain.png`: the learned state: AR and RR weights from each column's CI neurons, the PI
   activation potentials u, and the actuator weights.
 
-Sources: config.yaml (worlds, hues), metrics.csv, trajectories/*.npz, checkpoint.npz.
+Sources: config.yaml (worlds, hues), metrics.csv, events.csv, trajectories/*.npz, checkpoint.npz.
 """
 
 from __future__ import annotations
@@ -125,29 +127,73 @@ def draw_captured(ax: Axes, world: World) -> None:
             )
 
 
-def draw_pass(ax: Axes, scenario: Scenario, stage: StageSpec, traj: dict[str, np.ndarray]) -> World:
-    """One whole pass on `ax`: the world at its end, trajectory, collisions, captures, robot."""
+MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
+"""Marker shapes of the classes, in the scenario's order within each behaviour (with the class's
+colour, two repulsive classes' collisions look different even where hues are close)."""
+
+
+def class_markers(scenario: Scenario) -> dict[str, str]:
+    """{class: marker}: the k-th class of each behaviour gets MARKERS[k]."""
+    seen = {"attractive": 0, "repulsive": 0}
+    out = {}
+    for name, c in scenario.classes.items():
+        out[name] = MARKERS[seen[c.behaviour] % len(MARKERS)]
+        seen[c.behaviour] += 1
+    return out
+
+
+def pass_hits(run_dir: Path, stage: str, pass_no: int) -> dict[int, str]:
+    """{iteration: class} of the pass's collisions and captures, from events.csv (the trajectory
+    .npz holds their iterations but not what was hit)."""
+    out = {}
+    for e in rundir.read_csv(Path(run_dir) / rundir.EVENTS):
+        if e["stage"] == stage and e["pass"] == str(pass_no):
+            if e["collision"] == "1" or e["captured"] == "1":
+                out[int(e["iteration"])] = e["class"]
+    return out
+
+
+def draw_pass(
+    ax: Axes,
+    scenario: Scenario,
+    stage: StageSpec,
+    traj: dict[str, np.ndarray],
+    hits: dict[int, str] | None = None,
+) -> World:
+    """One whole pass on `ax`: the world at its end, trajectory, collisions, captures, robot.
+
+    With `hits` (pass_hits: the class of each collision and capture), each mark takes its class's
+    colour and marker (class_markers): collisions open, captures filled; without, collisions are
+    open black circles and captures filled black ones.
+    """
     n = len(traj["x"])
     world = world_at(scenario, stage, traj, n - 1)
     draw_scene(ax, world, rays=False, legend=False)
     draw_captured(ax, world)
     ax.plot(traj["x"], traj["y"], color="k", lw=0.8, zorder=7)
-    coll = traj["collision_iterations"] + 1  # pose row after the step
-    capt = traj["capture_iterations"] + 1
-    ax.scatter(
-        traj["x"][coll],
-        traj["y"][coll],
-        s=28,
-        facecolors="white",
-        edgecolors="k",
-        linewidths=0.9,
-        zorder=8,
-    )
-    ax.scatter(traj["x"][capt], traj["y"][capt], s=30, c="k", zorder=8)
+    markers = class_markers(scenario)
+    for key, filled in (("collision_iterations", False), ("capture_iterations", True)):
+        its = np.asarray(traj[key], dtype=np.int64)
+        classes = [hits.get(int(i)) if hits is not None else None for i in its]
+        for name in dict.fromkeys(classes):
+            at = its[[c == name for c in classes]] + 1  # pose row after the step
+            spec = scenario.classes.get(name) if name is not None else None
+            colour = _rgb(edge_colour(spec.hue)) if spec is not None else "k"
+            ax.scatter(
+                traj["x"][at],
+                traj["y"][at],
+                s=30 if filled else 28,
+                marker=markers.get(name or "", "o"),
+                facecolors=colour if filled else "white",
+                edgecolors="k" if filled else colour,
+                linewidths=0.9,
+                zorder=8,
+            )
     return world
 
 
-def legend_handles(scenario: Scenario, stage: StageSpec) -> list[Any]:
+def legend_handles(scenario: Scenario, stage: StageSpec, by_class: bool = False) -> list[Any]:
+    """The legend of draw_pass; `by_class`: its marks per class (draw_pass with `hits`)."""
     used = {o.class_ for o in stage.world.objects} | (
         {stage.world.walls} if stage.world.walls else set()
     )
@@ -160,15 +206,32 @@ def legend_handles(scenario: Scenario, stage: StageSpec) -> list[Any]:
         for name, c in scenario.classes.items()
         if name in used
     ]
-    handles += [
-        Line2D([], [], color="k", lw=0.8, label="trajectory"),
-        Line2D([], [], ls="", marker="o", mfc="white", mec="k", label="collision"),
-    ]
-    if any(scenario.classes[n].behaviour == "attractive" for n in used):
-        handles += [
-            Line2D([], [], ls="", marker="o", mfc="k", mec="k", label="capture"),
-            Patch(fill=False, ls="--", edgecolor="0.3", label="captured target"),
-        ]
+    handles.append(Line2D([], [], color="k", lw=0.8, label="trajectory"))
+    markers = class_markers(scenario)
+    attractive = any(scenario.classes[n].behaviour == "attractive" for n in used)
+    if by_class:
+        for name, c in scenario.classes.items():
+            if name not in used:
+                continue
+            colour = _rgb(edge_colour(c.hue))
+            capture = c.behaviour == "attractive"
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    ls="",
+                    marker=markers[name],
+                    mfc=colour if capture else "white",
+                    mec="k" if capture else colour,
+                    label=f"{'capture' if capture else 'collision'}: {name}",
+                )
+            )
+    else:
+        handles.append(Line2D([], [], ls="", marker="o", mfc="white", mec="k", label="collision"))
+        if attractive:
+            handles.append(Line2D([], [], ls="", marker="o", mfc="k", mec="k", label="capture"))
+    if attractive:
+        handles.append(Patch(fill=False, ls="--", edgecolor="0.3", label="captured target"))
     handles.append(Wedge((0, 0), 1, 0, 180, fc=ROBOT_COLOUR, ec="k", label="robot (final pose)"))
     return handles
 
@@ -182,7 +245,7 @@ def plot_trajectories(
     axes = fig.subplots(1, len(passes), squeeze=False)[0]
     for ax, k in zip(axes, passes, strict=True):
         traj = read_trajectory(run_dir, stage.name, k)
-        draw_pass(ax, scenario, stage, traj)
+        draw_pass(ax, scenario, stage, traj, pass_hits(run_dir, stage.name, k))
         steps = len(traj["x"]) - 1
         ax.set_title(
             f"pass {k}/{stage.repeat}: {plural(len(traj['collision_iterations']), 'collision')}, "
@@ -190,9 +253,9 @@ def plot_trajectories(
             fontsize=9,
         )
     fig.legend(
-        handles=legend_handles(scenario, stage),
+        handles=legend_handles(scenario, stage, by_class=True),
         loc="outside lower center",
-        ncol=4,
+        ncol=min(4, 1 + len(passes)),  # one panel: two columns, or the legend is cut
         fontsize=8,
         frameon=False,
     )
@@ -243,6 +306,7 @@ def plot_learning_curves(run_dir: Path, scenario: Scenario, out: Path) -> Path:
     for ax, (key, label, hue) in zip(axes, series, strict=True):
         rate = 1000.0 * np.array([int(r[key]) for r in windows]) / n
         ax.plot(mid, rate, color=edge_colour(hue), lw=1.2, marker=".", ms=3, label=label)
+        _class_curves(ax, scenario, windows, key, mid, n)
         ax.set_ylabel(label)
         ax.set_ylim(bottom=0)
         ax.grid(alpha=0.3)
@@ -279,6 +343,41 @@ def plot_learning_curves(run_dir: Path, scenario: Scenario, out: Path) -> Path:
         f"{scenario.name}: learning curves (seed {rundir.read_meta(run_dir)['seed']})", fontsize=11
     )
     return save_figure(fig, out)
+
+
+def _class_curves(
+    ax: Axes,
+    scenario: Scenario,
+    windows: list[dict[str, str]],
+    key: str,
+    mid: np.ndarray,
+    n: np.ndarray,
+) -> None:
+    """Beside the total rate, one thin line per class when two or more classes add to it (the
+    class columns of metrics.csv: `episodes[C]` of each repulsive class for collisions,
+    `captures[C]` of each attractive one for captures). Runs without them draw the total only."""
+    behaviour = "repulsive" if key == "collisions" else "attractive"
+    column = "episodes" if key == "collisions" else "captures"
+    names = [k for k, c in scenario.classes.items() if c.behaviour == behaviour]
+    if len(names) < 2 or f"{column}[{names[0]}]" not in windows[0]:
+        return
+    markers = class_markers(scenario)
+    for name in names:
+        rate = 1000.0 * np.array([int(r[f"{column}[{name}]"]) for r in windows]) / n
+        ax.plot(
+            mid,
+            rate,
+            color=edge_colour(scenario.classes[name].hue),
+            lw=0.7,
+            ls="--",
+            marker=markers[name],
+            ms=2.5,
+            label=f"{name}",
+        )
+    # add_artist: the top panel's boundary legend, drawn later, would replace this one
+    ax.add_artist(
+        ax.legend(fontsize=7, loc="upper left", title=f"{key} by class", title_fontsize=7)
+    )
 
 
 # --------------------------------------------------------------------------- brain state

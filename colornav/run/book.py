@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from colornav.run.context import Run, object_table
 from colornav.run.driver import FloatArray, Trace
+from colornav.run.state import ObjectInfo
 from colornav.scenario import StageSpec
 from colornav.world.arena import StepResult, World
 
@@ -39,6 +40,7 @@ class StageBook:
         self.r, self.world, self.stage = r, world, stage
         self.ids, self.classes, self.behaviours = object_table(world)
         self.cell = 2.0 * r.scenario.robot.radius  # cells_visited grid: one robot diameter
+        self.objects = ObjectInfo(self.ids, self.classes)
 
     def targets_left(self) -> int:
         alive = self.world.alive
@@ -63,6 +65,7 @@ class StageBook:
                 rows[:, 1],
                 self.cell,
             )
+            t.add_contacts(tr.contacts, self.objects)
         add = r.record.add
         for x, y, heading in rows.tolist():
             add(x, y, heading)

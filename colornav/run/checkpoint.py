@@ -50,6 +50,13 @@ class _TallyState(_Strict):
     distance: float = Field(ge=0, allow_inf_nan=False)
 
 
+class _ClassState(_Strict):
+    contacts: int = Field(ge=0)
+    episodes: int = Field(ge=0)
+    captures: int = Field(ge=0)
+    objects: list[str]
+
+
 class _CursorState(_Strict):
     stage_index: int = Field(ge=0)
     pass_no: int = Field(ge=1)
@@ -75,6 +82,10 @@ class _RunState(_Strict):
     trajectory_bytes: int | None = Field(ge=0)
     window: _TallyState
     pass_: _TallyState = Field(alias="pass")
+    # Per-class counts (absent in checkpoints written before them: those runs' metrics.csv
+    # has no class columns, rundir.metrics_columns).
+    window_classes: dict[str, _ClassState] | None = None
+    pass_classes: dict[str, _ClassState] | None = None
 
 
 def _state_problem(text: str, scenario: Scenario) -> str | None:

@@ -160,6 +160,8 @@ class Run:
             "trajectory_bytes": self.record.sync() if self.record is not None else None,
             "window": self.window.scalars(),
             "pass": self.pass_tally.scalars(),
+            "window_classes": self.window.class_state(),
+            "pass_classes": self.pass_tally.class_state(),
         }
         arrays: dict[str, np.ndarray] = {
             "run/format": np.array(FORMAT),
@@ -234,6 +236,7 @@ class Run:
                 "iteration": c.iteration,
                 **tally.row(),
                 "targets_left": targets_left,
+                **tally.class_row(list(self.scenario.classes)),
             }
         )
 
@@ -313,7 +316,9 @@ def rebuild(run_dir: Path) -> Run:
             world_rng=world_rng,
             checkpoint_every=int(meta["checkpoint_every"]),
             window_size=int(meta["window"]),
-            metrics=rundir.CsvLog(metrics_path, rundir.METRICS_COLUMNS),
+            metrics=rundir.CsvLog(
+                metrics_path, rundir.metrics_columns(list(scenario.classes), metrics_path)
+            ),
             events=rundir.CsvLog(events_path, rundir.EVENTS_COLUMNS),
         )
     ck = read_checkpoint(ckpt, scenario, rng=brain_rng)
@@ -329,8 +334,12 @@ def rebuild(run_dir: Path) -> Run:
     cuts = [(metrics_path, *state["logs"]["metrics"]), (events_path, *state["logs"]["events"])]
     try:
         cursor = Cursor(**state["cursor"])
-        window = Tally.restore(state["window"], ck.arrays["run/window/cells"])
-        pass_tally = Tally.restore(state["pass"], ck.arrays["run/pass/cells"])
+        window = Tally.restore(
+            state["window"], ck.arrays["run/window/cells"], state.get("window_classes")
+        )
+        pass_tally = Tally.restore(
+            state["pass"], ck.arrays["run/pass/cells"], state.get("pass_classes")
+        )
         if cursor.pass_open:
             stage = scenario.curriculum[cursor.stage_index]
             new_world(stage, scenario).set_state(world_state(ck))  # refuses another world's
@@ -362,7 +371,9 @@ def rebuild(run_dir: Path) -> Run:
         world_rng=world_rng,
         checkpoint_every=int(state["checkpoint_every"]),
         window_size=int(state["window_size"]),
-        metrics=rundir.CsvLog(metrics_path, rundir.METRICS_COLUMNS),
+        metrics=rundir.CsvLog(
+            metrics_path, rundir.metrics_columns(list(scenario.classes), metrics_path)
+        ),
         events=rundir.CsvLog(events_path, rundir.EVENTS_COLUMNS),
         cursor=cursor,
         window=window,

@@ -4,7 +4,9 @@
 
     {"stages": [{"name", "pass", "iterations", "collisions", "captures", "targets",
                  "capture_order", "collisions_per_1000", "captures_per_1000",
-                 "attractive_contacts", "repulsive_contacts", "cells_visited"}, ...],
+                 "attractive_contacts", "repulsive_contacts", "cells_visited",
+                 "by_class": {CLASS: {"behaviour", "hue", "contacts", "episodes",
+                                      "captures", "objects"}}}, ...],
      "total": {the same keys}}
 
 One entry per pass (`pass` 1-based; `repeat` passes unless `passes` says otherwise) of every
@@ -12,22 +14,28 @@ selected stage, in curriculum order. The counts are
 those of metrics.csv (both go through state.Tally): `collisions` are contact episodes with
 repulsive objects, `attractive_contacts` / `repulsive_contacts` are steps ending in contact,
 `cells_visited` counts the distinct cells, one robot diameter wide, that the robot's centre was in
-after a step. In `total`, counts and `targets` are sums over the entries, `capture_order` their
-concatenation, the two rates are recomputed from the summed counts (not summed), `name` is
-"total" and `pass` the number of passes run.
+after a step. `by_class` has every class of the scenario, in its order, with the counts of
+state.ClassCounts: `contacts` steps ending touching one of its objects, `episodes` contact
+episodes (a repulsive class: its collisions; an attractive one: its captures), `captures`, and
+`objects` the distinct objects of the class touched. In `total`, counts and `targets` are sums
+over the entries, `capture_order` their concatenation, the two rates are recomputed from the
+summed counts (not summed), `name` is "total" and `pass` the number of passes run; its
+`by_class` counts are sums too (`objects` sums each pass's distinct objects: passes may run in
+different worlds).
 """
 
 from __future__ import annotations
 
 import copy
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from colornav.brain import Brain
-from colornav.run.context import new_world, untrained_brain
+from colornav.run import rundir
+from colornav.run.context import new_world, object_table, untrained_brain
 from colornav.run.driver import Driver
-from colornav.run.state import Tally
-from colornav.scenario import Scenario
+from colornav.run.state import ObjectInfo, Tally
+from colornav.scenario import ClassSpec, Scenario
 
 CHUNK = 4096  # iterations per Driver.run: its trace's arrays, ~200 kB
 
@@ -44,11 +52,21 @@ KEYS = (
     "attractive_contacts",
     "repulsive_contacts",
     "cells_visited",
+    "by_class",
 )
+CLASS_KEYS = ("behaviour", "hue", *rundir.CLASS_COUNTS)
 
 
 def _per_1000(count: int, iterations: int) -> float:
     return 1000.0 * count / iterations if iterations else 0.0
+
+
+def by_class(t: Tally, classes: Mapping[str, ClassSpec]) -> dict[str, dict[str, Any]]:
+    """The `by_class` object of a tally: every class of `classes`, in order."""
+    return {
+        name: {"behaviour": c.behaviour, "hue": float(c.hue), **t.class_counts(name).counts()}
+        for name, c in classes.items()
+    }
 
 
 def _entry(
@@ -67,6 +85,7 @@ def _entry(
         "attractive_contacts": t.attractive_contacts,
         "repulsive_contacts": t.repulsive_contacts,
         "cells_visited": cells,
+        "by_class": {},
     }
 
 
@@ -96,6 +115,7 @@ def evaluate(
     for stage in chosen:
         world = new_world(stage, scenario)
         ids = world.objects.ids
+        objects = ObjectInfo(*object_table(world)[:2])
         targets = int(world.objects.attractive.sum())
         driver = Driver(brain, world, learn, CHUNK)
         for pass_no in range(1, (passes or stage.repeat) + 1):
@@ -115,8 +135,11 @@ def evaluate(
                     rows[:, 1],
                     cell,
                 )
+                tally.add_contacts(tr.contacts, objects)
                 order += [ids[step.captured] for _, step in tr.contacts if step.captured >= 0]
-            entries.append(_entry(stage.name, pass_no, tally, targets, order, len(tally.cells)))
+            entry = _entry(stage.name, pass_no, tally, targets, order, len(tally.cells))
+            entry["by_class"] = by_class(tally, scenario.classes)
+            entries.append(entry)
     return {"stages": entries, "total": total_of(entries)}
 
 
@@ -130,7 +153,7 @@ def total_of(entries: list[dict[str, Any]]) -> dict[str, Any]:
         t.attractive_contacts += e["attractive_contacts"]
         t.repulsive_contacts += e["repulsive_contacts"]
     order = [i for e in entries for i in e["capture_order"]]
-    return _entry(
+    total = _entry(
         "total",
         len(entries),
         t,
@@ -138,6 +161,52 @@ def total_of(entries: list[dict[str, Any]]) -> dict[str, Any]:
         order,
         sum(e["cells_visited"] for e in entries),
     )
+    classes: dict[str, dict[str, Any]] = {}
+    for e in entries:
+        for name, c in e["by_class"].items():
+            into = classes.setdefault(
+                name,
+                {
+                    "behaviour": c["behaviour"],
+                    "hue": c["hue"],
+                    **dict.fromkeys(rundir.CLASS_COUNTS, 0),
+                },
+            )
+            for key in rundir.CLASS_COUNTS:
+                into[key] += c[key]
+    total["by_class"] = classes
+    return total
+
+
+def render_class_table(result: dict[str, Any]) -> Any:
+    """A rich Table of an `evaluate` result's per-class counts: one row per pass and class."""
+    from rich.table import Table
+
+    table = Table(
+        title="by class",
+        title_justify="left",
+        caption="contacts: iterations ending touching the class; episodes: contact episodes "
+        "(repulsive: collisions, attractive: captures); objects: distinct objects touched",
+        caption_justify="left",
+    )
+    for col in ("stage", "pass", "class", "behaviour", "hue", *rundir.CLASS_COUNTS):
+        table.add_column(col, justify="left" if col in ("stage", "class", "behaviour") else "right")
+    rows = [*result["stages"], result["total"]]
+    for i, e in enumerate(rows):
+        last = i == len(rows) - 1
+        n = len(e["by_class"])
+        for j, (name, c) in enumerate(e["by_class"].items()):
+            table.add_row(
+                e["name"] if j == 0 else "",
+                ("" if j else f"{e['pass']} passes" if last else str(e["pass"])),
+                name,
+                c["behaviour"],
+                f"{c['hue']:.3f}",
+                *(str(c[k]) for k in rundir.CLASS_COUNTS),
+                end_section=j == n - 1,
+                style="bold" if last else None,
+            )
+    return table
 
 
 def render_table(result: dict[str, Any], title: str) -> Any:

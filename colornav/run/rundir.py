@@ -65,6 +65,31 @@ METRICS_COLUMNS = (
     "targets_left",  # attractive objects still in the world at the end of the row
 )
 
+CLASS_COUNTS = ("contacts", "episodes", "captures", "objects")
+"""The per-class counts (state.ClassCounts), in the order of eval's `by_class` and of
+metrics.csv's class columns."""
+
+
+def class_columns(classes: Sequence[str]) -> list[str]:
+    """metrics.csv's per-class columns after the fixed ones, in the scenario's class order:
+    `contacts[red]`, `episodes[red]`, `captures[red]`, `objects[red]`, then the next class."""
+    return [f"{key}[{name}]" for name in classes for key in CLASS_COUNTS]
+
+
+def metrics_columns(classes: Sequence[str], existing: Path | None) -> tuple[str, ...]:
+    """The header of a run's metrics.csv: METRICS_COLUMNS, then the class columns.
+
+    A run folder written before the class columns (its metrics.csv has exactly METRICS_COLUMNS)
+    keeps that header when resumed, so its rows stay one table.
+    """
+    if existing is not None and existing.is_file() and existing.stat().st_size:
+        with open(existing, encoding="utf-8", newline="") as f:
+            header = tuple(next(csv.reader([f.readline()]), []))
+        if header == METRICS_COLUMNS:
+            return METRICS_COLUMNS
+    return (*METRICS_COLUMNS, *class_columns(classes))
+
+
 EVENTS_COLUMNS = (
     "global_iteration",  # 0-based iteration of the whole run at which the contact happened
     "stage",

@@ -10,13 +10,15 @@ from __future__ import annotations
 import json
 import math
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass, field, fields
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from colornav.run.rundir import RunDirError
+from colornav.world.arena import StepResult
 
 FORMAT = "colornav-run/1"
 
@@ -39,6 +41,7 @@ class Tally:
     repulsive_contacts: int = 0
     distance: float = 0.0
     cells: set[Cell] = field(default_factory=set)
+    by_class: dict[str, ClassCounts] = field(default_factory=dict)
 
     def add(self, behaviour: int, collision: bool, captured: bool, step_length: float, cell: Cell):
         """Count one iteration, described by the world's StepResult and the robot's new cell."""
@@ -76,6 +79,44 @@ class Tally:
         cy = np.floor(np.asarray(y, dtype=np.float64) / size).astype(np.int64)
         self.cells.update(zip(cx.tolist(), cy.tolist(), strict=True))
 
+    def add_contacts(self, contacts: list[tuple[int, StepResult]], objects: ObjectInfo) -> None:
+        """Count the contact steps of a trace (its `contacts`) per class of the object touched.
+
+        A step touching several objects counts for the closest (`contact_obj`), as the
+        attractive / repulsive counts do, so each class's contacts sum to those two.
+        """
+        for _, step in contacts:
+            obj = step.contact_obj if step.contact_obj >= 0 else step.captured
+            if obj < 0:
+                continue
+            name = objects.classes[obj]
+            c = self.by_class.get(name)
+            if c is None:
+                c = self.by_class[name] = ClassCounts()
+            c.contacts += int(step.behaviour != 0)
+            # A collision opens a repulsive episode; a capture is a whole attractive one (the
+            # target is removed by the step that touches it).
+            c.episodes += int(step.collision or step.captured >= 0)
+            c.captures += int(step.captured >= 0)
+            c.objects.add(objects.ids[obj])
+
+    def class_counts(self, name: str) -> ClassCounts:
+        """The counts of class `name` (zeros if none of its objects was touched)."""
+        return self.by_class.get(name, ClassCounts())
+
+    def class_row(self, classes: Sequence[str]) -> dict[str, int]:
+        """The per-class metrics.csv columns (rundir.class_columns) of this tally."""
+        out: dict[str, int] = {}
+        for name in classes:
+            c = self.class_counts(name)
+            for key, value in c.counts().items():
+                out[f"{key}[{name}]"] = value
+        return out
+
+    def class_state(self) -> dict[str, dict[str, Any]]:
+        """`by_class` as JSON (a checkpoint's run state): touched object ids sorted."""
+        return {k: v.state() for k, v in sorted(self.by_class.items())}
+
     def row(self) -> dict[str, Any]:
         """The metrics.csv / eval columns of this tally (cells as a count)."""
         return {
@@ -89,16 +130,70 @@ class Tally:
         }
 
     def scalars(self) -> dict[str, Any]:
-        return {f.name: getattr(self, f.name) for f in fields(self) if f.name != "cells"}
+        return {
+            f.name: getattr(self, f.name)
+            for f in fields(self)
+            if f.name not in ("cells", "by_class")
+        }
 
     def cells_array(self) -> np.ndarray:
         return np.array(sorted(self.cells), dtype=np.int64).reshape(-1, 2)
 
     @classmethod
-    def restore(cls, scalars: dict[str, Any], cells: np.ndarray) -> Tally:
+    def restore(
+        cls,
+        scalars: dict[str, Any],
+        cells: np.ndarray,
+        by_class: dict[str, dict[str, Any]] | None = None,
+    ) -> Tally:
         t = cls(**scalars)
         t.cells = {(int(a), int(b)) for a, b in np.asarray(cells).reshape(-1, 2)}
+        t.by_class = {k: ClassCounts.restore(v) for k, v in (by_class or {}).items()}
         return t
+
+
+class ObjectInfo(NamedTuple):
+    """What the per-class counts need of a world's objects, by object index."""
+
+    ids: Sequence[str]
+    classes: Sequence[str]
+
+
+@dataclass
+class ClassCounts:
+    """One class's counts over a span: `contacts` steps ending touching one of its objects,
+    `episodes` contact episodes (a repulsive class: its collisions; an attractive one: its
+    captures), `captures` its objects removed, `objects` the distinct objects touched (ids)."""
+
+    contacts: int = 0
+    episodes: int = 0
+    captures: int = 0
+    objects: set[str] = field(default_factory=set)
+
+    def counts(self) -> dict[str, int]:
+        return {
+            "contacts": self.contacts,
+            "episodes": self.episodes,
+            "captures": self.captures,
+            "objects": len(self.objects),
+        }
+
+    def state(self) -> dict[str, Any]:
+        return {
+            "contacts": self.contacts,
+            "episodes": self.episodes,
+            "captures": self.captures,
+            "objects": sorted(self.objects),
+        }
+
+    @classmethod
+    def restore(cls, state: dict[str, Any]) -> ClassCounts:
+        return cls(
+            int(state["contacts"]),
+            int(state["episodes"]),
+            int(state["captures"]),
+            {str(i) for i in state["objects"]},
+        )
 
 
 class PassRecord:

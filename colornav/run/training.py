@@ -271,7 +271,9 @@ def train(
             world_rng=world_rng,
             checkpoint_every=checkpoint_every,
             window_size=window,
-            metrics=rundir.CsvLog(run_dir / rundir.METRICS, rundir.METRICS_COLUMNS),
+            metrics=rundir.CsvLog(
+                run_dir / rundir.METRICS, rundir.metrics_columns(list(scenario.classes), None)
+            ),
             events=rundir.CsvLog(run_dir / rundir.EVENTS, rundir.EVENTS_COLUMNS),
         )
         return _execute(r, progress, handle_signals)

@@ -100,8 +100,18 @@ def check_state(
         _cells(ckpt, key, arrays.get(key), scenario)
     _passes_on_disk(run_dir, scenario, cursor)
     g = int(cursor["global_iteration"])
+    classes = [k for key in ("window_classes", "pass_classes") for k in state.get(key) or {}]
+    if set(classes) - set(scenario.classes):
+        unknown = sorted(set(classes) - set(scenario.classes))[0]
+        raise RunDirError(f"{ckpt}: bad run state: counts of class '{unknown[:40]}', not in it")
+    # A checkpoint without class counts comes from a run whose metrics.csv has no class columns.
+    metrics_columns = (
+        rundir.METRICS_COLUMNS
+        if state.get("pass_classes") is None
+        else rundir.metrics_columns(list(scenario.classes), None)
+    )
     for name, columns in (
-        (rundir.METRICS, rundir.METRICS_COLUMNS),
+        (rundir.METRICS, metrics_columns),
         (rundir.EVENTS, rundir.EVENTS_COLUMNS),
     ):
         size, rows = state["logs"][name.removesuffix(".csv")]

@@ -84,6 +84,21 @@ def test_metrics_events_and_trajectories_agree(run: Path) -> None:
             int(e["iteration"]) for e in mine if e["collision"] == "1"
         ]
         assert len(traj["capture_ids"]) == int(p["captures"])
+        # Per-class columns, recounted from events.csv (one row per contact step).
+        for name in ("wall", "food"):
+            of = [e for e in mine if e["class"] == name]
+            episodes = sum(e["collision"] == "1" or e["captured"] == "1" for e in of)
+            assert (
+                int(p[f"contacts[{name}]"]),
+                int(p[f"episodes[{name}]"]),
+                int(p[f"captures[{name}]"]),
+                int(p[f"objects[{name}]"]),
+            ) == (
+                len(of),
+                episodes,
+                sum(e["captured"] == "1" for e in of),
+                len({e["object"] for e in of}),
+            )
         steps = np.hypot(np.diff(traj["x"]), np.diff(traj["y"]))
         assert steps.sum() == pytest.approx(float(p["distance"]), rel=1e-5)
     assert [int(e["global_iteration"]) for e in events] == sorted(
@@ -107,6 +122,9 @@ def test_eval_with_learning_reproduces_training(run: Path, multi: Scenario) -> N
             "cells_visited",
         ):
             assert e[key] == int(p[key]), key
+        for name, c in e["by_class"].items():
+            for key in rundir.CLASS_COUNTS:
+                assert c[key] == int(p[f"{key}[{name}]"]), (name, key)
     # The final brain is the final checkpoint's.
     final = load_brain(run / rundir.FINAL_CHECKPOINT)
     trained = read_checkpoint(run / rundir.FINAL_CHECKPOINT).brain
