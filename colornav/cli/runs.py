@@ -1,4 +1,5 @@
-"""The run commands of the CLI: train, resume, eval, plot, animate (registered by colornav.cli).
+"""The run commands of the CLI: train, resume, eval, compare, plot, animate (registered by
+colornav.cli).
 
 Thin wrappers: parse options, call colornav.run.training / evaluate / plotting, turn expected
 failures into one line on stderr and exit 2. `train` and `resume` print nothing on stdout but the
@@ -13,13 +14,14 @@ import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any, NamedTuple, NoReturn
 
 import typer
 
+from colornav.brain import Brain
 from colornav.run import rundir, training
 from colornav.run.checkpoint import read_checkpoint
-from colornav.run.evaluate import evaluate, render_table
+from colornav.run.evaluate import evaluate, render_class_table, render_table
 from colornav.run.rundir import RunDirError
 from colornav.run.training import (
     EXIT_INTERRUPTED,
@@ -28,7 +30,7 @@ from colornav.run.training import (
     seed_streams,
     untrained_brain,
 )
-from colornav.scenario import ScenarioError, load_scenario, parse_override
+from colornav.scenario import Scenario, ScenarioError, load_scenario, parse_override
 from colornav.store.npz import CheckpointError
 
 EXIT_BAD_INPUT = 2
@@ -160,6 +162,29 @@ def _checkpoint_file(path: Path) -> Path:
     return path
 
 
+class Loaded(NamedTuple):
+    """A checkpoint ready to evaluate: where, in which scenario, with which seed."""
+
+    path: Path
+    scenario: Scenario  # SCENARIO if given, else the run's own (as it ran: scaled, overridden)
+    own: Scenario  # the scenario the brain was trained on (SCENARIO for a bare brain file)
+    brain: Brain
+    seed: int  # --seed, else the run's
+
+
+def load_trained(checkpoint: Path, target: Scenario | None, seed: int | None) -> Loaded:
+    """CKPT (a finished run folder or a .npz) and the scenario to run it in."""
+    path = _checkpoint_file(checkpoint)
+    # A loaded brain draws nothing after its construction; the seed is recorded only.
+    ck = read_checkpoint(path, target, rng=seed_streams(seed or 0)[0])
+    run_seed = seed if seed is not None else int(ck.state["seed"] if ck.state else 0)
+    inner = target if target is not None else ck.scenario
+    if inner is None:  # read_checkpoint refuses this case; keeps the types honest
+        _fail(f"{path}: no scenario to evaluate in")
+    own = ck.scenario if ck.scenario is not None else inner
+    return Loaded(path, inner, own, ck.brain, run_seed)
+
+
 def eval_cmd(
     scenario: Path | None = typer.Argument(
         None, help="Scenario to run in (default: the checkpoint's own)."
@@ -168,7 +193,10 @@ def eval_cmd(
         None, "--checkpoint", "-c", help="Checkpoint file, or a finished run folder."
     ),
     untrained: bool = typer.Option(
-        False, "--untrained", help="Evaluate a fresh brain (the innate-only control)."
+        False,
+        "--untrained",
+        help="Evaluate a fresh brain (the innate-only control); with --checkpoint, the control "
+        "of that run's seed, built as its training started (see also colornav compare).",
     ),
     stages: list[str] = typer.Option([], "--stage", help="Only this stage (repeatable)."),
     seed: int | None = typer.Option(
@@ -182,8 +210,8 @@ def eval_cmd(
 ) -> None:
     """Run each stage (learning off unless --learn) and report collisions, captures, coverage."""
 
-    if (checkpoint is None) == (not untrained):
-        _fail("eval: give exactly one of --checkpoint CKPT or --untrained")
+    if checkpoint is None and not untrained:
+        _fail("eval: give --checkpoint CKPT, --untrained, or both (the run's own control)")
     with _expected_errors():
         target = load_scenario(scenario) if scenario is not None else None
         if checkpoint is None:
@@ -193,14 +221,11 @@ def eval_cmd(
             sc, brain = target, untrained_brain(target, run_seed)
             what = f"untrained control, seed {run_seed}"
         else:
-            path = _checkpoint_file(checkpoint)
-            # A loaded brain draws nothing after its construction; the seed is recorded only.
-            ck = read_checkpoint(path, target, rng=seed_streams(seed or 0)[0])
-            run_seed = seed if seed is not None else int(ck.state["seed"] if ck.state else 0)
-            inner = target if target is not None else ck.scenario
-            if inner is None:  # read_checkpoint refuses this case; keeps the types honest
-                _fail(f"{path}: no scenario to evaluate in")
-            sc, brain, what = inner, ck.brain, str(path)
+            got = load_trained(checkpoint, target, seed)
+            sc, brain, what, run_seed = got.scenario, got.brain, str(got.path), got.seed
+            if untrained:  # the brain train started from: the run's own scenario and seed
+                brain = untrained_brain(got.own, got.seed)
+                what = f"untrained control of {got.path}, seed {got.seed}"
         result = evaluate(sc, brain, stages or None, learn=learn, seed=run_seed, passes=passes)
     if as_json:
         typer.echo(json.dumps(result))
@@ -210,6 +235,38 @@ def eval_cmd(
     mode = "learning on" if learn else "learning off"
     console = Console() if sys.stdout.isatty() else Console(width=160)
     console.print(render_table(result, f"{sc.name}: {what} ({mode})"))
+    console.print(render_class_table(result))
+
+
+def compare_cmd(
+    run: Path = typer.Argument(..., help="A finished run folder, or a checkpoint file."),
+    scenario: Path | None = typer.Argument(
+        None, help="Scenario to run both in (default: the run's own, as it ran: scaled)."
+    ),
+    seed: int | None = typer.Option(
+        None, "--seed", min=0, max=MAX_SEED, help="Seed of the control (default: the run's)."
+    ),
+    as_json: bool = typer.Option(
+        False, "--json", help='Print {"trained", "control", "ratio"}, each in eval\'s schema.'
+    ),
+) -> None:
+    """The trained brain beside its untrained control (same seed, same worlds), learning off,
+    one pass per stage, per class; ratio = trained / control."""
+    from colornav.run.compare import compare, render_compare
+
+    with _expected_errors():
+        target = load_scenario(scenario) if scenario is not None else None
+        got = load_trained(run, target, seed)
+        result = compare(got.scenario, got.brain, untrained_brain(got.own, got.seed))
+    if as_json:
+        typer.echo(json.dumps(result))
+        return
+    from rich.console import Console
+
+    console = Console() if sys.stdout.isatty() else Console(width=160)
+    title = f"{got.scenario.name}: {got.path} against its untrained control (seed {got.seed})"
+    for table in render_compare(result, title):
+        console.print(table)
 
 
 def _parse_pass(items: list[str]) -> list[tuple[str | None, int]]:
@@ -272,6 +329,7 @@ def register(app: typer.Typer) -> None:
         ("train", train),
         ("resume", resume),
         ("eval", eval_cmd),
+        ("compare", compare_cmd),
         ("plot", plot),
         ("animate", animate),
     ]

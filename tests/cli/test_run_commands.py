@@ -191,7 +191,6 @@ def test_eval_json_schema_and_checkpoint_sources(tmp_path: Path, reference: Path
         ("eval", "--checkpoint", junk),
         ("eval", "--checkpoint", reference, "--stage", "nope"),
         ("eval",),
-        ("eval", "--checkpoint", reference, "--untrained"),
     ):
         r = run_cli(*args, check=False)
         assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, (args, r.stderr)
