@@ -20,6 +20,7 @@ a folder with the final name is always whole):
 
 from __future__ import annotations
 
+import copy
 import os
 import shutil
 import time
@@ -33,11 +34,14 @@ import numpy as np
 from colornav.baselines.agents import AGENTS, Agent, PaperAgent, make_agent
 from colornav.baselines.curves import CURVE_COLUMNS, CurveRecorder, Targets
 from colornav.baselines.summary import CURVES, summarise, targets_dict, write_csv
+from colornav.brain import Brain
+from colornav.envs.agent import BrainAgent
 from colornav.envs.colornav_env import ColorNavEnv, reward_weights
 from colornav.run import rundir
 from colornav.scenario import Scenario, dump_scenario_yaml, scenario_hash
 from colornav.store import atomic
 
+TRAINED = "trained"  # the agent of `run_baselines(trained=...)`: a checkpoint's brain
 DEFAULT_STEPS = 20_000
 DEFAULT_WINDOW = 1000
 
@@ -75,11 +79,17 @@ def run_paper(
 ) -> list[dict[str, Any]]:
     """`run_agent` for the paper agent, its quiet iterations in compiled spans
     (`ColorNavEnv.drive`, colornav.run.driver): the same rows and the same learned brain."""
-    rec = CurveRecorder(agent.name, seed, window)
+    return run_brain(env, agent.brain, True, CurveRecorder(agent.name, seed, window), seed, steps)
+
+
+def run_brain(
+    env: ColorNavEnv, brain: Brain, learn: bool, rec: CurveRecorder, seed: int, steps: int
+) -> list[dict[str, Any]]:
+    """`steps` steps of a colornav brain from `env.reset(seed=seed)` through `env.drive`."""
     env.reset(seed=seed)
     done = 0
     while done < steps:
-        outcomes = env.drive(agent.brain, steps - done)
+        outcomes = env.drive(brain, steps - done, learn=learn)
         for result, reward, terminated, truncated in outcomes:
             info = {"collision": result.collision, "captured": result.captured}
             rec.add(info, reward, terminated or truncated)
@@ -120,16 +130,20 @@ def run_baselines(
     ppo_kwargs: Mapping[str, Any] | None = None,
     command: str | None = None,
     log: Callable[[str], None] | None = None,
+    trained: BrainAgent | None = None,
 ) -> Path:
     """Run every agent for every seed; write and return the run folder (under `out_dir`).
 
+    With `trained` (colornav.load_agent) the agent "trained" is that brain, learning or not as
+    the agent says, a fresh copy for every seed: it joins the comparison (add it to `agents`).
     Raises ValueError for bad arguments and `ppo.MissingExtra` (before anything is run) when
     "ppo" is asked for without Stable-Baselines3.
     """
-    unknown = [a for a in agents if a not in AGENTS]
+    known = (*AGENTS, TRAINED) if trained is not None else AGENTS
+    unknown = [a for a in agents if a not in known]
     if unknown or not agents:
         what = "unknown " + ", ".join(repr(a) for a in unknown) if unknown else "none given"
-        raise ValueError(f"--agent: {what}; choose from {', '.join(AGENTS)}")
+        raise ValueError(f"--agent: {what}; choose from {', '.join(known)}")
     if steps < 1 or window < 1:
         raise ValueError(f"steps and window must be >= 1 (got {steps}, {window})")
     if not seeds:
@@ -177,6 +191,11 @@ def run_baselines(
                         reward=weights,
                         ppo_kwargs=ppo_kwargs,
                     )
+                elif agent == TRAINED and trained is not None:
+                    env = ColorNavEnv(scenario, stage=stage, reward=weights)
+                    rec = CurveRecorder(TRAINED, seed, window)
+                    brain = copy.deepcopy(trained.brain)
+                    rows = run_brain(env, brain, trained.learn, rec, seed, steps)
                 else:
                     env = ColorNavEnv(scenario, stage=stage, reward=weights)
                     rows = run_online(env, agent, seed, steps, window)
@@ -201,6 +220,7 @@ def run_baselines(
                 "targets": targets_dict(targets),
                 "has_targets": has_targets(scenario, stage),
                 "ppo_kwargs": dict(ppo_kwargs or {}),
+                "trained": None if trained is None else trained_meta(trained),
                 "seconds": seconds,
                 "environment": {**rundir.environment(), **_rl_versions()},
                 "git": revision,
@@ -217,6 +237,11 @@ def run_baselines(
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return final
+
+
+def trained_meta(agent: BrainAgent) -> dict[str, Any]:
+    """meta.json's record of the trained agent: its checkpoint and whether it learnt."""
+    return {"checkpoint": agent.source, "learn": agent.learn}
 
 
 def _rl_versions() -> dict[str, str | None]:

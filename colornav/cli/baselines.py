@@ -19,6 +19,7 @@ from colornav.run.rundir import RunDirError, is_complete, read_json
 from colornav.run.training import command_line
 from colornav.scenario import ScenarioError, load_scenario
 from colornav.scenario.yamlsafe import read_yaml
+from colornav.store.npz import CheckpointError
 
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
@@ -77,6 +78,16 @@ def baseline(
     ppo: list[str] = typer.Option(
         [], "--ppo", help="A Stable-Baselines3 PPO argument, e.g. --ppo ent_coef=0.01 (repeatable)."
     ),
+    checkpoint: Path | None = typer.Option(
+        None,
+        "--checkpoint",
+        "-c",
+        help="A finished run folder or checkpoint: its brain joins as agent 'trained' "
+        "(learning off; --trained-learn to let it learn).",
+    ),
+    trained_learn: bool = typer.Option(
+        False, "--trained-learn", help="Let the --checkpoint brain go on learning."
+    ),
     plot: bool = typer.Option(True, "--plot/--no-plot", help="Also draw RUN/plots/baselines.png."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress lines on stderr."),
 ) -> None:
@@ -88,7 +99,7 @@ def baseline(
     from colornav.baselines.agents import AGENTS
 
     chosen = list(agents) or list(DEFAULT_AGENTS)
-    bad = [a for a in chosen if a not in AGENTS]
+    bad = [a for a in chosen if a not in AGENTS and not (a == "trained" and checkpoint)]
     if bad:
         _fail(f"--agent {bad[0]}: unknown agent; choose from {', '.join(AGENTS)}")
     if seeds < 1 or steps < 1 or window < 1 or target_windows < 1:
@@ -118,6 +129,12 @@ def baseline(
 
     try:
         sc = load_scenario(scenario)
+        trained = None
+        if checkpoint is not None:
+            from colornav.envs.agent import load_agent
+
+            trained = load_agent(checkpoint, learn=trained_learn, scenario=sc)
+            chosen = [*chosen, "trained"] if "trained" not in chosen else chosen
         path = run_baselines(
             sc,
             chosen,
@@ -131,12 +148,13 @@ def baseline(
             ppo_kwargs=ppo_kwargs,
             command=command_line(),
             log=None if quiet else (lambda line: typer.echo(line, err=True)),
+            trained=trained,
         )
     except ScenarioError as exc:
         for line in exc.problems:
             typer.echo(line, err=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
-    except (ValueError, RunDirError) as exc:
+    except (ValueError, RunDirError, CheckpointError) as exc:
         _fail(str(exc))
     except KeyboardInterrupt:
         typer.echo("baseline: interrupted; no run folder written", err=True)

@@ -113,8 +113,10 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     Both `reset` and `step` return the same keys: `stage`, `episode_index` (0-based count of resets
     since the last seed), `iteration` (steps taken in the episode), `targets_left`, the
     `StepResult` fields of the step (`contact_obj`, `contact_sensor`, `behaviour` (+1 attractive,
-    -1 repulsive, 0 none), `collision`, `captured`, `moved`) and the contact's `object` id and
-    `class` name (None without contact). After `reset` they describe "no step yet".
+    -1 repulsive, 0 none), `collision`, `captured`, `moved`), the contact's `object` id and
+    `class` name (None without contact), and `observation`: the exact float64 values, shape
+    `(count, 3)` as the observation's, that the returned float32 observation rounds: what a
+    colornav brain is given (`colornav.load_agent`). After `reset` they describe "no step yet".
 
     ## Driving a brain
 
@@ -189,6 +191,7 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._targets: NDArray[np.int64] = np.zeros(0, dtype=np.int64)
         self.last_observation: Observation | None = None
         """The float64 `World.sense()` behind the last observation returned (exact values)."""
+        self._exact: NDArray[np.float64] = np.zeros((n, 3))  # the same, stacked: info's
 
     # -- Gymnasium API -------------------------------------------------------------------------
     def reset(
@@ -334,7 +337,8 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         assert self.world is not None
         o = self.world.sense()
         self.last_observation = o
-        return np.stack([o.distance, o.hue, o.contact], axis=1).astype(np.float32)
+        self._exact = np.stack([o.distance, o.hue, o.contact], axis=1)
+        return self._exact.astype(np.float32)
 
     def _info(self, r: StepResult | None, left: int | None = None) -> dict[str, Any]:
         assert self.world is not None
@@ -353,4 +357,5 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             "moved": r.moved,
             "object": objs.ids[r.contact_obj] if r.contact_obj >= 0 else None,
             "class": objs.classes[r.contact_obj] if r.contact_obj >= 0 else None,
+            "observation": self._exact,
         }

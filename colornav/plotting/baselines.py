@@ -22,9 +22,21 @@ from colornav.run import rundir
 from colornav.store import atomic
 
 FIGURE = "baselines.png"
-COLOURS = {"paper": "tab:blue", "random": "0.45", "braitenberg": "tab:orange", "ppo": "tab:green"}
+COLOURS = {
+    "paper": "tab:blue",
+    "random": "0.45",
+    "braitenberg": "tab:orange",
+    "ppo": "tab:green",
+    "trained": "tab:purple",
+}
 # Agents often sit on the same line (0 collisions): distinct dashes keep each one visible.
-STYLES = {"paper": "-", "random": "-", "braitenberg": (0, (5, 2)), "ppo": (0, (1, 1.5))}
+STYLES = {
+    "paper": "-",
+    "random": "-",
+    "braitenberg": (0, (5, 2)),
+    "ppo": (0, (1, 1.5)),
+    "trained": (0, (3, 1, 1, 1)),
+}
 DPI = 150
 
 
