@@ -21,7 +21,7 @@ import typer
 from colornav.brain import Brain
 from colornav.run import rundir, training
 from colornav.run.checkpoint import read_checkpoint
-from colornav.run.evaluate import evaluate, render_class_table, render_table
+from colornav.run.evaluate import evaluate, render_class_table, render_tables
 from colornav.run.rundir import RunDirError
 from colornav.run.training import (
     EXIT_INTERRUPTED,
@@ -35,6 +35,14 @@ from colornav.store.npz import CheckpointError
 
 EXIT_BAD_INPUT = 2
 MAX_SEED = 2**64 - 1  # the scenario's bound (numpy's SeedSequence refuses negative seeds)
+
+
+def _seed_range(value: int | None) -> int | None:
+    """--seed's check, as a callback: click's IntRange would print its 20-digit bound in every
+    help text, squeezing the other options' help in an 80-column terminal."""
+    if value is not None and not 0 <= value <= MAX_SEED:
+        raise typer.BadParameter(f"{value} is not in 0..2**64-1")
+    return value
 
 
 @contextmanager
@@ -86,12 +94,14 @@ def train(
     seed: int | None = typer.Option(
         None,
         "--seed",
-        min=0,
-        max=MAX_SEED,
-        help="Seed of everything random (default: the scenario's, else 0).",
+        callback=_seed_range,
+        help="Seed of everything random, 0..2**64-1 (default: the scenario's, else 0).",
     ),
     out: Path | None = typer.Option(
-        None, "--out", help="Run folder to create (default: RESULTS/<scenario>/<time>_s<seed>/)."
+        None,
+        "--out",
+        help="The run folder to create "
+        "\\[default: RESULTS/<name>/<time>_s<seed>, name: the scenario's].",
     ),
     results: Path = typer.Option(
         Path("results"), "--results", help="Where default run folders go."
@@ -200,7 +210,10 @@ def eval_cmd(
     ),
     stages: list[str] = typer.Option([], "--stage", help="Only this stage (repeatable)."),
     seed: int | None = typer.Option(
-        None, "--seed", min=0, max=MAX_SEED, help="Seed (default: the run's / scenario's, else 0)."
+        None,
+        "--seed",
+        callback=_seed_range,
+        help="Seed (default: the run's / scenario's, else 0).",
     ),
     learn: bool = typer.Option(False, "--learn/--no-learn", help="Let the brain learn."),
     passes: int | None = typer.Option(
@@ -234,7 +247,8 @@ def eval_cmd(
 
     mode = "learning on" if learn else "learning off"
     console = Console() if sys.stdout.isatty() else Console(width=160)
-    console.print(render_table(result, f"{sc.name}: {what} ({mode})"))
+    for table in render_tables(result, f"{sc.name}: {what} ({mode})", console.width):
+        console.print(table)
     console.print(render_class_table(result))
 
 
@@ -244,7 +258,10 @@ def compare_cmd(
         None, help="Scenario to run both in (default: the run's own, as it ran: scaled)."
     ),
     seed: int | None = typer.Option(
-        None, "--seed", min=0, max=MAX_SEED, help="Seed of the control (default: the run's)."
+        None,
+        "--seed",
+        callback=_seed_range,
+        help="Seed of the control (default: the run's).",
     ),
     as_json: bool = typer.Option(
         False, "--json", help='Print {"trained", "control", "ratio"}, each in eval\'s schema.'

@@ -190,7 +190,13 @@ def render_class_table(result: dict[str, Any]) -> Any:
         caption_justify="left",
     )
     for col in ("stage", "pass", "class", "behaviour", "hue", *rundir.CLASS_COUNTS):
-        table.add_column(col, justify="left" if col in ("stage", "class", "behaviour") else "right")
+        text = col in ("stage", "class")  # names wrap in a narrow terminal, numbers stay whole
+        table.add_column(
+            col,
+            justify="left" if text or col == "behaviour" else "right",
+            no_wrap=not text,
+            overflow="fold",
+        )
     rows = [*result["stages"], result["total"]]
     for i, e in enumerate(rows):
         last = i == len(rows) - 1
@@ -209,48 +215,90 @@ def render_class_table(result: dict[str, Any]) -> Any:
     return table
 
 
-def render_table(result: dict[str, Any], title: str) -> Any:
-    """A rich Table of an `evaluate` result (the default output of `colornav eval`)."""
+COLUMNS = (
+    ("stage", "left"),
+    ("pass", "right"),
+    ("iters", "right"),
+    ("collisions", "right"),
+    ("coll./1000", "right"),
+    ("captures", "right"),
+    ("capt./1000", "right"),
+    ("attr.", "right"),
+    ("rep.", "right"),
+    ("cells", "right"),
+    ("capture order", "left"),
+)
+ORDER_ROOM = 16  # columns left for the capture order (it wraps) before the table is split
+SPLIT = 7  # a narrow terminal: columns [0, SPLIT) in one table, stage, pass and the rest below
+CAPTION = (
+    "coll./capt.: collisions (contact episodes with repulsive objects) and captures per 1000 "
+    "iterations; attr./rep.: iterations ending in contact; cells: distinct cells one robot "
+    "diameter wide visited"
+)
+
+
+def _cells(e: dict[str, Any], last: bool) -> list[str]:
+    return [
+        e["name"],
+        f"{e['pass']} passes" if last else str(e["pass"]),
+        str(e["iterations"]),
+        str(e["collisions"]),
+        f"{e['collisions_per_1000']:.1f}",
+        f"{e['captures']}/{e['targets']}",
+        f"{e['captures_per_1000']:.1f}",
+        str(e["attractive_contacts"]),
+        str(e["repulsive_contacts"]),
+        str(e["cells_visited"]),
+        " ".join(e["capture_order"]) or "-",
+    ]
+
+
+def _table(result: dict[str, Any], title: str | None, cols: Sequence[int], caption: bool) -> Any:
     from rich.table import Table
 
     table = Table(
         title=title,
         title_justify="left",
-        caption="coll./capt.: collisions (contact episodes with repulsive objects) and captures "
-        "per 1000 iterations; attr./rep.: iterations ending in contact; cells: distinct cells "
-        "one robot diameter wide visited",
+        caption=CAPTION if caption else None,
         caption_justify="left",
     )
-    for col, justify in (
-        ("stage", "left"),
-        ("pass", "right"),
-        ("iters", "right"),
-        ("collisions", "right"),
-        ("coll./1000", "right"),
-        ("captures", "right"),
-        ("capt./1000", "right"),
-        ("attr.", "right"),
-        ("rep.", "right"),
-        ("cells", "right"),
-        ("capture order", "left"),
-    ):
-        table.add_column(col, justify=justify, no_wrap=col != "capture order")  # type: ignore[arg-type]
+    for i in cols:
+        col, justify = COLUMNS[i]
+        # Numbers stay whole (never cut to "12…"); a long stage name or capture order wraps.
+        text = col in ("stage", "capture order")
+        table.add_column(col, justify=justify, no_wrap=not text, overflow="fold")  # type: ignore[arg-type]
     rows = [*result["stages"], result["total"]]
     for i, e in enumerate(rows):
         last = i == len(rows) - 1
+        cells = _cells(e, last)
         table.add_row(
-            e["name"],
-            f"{e['pass']} passes" if last else str(e["pass"]),
-            str(e["iterations"]),
-            str(e["collisions"]),
-            f"{e['collisions_per_1000']:.1f}",
-            f"{e['captures']}/{e['targets']}",
-            f"{e['captures_per_1000']:.1f}",
-            str(e["attractive_contacts"]),
-            str(e["repulsive_contacts"]),
-            str(e["cells_visited"]),
-            " ".join(e["capture_order"]) or "-",
+            *(cells[k] for k in cols),
             end_section=i == len(rows) - 2,
             style="bold" if last else None,
         )
     return table
+
+
+def render_tables(result: dict[str, Any], title: str, width: int | None = None) -> list[Any]:
+    """rich Tables of an `evaluate` result (the default output of `colornav eval`): one table,
+    or, when it would not fit `width` columns, the same cells stacked in two (stage and pass
+    repeated), so a narrow terminal loses no number."""
+    from rich.console import Console
+    from rich.measure import Measurement
+
+    whole = _table(result, title, range(len(COLUMNS)), caption=True)
+    if width is None:
+        return [whole]
+    console = Console(width=width)
+    numbers = _table(result, title, range(len(COLUMNS) - 1), caption=False)
+    # Room for the numbers at their natural width and a capture order that can wrap.
+    if Measurement.get(console, console.options, numbers).maximum + ORDER_ROOM <= width:
+        return [whole]
+    first = _table(result, title, range(SPLIT), caption=False)
+    second = _table(result, None, [0, 1, *range(SPLIT, len(COLUMNS))], caption=True)
+    return [first, second]
+
+
+def render_table(result: dict[str, Any], title: str) -> Any:
+    """The one rich Table of an `evaluate` result (render_tables without a width)."""
+    return render_tables(result, title)[0]
