@@ -123,6 +123,9 @@ def sweep(
         None, "--eval", help="Evaluate on this scenario's stages \\[default: the training one]."
     ),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, no tally."),
+    dashboard: bool = typer.Option(
+        False, "--dashboard", help="Start Dask's dashboard (a free port; its link on stderr)."
+    ),
 ) -> None:
     """Train + evaluate every scenario x seed x --set combination on Dask; write summary.csv.
 
@@ -130,7 +133,7 @@ def sweep(
     """
 
     args = (scenarios, seeds, sets, workers, scheduler, out, retries, eval_scenario, quiet)
-    raise typer.Exit(run_sweep(*args, command=command_line()))
+    raise typer.Exit(run_sweep(*args, command=command_line(), dashboard=dashboard))
 
 
 @app.command("plot-sweep")

@@ -50,6 +50,7 @@ def run_sweep(
     eval_scenario: Path | None,
     quiet: bool,
     command: str,
+    dashboard: bool = False,
 ) -> int:
     try:
         import distributed  # noqa: F401
@@ -104,7 +105,13 @@ def run_sweep(
             old = signal.signal(signal.SIGTERM, _interrupt)
             try:
                 records = run_jobs(
-                    jobs, workers, scheduler, retries, progress=not quiet, quiet=quiet
+                    jobs,
+                    workers,
+                    scheduler,
+                    retries,
+                    progress=not quiet,
+                    quiet=quiet,
+                    dashboard=dashboard,
                 )
             except KeyboardInterrupt:
                 path = write_summary(out, jobs)  # from the job folders: finished ones are kept

@@ -252,10 +252,14 @@ def run_jobs(
     progress: bool = True,
     quiet: bool = False,
     fn: Callable[[Job], dict[str, Any]] | None = None,
+    *,
+    dashboard: bool = False,
 ) -> list[dict[str, Any]]:
     """Run the jobs on Dask (see `colornav.sweep.engine.run_jobs`); records in job order."""
 
-    return engine_run_jobs(jobs, workers, scheduler, retries, progress, quiet, fn)
+    return engine_run_jobs(
+        jobs, workers, scheduler, retries, progress, quiet, fn, dashboard=dashboard
+    )
 
 
 TAIL_COLUMNS = ("status", "attempts", "error", "run_dir")

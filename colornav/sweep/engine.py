@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import logging
 import os
+import sys
 import traceback as tb_module
 from collections.abc import Callable, Sequence
 from contextlib import ExitStack
@@ -122,6 +123,7 @@ def _run_dask(
     done: Callable[[int, Record], None],
     bar: _Bar,
     quiet: bool,
+    dashboard: bool = False,
 ) -> None:
     import distributed
 
@@ -136,12 +138,18 @@ def _run_dask(
                     n_workers=workers,
                     threads_per_worker=1,
                     processes=True,
-                    dashboard_address=None,
+                    # The dashboard is opt-in (`sweep --dashboard`). Either way the scheduler's
+                    # HTTP server (health, metrics) binds a free port: its default :8787 warns
+                    # "already in use" whenever another sweep or notebook holds it.
+                    dashboard_address=":0",
+                    scheduler_kwargs={"dashboard": dashboard},
                     silence_logs=level,
                     env=WORKER_ENV,
                 )
             )
             client = stack.enter_context(distributed.Client(cluster))
+            if dashboard:
+                print(f"Dask dashboard: {client.dashboard_link}", file=sys.stderr, flush=True)
         else:
             client = stack.enter_context(distributed.Client(scheduler, timeout="30s"))
         token = os.urandom(4).hex()  # keys unique per invocation on a shared scheduler
@@ -184,6 +192,8 @@ def run_jobs(
     progress: bool = True,
     quiet: bool = False,
     fn: Callable[[Job], Record] | None = None,
+    *,
+    dashboard: bool = False,
 ) -> list[Record]:
     """Run every job (skipping finished ones) and return their records, in job order.
 
@@ -191,6 +201,8 @@ def run_jobs(
     process, one after the other, without Dask. `scheduler`: address of a running Dask scheduler
     (`tcp://host:8786`); `workers` is then ignored. `retries`: extra attempts for a job that
     raises. `fn`: the job function (default `colornav.sweep.job.run_job`; tests pass others).
+    `dashboard`: start the LocalCluster's Dask dashboard on a free port and print its link to
+    stderr (default off).
     A record is the job's job.json content plus `"reused"` (true when found finished on disk).
     """
 
@@ -229,7 +241,9 @@ def run_jobs(
             if n < 1:
                 raise ValueError("workers must be >= 1 (or 0 for in-process)")
             # More worker processes than jobs would only cost start-up time.
-            _run_dask(pending, min(n, len(pending)), scheduler, retries, fn, done, bar, quiet)
+            _run_dask(
+                pending, min(n, len(pending)), scheduler, retries, fn, done, bar, quiet, dashboard
+            )
     for job in jobs[:1]:  # tidy: the temp folder is empty unless another sweep is running
         try:
             (job.run_dir.parent / TMP).rmdir()
