@@ -17,7 +17,7 @@ from colornav.baselines.summary import SUMMARY_JSON, summarise
 from colornav.baselines.table import format_table
 from colornav.run.rundir import RunDirError, is_complete, read_json
 from colornav.run.training import command_line
-from colornav.scenario import ScenarioError, load_scenario
+from colornav.scenario import Scenario, ScenarioError, load_scenario
 from colornav.scenario.yamlsafe import read_yaml
 from colornav.store.npz import CheckpointError
 
@@ -43,6 +43,18 @@ def _pairs(items: list[str], option: str) -> dict[str, Any]:
             _fail(f"{option} {key.strip()[:40]}: {tree.problems[0][2]}")
         out[key.strip()] = tree.data
     return out
+
+
+def stages_left_out(scenario: Scenario, steps: int) -> list[str]:
+    """The stages of the curriculum walk that `steps` steps never reach, episodes at full
+    length (an episode that ends early, every target captured, only brings stages nearer)."""
+    start, reached = 0, set()
+    for st in scenario.curriculum:
+        for _ in range(st.repeat):
+            if start < steps:
+                reached.add(st.name)
+            start += st.iterations
+    return [st.name for st in scenario.curriculum if st.name not in reached]
 
 
 def baseline(
@@ -129,6 +141,14 @@ def baseline(
 
     try:
         sc = load_scenario(scenario)
+        left_out = stages_left_out(sc, steps) if stage is None else []
+        if left_out:  # their figures would be empty without a word
+            need = sum(st.iterations * st.repeat for st in sc.curriculum)
+            typer.echo(
+                f"warning: --steps {steps} plays only part of the curriculum ({need} steps); "
+                f"stages left out: {', '.join(left_out)}",
+                err=True,
+            )
         trained = None
         if checkpoint is not None:
             from colornav.envs.agent import load_agent

@@ -291,12 +291,14 @@ def choose_passes(scenario: Scenario, choices: Sequence[PassChoice]) -> dict[str
 
 def plot_learning_curves(run_dir: Path, scenario: Scenario, out: Path) -> Path:
     rows = rundir.read_csv(Path(run_dir) / rundir.METRICS)
-    windows = [r for r in rows if r["kind"] == "window"]
+    size = int(rundir.read_meta(run_dir).get("window", 0))
+    windows = merge_short_windows([r for r in rows if r["kind"] == "window"], size)
     if not windows:
         raise PlotError(f"{Path(run_dir) / rundir.METRICS}: no window rows")
     end = np.array([int(r["global_iteration"]) for r in windows])
     n = np.array([int(r["iterations"]) for r in windows])
     mid = end - n / 2.0  # plot each window's rate at its centre
+    short = n < size  # a pass shorter than one window: a hollow mark, not a full point
     fig = Figure(figsize=(10, 6), layout="constrained")
     axes = fig.subplots(2, 1, sharex=True)
     series = (
@@ -305,7 +307,12 @@ def plot_learning_curves(run_dir: Path, scenario: Scenario, out: Path) -> Path:
     )
     for ax, (key, label, hue) in zip(axes, series, strict=True):
         rate = 1000.0 * np.array([int(r[key]) for r in windows]) / n
-        ax.plot(mid, rate, color=edge_colour(hue), lw=1.2, marker=".", ms=3, label=label)
+        colour = edge_colour(hue)
+        ax.plot(mid, rate, color=colour, lw=1.2, marker=".", ms=3, label=label, markevery=~short)
+        if short.any():
+            ax.plot(
+                mid[short], rate[short], ls="", marker="o", mfc="white", mec=colour, ms=4, zorder=3
+            )
         _class_curves(ax, scenario, windows, key, mid, n)
         ax.set_ylabel(label)
         ax.set_ylim(bottom=0)
@@ -330,7 +337,10 @@ def plot_learning_curves(run_dir: Path, scenario: Scenario, out: Path) -> Path:
         start += st.iterations * st.repeat
     for ax in axes:
         ax.axvline(start, color="0.3", lw=1.0)
-    axes[1].set_xlabel(f"training iteration (windows of up to {int(n.max())} iterations)")
+    axes[1].set_xlabel(
+        f"training iteration (windows of {size} iterations; a pass's shorter last window is "
+        "merged into the one before; open circles: a pass shorter than one window)"
+    )
     axes[0].legend(
         handles=[
             Line2D([], [], color="0.3", lw=1.0, label="stage boundary"),
@@ -343,6 +353,32 @@ def plot_learning_curves(run_dir: Path, scenario: Scenario, out: Path) -> Path:
         f"{scenario.name}: learning curves (seed {rundir.read_meta(run_dir)['seed']})", fontsize=11
     )
     return save_figure(fig, out)
+
+
+def merge_short_windows(windows: list[dict[str, str]], size: int) -> list[dict[str, str]]:
+    """metrics.csv window rows with each pass's last window, when shorter than `size`, merged
+    into the window before it (counts and iterations added, the later end kept): a 600-iteration
+    pass in windows of 500 is one point of 600, not a point of 500 and a zigzag of 100. A pass
+    of a single short window keeps it (the caller marks it)."""
+    counted = {"iterations", "collisions", "captures", "attractive_contacts", "repulsive_contacts"}
+    out: list[dict[str, str]] = []
+    for r in windows:
+        prev = out[-1] if out else None
+        same_pass = prev is not None and (prev["stage_index"], prev["pass"]) == (
+            r["stage_index"],
+            r["pass"],
+        )
+        if prev is not None and same_pass and int(r["iterations"]) < size:
+            merged = dict(prev)
+            for k, v in r.items():
+                if k in counted or k.split("[", 1)[0] in ("contacts", "episodes", "captures"):
+                    merged[k] = str(int(prev[k]) + int(v))
+            for k in ("global_iteration", "iteration", "targets_left"):
+                merged[k] = r[k]
+            out[-1] = merged
+        else:
+            out.append(r)
+    return out
 
 
 def _class_curves(

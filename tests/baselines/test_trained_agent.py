@@ -8,11 +8,13 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
+from colornav.cli.baselines import stages_left_out
 from colornav.cli.main import app
 from colornav.run import rundir, training
 from colornav.run.checkpoint import read_checkpoint
 from colornav.run.evaluate import evaluate
 from colornav.scenario import Scenario
+from tests.helpers.run import MULTI
 
 
 @pytest.fixture(scope="module")
@@ -52,3 +54,17 @@ def test_baseline_refuses_a_bad_checkpoint(run: Path, tmp_path: Path) -> None:
         ["baseline", str(run / rundir.CONFIG), "--checkpoint", str(junk), "--out", str(tmp_path)],
     )
     assert r.exit_code == 2 and len(r.output.strip().splitlines()) == 1, r.output
+
+
+def test_baseline_warns_of_stages_left_out(tmp_path: Path, multi: Scenario) -> None:
+    # MULTI: box 1300 x 2, then open 1700.
+    assert stages_left_out(multi, 2600) == ["open"]
+    assert stages_left_out(multi, 2601) == []
+    assert stages_left_out(multi, 1) == ["open"]
+    path = tmp_path / "multi.yaml"
+    path.write_text(MULTI)
+    args = ["baseline", str(path), "-a", "random", "--seeds", "1", "--steps", "200", "--window"]
+    r = CliRunner().invoke(app, [*args, "100", "--no-plot", "--out", str(tmp_path)])
+    assert r.exit_code == 0, r.output
+    (line,) = [x for x in r.stderr.splitlines() if x.startswith("warning:")]
+    assert line.endswith("stages left out: open") and "4300 steps" in line

@@ -10,7 +10,13 @@ import pytest
 from matplotlib.collections import PathCollection
 from matplotlib.figure import Figure
 
-from colornav.plotting.runs import class_markers, draw_pass, pass_hits, plot_learning_curves
+from colornav.plotting.runs import (
+    class_markers,
+    draw_pass,
+    merge_short_windows,
+    pass_hits,
+    plot_learning_curves,
+)
 from colornav.run import rundir, training
 from colornav.scenario import Scenario, parse_scenario
 
@@ -78,3 +84,36 @@ def test_learning_curves_split_collisions_by_class(
     rows = [r for r in rundir.read_csv(run / rundir.METRICS) if r["kind"] == "window"]
     for r in rows:
         assert int(r["collisions"]) == int(r["episodes[wall]"]) + int(r["episodes[pillar]"])
+
+
+def _row(stage: int, pass_no: int, it: int, n: int, coll: int) -> dict[str, str]:
+    return {
+        "stage_index": str(stage),
+        "pass": str(pass_no),
+        "global_iteration": str(it),
+        "iteration": str(it),
+        "targets_left": "0",
+        "iterations": str(n),
+        "collisions": str(coll),
+        "captures": "0",
+        "attractive_contacts": "0",
+        "repulsive_contacts": str(coll),
+        "episodes[wall]": str(coll),
+        "contacts[wall]": str(coll),
+    }
+
+
+def test_short_windows_are_merged_into_the_one_before() -> None:
+    """A 600-iteration pass in windows of 500 (500 + 100) is one point of 600; a pass shorter
+    than a window keeps its one (short) window; windows of another pass are never merged."""
+    rows = [_row(0, 1, 500, 500, 10), _row(0, 1, 600, 100, 7), _row(0, 2, 900, 300, 1)]
+    rows.append(_row(1, 1, 1400, 500, 2))
+    merged = merge_short_windows(rows, 500)
+    assert [
+        (r["pass"], r["iterations"], r["collisions"], r["global_iteration"]) for r in merged
+    ] == [
+        ("1", "600", "17", "600"),
+        ("2", "300", "1", "900"),
+        ("1", "500", "2", "1400"),
+    ]
+    assert merged[0]["episodes[wall]"] == "17"
