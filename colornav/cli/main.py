@@ -15,7 +15,7 @@ from colornav.brain.params import preset_params
 from colornav.cli import baselines, runs
 from colornav.cli.sweeps import run_plot_sweep, run_sweep
 from colornav.run.training import command_line
-from colornav.scenario import ScenarioError, load_scenario, parse_override
+from colornav.scenario import ScenarioError, load_scenario, parse_override, scenario_warnings
 
 app = typer.Typer(
     name="colornav",
@@ -67,6 +67,8 @@ def validate(
             continue
         stages = ", ".join(st.name for st in s.curriculum)
         typer.echo(f"{f}: ok ({s.name}: {len(s.curriculum)} stage(s): {stages})")
+        for line in scenario_warnings(s):
+            typer.echo(f"{f}: warning: {line}", err=True)
     if bad:
         raise typer.Exit(2)
 

@@ -30,7 +30,13 @@ from colornav.run.training import (
     seed_streams,
     untrained_brain,
 )
-from colornav.scenario import Scenario, ScenarioError, load_scenario, parse_override
+from colornav.scenario import (
+    Scenario,
+    ScenarioError,
+    load_scenario,
+    parse_override,
+    scenario_warnings,
+)
 from colornav.store.npz import CheckpointError
 
 EXIT_BAD_INPUT = 2
@@ -122,6 +128,8 @@ def train(
 
     with _expected_errors():
         s = load_scenario(scenario)
+        for line in scenario_warnings(s):
+            typer.echo(f"{scenario}: warning: {line}", err=True)
         overrides = dict(parse_override(item) for item in sets)
         if not 0 < iterations_scale < math.inf:  # also refuses nan
             _fail(f"--iterations-scale: must be a finite number > 0 (got {iterations_scale})")

@@ -17,6 +17,7 @@ from colornav.scenario.edit import (
     scenario_to_dict,
 )
 from colornav.scenario.errors import Where
+from colornav.scenario.hints import scenario_warnings
 from colornav.scenario.load import check_data, load_scenario, parse_scenario, validate_data
 from colornav.scenario.schema import (
     CircleSpec,
@@ -55,5 +56,6 @@ __all__ = [
     "parse_scenario",
     "scenario_hash",
     "scenario_to_dict",
+    "scenario_warnings",
     "validate_data",
 ]

@@ -182,7 +182,7 @@ def _problem(err: Any) -> tuple[Path, str]:
     }
     if kind in bounds:
         op, key = bounds[kind]
-        return loc, f"must be {op}{_number(ctx.get(key))}, got {got}"
+        return loc, f"must be {op}{_number(ctx.get(key))}, got {got}{_hue_hint(loc, err)}"
     if kind == "literal_error":
         value = err.get("input")
         choices = [
@@ -203,6 +203,19 @@ def _problem(err: Any) -> tuple[Path, str]:
         return loc, str(ctx.get("error", err["msg"]))
     msg = str(err["msg"])
     return loc, msg[:1].lower() + msg[1:] + f" (got {got})"
+
+
+def _hue_hint(loc: Path, err: Any) -> str:
+    """A class hue of 10 to 360 reads as degrees (60 for yellow): suggest degrees / 360. Below
+    10 (1.5, 7) a slip is likelier than degrees, so no guess is offered."""
+    value = err.get("input")
+    if not (loc and loc[0] == "classes" and loc[-1] == "hue"):
+        return ""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not 10 <= value <= 360:
+        return ""
+    deg = _number(value)
+    circle = f"{deg} degrees is {deg}/360 = {value / 360:.3f}"
+    return f" (hues are fractions of the colour circle: {circle})"
 
 
 def _number(x: Any) -> str:

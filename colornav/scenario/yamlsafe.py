@@ -104,7 +104,7 @@ def read_yaml(text: str, *, value: bool = False) -> YamlTree:
         if "maximum nesting depth" in what:  # libyaml's own limit (1000), far past ours
             tree.problems.append(((), line, f"YAML nested too deeply (limit {MAX_DEPTH} levels)"))
             return tree
-        tree.problems.append(((), line, f"YAML syntax error: {what}"))
+        tree.problems.append(((), line, syntax_message(what, exc.problem_mark, text)))
         return tree
     except yaml.YAMLError as exc:  # e.g. a reader error on control characters
         tree.problems.append(((), 0, f"YAML error: {exc}"))
@@ -170,6 +170,35 @@ class _Refused(Exception):
         super().__init__(message)
         self.line = line
         self.message = message
+
+
+INDENT_SIGNS = (
+    "expected key",
+    "block end",
+    "expected ':'",
+    "mapping values are not allowed",
+    "expected <block",
+)
+"""Parser complaints whose usual cause is a line indented one step too far or too little."""
+
+
+def syntax_message(what: str, mark: Any, text: str) -> str:
+    """A YAML syntax error with its column and, where the cause is the usual one, a hint: a tab
+    in the indentation (YAML indents with spaces only) or an indentation that does not line up."""
+    msg = f"YAML syntax error: {what}"
+    if mark is None:
+        return msg
+    msg += f" (column {int(mark.column) + 1})"
+    lines = text.splitlines()
+    here = lines[mark.line] if 0 <= mark.line < len(lines) else ""
+    indent = here[: len(here) - len(here.lstrip(" \t"))]
+    if "\t" in what or "\t" in indent or "'\\t'" in what:
+        return msg + "; a tab: YAML indents with spaces only"
+    if "expected ',' or" in what:
+        return msg + "; a '{' or '[' left open?"
+    if any(sign in what for sign in INDENT_SIGNS):
+        return msg + "; check the indentation (the keys of one mapping start in one column)"
+    return msg
 
 
 def _mark_line(mark: Any) -> int:
