@@ -80,6 +80,19 @@ def _show_progress(quiet: bool) -> bool:
     return not quiet and sys.stdout.isatty() and sys.stderr.isatty()
 
 
+def _log_every(quiet: bool, seconds: float) -> float | None:
+    """Plain progress lines (a log file, nohup, SLURM) wherever the bar is not shown."""
+    if not seconds >= 0 or seconds == math.inf:
+        _fail(f"--log-every: must be a finite number of seconds >= 0 (got {seconds})")
+    return None if quiet or _show_progress(quiet) else seconds
+
+
+LOG_EVERY_HELP = (
+    "Without a terminal (a log file): a progress line every SECONDS and at each pass end "
+    "(0: at pass ends only)."
+)
+
+
 def _finish_run(run: Callable[[], Path]) -> None:
 
     try:
@@ -122,7 +135,8 @@ def train(
         5000, "--checkpoint-every", help="Iterations between checkpoints (0: only on a signal)."
     ),
     window: int = typer.Option(500, "--window", help="Iterations per metrics.csv window row."),
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar or lines."),
+    log_every: float = typer.Option(30.0, "--log-every", metavar="SECONDS", help=LOG_EVERY_HELP),
 ) -> None:
     """Train a fresh brain on SCENARIO's curriculum; print the run folder's path."""
 
@@ -135,6 +149,7 @@ def train(
             _fail(f"--iterations-scale: must be a finite number > 0 (got {iterations_scale})")
         if checkpoint_every < 0 or window < 1:
             _fail("--checkpoint-every must be >= 0 and --window >= 1")
+        every = _log_every(quiet, log_every)
         _finish_run(
             lambda: training.train(
                 s,
@@ -147,20 +162,26 @@ def train(
                 window=window,
                 progress=_show_progress(quiet),
                 command=training.command_line(),
+                log_every=every,
             )
         )
 
 
 def resume(
     run_dir: Path = typer.Argument(..., help="Run folder of an interrupted train."),
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar or lines."),
+    log_every: float = typer.Option(30.0, "--log-every", metavar="SECONDS", help=LOG_EVERY_HELP),
 ) -> None:
     """Continue an interrupted run from its last checkpoint; print the run folder's path."""
 
+    every = _log_every(quiet, log_every)
     with _expected_errors():
         _finish_run(
             lambda: training.resume(
-                run_dir, progress=_show_progress(quiet), command=training.command_line()
+                run_dir,
+                progress=_show_progress(quiet),
+                command=training.command_line(),
+                log_every=every,
             )
         )
 

@@ -140,7 +140,7 @@ class Run:
     record: PassRecord | None = None
     world_state: dict[str, Any] | None = None  # restored world state for the open pass
     stop: StopFlag = field(default_factory=StopFlag)
-    progress: Any = None  # a rich Progress, or None
+    progress: Any = None  # a colornav.run.progress report, or None
 
     def extra_arrays(self, world: World | None) -> dict[str, np.ndarray]:
         """The run's exact state at an iteration boundary (run.checkpoint's layout), brain aside."""

@@ -49,10 +49,10 @@ from colornav.run.context import (
 )
 from colornav.run.driver import Driver
 from colornav.run.lock import FolderLock, claim_run_dir
+from colornav.run.progress import make_report
 from colornav.run.state import PassRecord, Tally
 from colornav.scenario import (
     Scenario,
-    StageSpec,
     apply_overrides,
     dump_scenario_yaml,
     scenario_hash,
@@ -92,7 +92,8 @@ def _loop(r: Run) -> None:
         world = new_world(stage, sc)
         book = StageBook(r, world, stage)
         driver = Driver(r.brain, world, True, PROGRESS_TICK)
-        task = _progress_task(r, stage, stage_index)
+        if r.progress is not None:
+            r.progress.stage(r, stage, stage_index)
         for pass_no in range(c.pass_no, stage.repeat + 1):
             c.pass_no = pass_no
             if not c.pass_open:
@@ -115,8 +116,8 @@ def _loop(r: Run) -> None:
                 if c.iteration % r.window_size == 0:
                     r.metrics_row("window", stage, r.window, book.targets_left())
                     r.window = Tally()
-                if task is not None and c.iteration % PROGRESS_TICK == 0:
-                    r.progress.update(task, advance=PROGRESS_TICK)
+                if r.progress is not None and c.iteration % PROGRESS_TICK == 0:
+                    r.progress.tick(r, stage)
                 periodic = r.checkpoint_every > 0 and c.global_iteration % r.checkpoint_every == 0
                 if periodic or r.stop.signum is not None:
                     r.save_checkpoint(world)
@@ -133,32 +134,19 @@ def _loop(r: Run) -> None:
             # The spool stays until a newer checkpoint exists: the newest one may still point
             # into it (a resume from there re-runs the end of this pass).
             r.record.close()
-            if task is not None:
-                r.progress.update(task, completed=stage.iterations * pass_no)
+            if r.progress is not None:
+                r.progress.pass_end(r, stage)
             c.pass_open, r.record = False, None
             r.window, r.pass_tally = Tally(), Tally()
         c.pass_no = 1
     c.stage_index, c.finished = len(sc.curriculum), True
 
 
-def _progress_task(r: Run, stage: StageSpec, index: int) -> Any:
-    if r.progress is None:
-        return None
-    done = (r.cursor.pass_no - 1) * stage.iterations + (
-        r.cursor.iteration if r.cursor.pass_open else 0
-    )
-    return r.progress.add_task(
-        f"{index + 1}/{len(r.scenario.curriculum)} {stage.name}",
-        total=stage.iterations * stage.repeat,
-        completed=done,
-    )
-
-
-def _execute(r: Run, progress: bool, handle_signals: bool) -> Path:
+def _execute(r: Run, progress: bool, handle_signals: bool, log_every: float | None) -> Path:
     """Run the loop, then finish the folder; on a signal leave it resumable; on error say so."""
     try:
-        with catch_signals(r.stop, handle_signals), progress_bar(progress) as p:
-            r.progress = p
+        with catch_signals(r.stop, handle_signals), progress_bar(progress) as bar:
+            r.progress = make_report(bar, log_every)
             _loop(r)
             # Finished: final checkpoint, then meta, then the marker (last, so a folder that
             # has it is complete, whatever happened before).
@@ -205,13 +193,16 @@ def train(
     progress: bool = False,
     handle_signals: bool = True,
     command: str | None = None,
+    log_every: float | None = None,
 ) -> Path:
     """Train a fresh brain on the scenario's curriculum; return the (complete) run folder.
 
     `out_dir` is the run folder itself (created; must be empty if it exists); by default a new
     `results_dir/<scenario>/<timestamp>_s<seed>/`. `overrides` ({"brain.eta": 0.2}) and
     `iterations_scale` are applied first and recorded; config.yaml is the scenario actually run.
-    Raises Interrupted (folder resumable) when a signal stopped it.
+    Raises Interrupted (folder resumable) when a signal stopped it. Progress on stderr
+    (colornav.run.progress): a bar with `progress`, else with `log_every` a plain line at every
+    pass end and every `log_every` seconds (None: nothing).
     """
 
     if window < 1:
@@ -276,7 +267,7 @@ def train(
             ),
             events=rundir.CsvLog(run_dir / rundir.EVENTS, rundir.EVENTS_COLUMNS),
         )
-        return _execute(r, progress, handle_signals)
+        return _execute(r, progress, handle_signals, log_every)
 
 
 def resume(
@@ -285,6 +276,7 @@ def resume(
     progress: bool = False,
     handle_signals: bool = True,
     command: str | None = None,
+    log_every: float | None = None,
 ) -> Path:
     """Continue an interrupted (or killed) run from its newest checkpoint to the end.
 
@@ -308,7 +300,7 @@ def resume(
                 },
             ],
         )
-        return _execute(r, progress, handle_signals)
+        return _execute(r, progress, handle_signals, log_every)
 
 
 def command_line(argv: list[str] | None = None) -> str:

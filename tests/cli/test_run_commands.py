@@ -95,7 +95,11 @@ def test_train_prints_the_folder_and_is_deterministic(tmp_path: Path) -> None:
     meta = json.loads((tmp_path / "a" / "meta.json").read_text())
     assert (meta["seed"], meta["seed_source"], meta["status"]) == (2, "--seed", "complete")
     assert "train" in (tmp_path / "a" / "command.txt").read_text()
-    assert b.stderr == ""
+    # Not a terminal: no bar, but a plain progress line at the end of each pass (tiny: one).
+    (line,) = b.stderr.splitlines()
+    assert line.startswith("colornav: stage 1/1 ") and line.endswith(" it/s"), b.stderr
+    q = run_cli("train", tiny, "--out", tmp_path / "q", "--seed", "2", "--quiet")
+    assert q.stderr == ""
     # The default folder: RESULTS/<scenario>/<timestamp>_s<seed>/
     c = run_cli("train", tiny, "--results", tmp_path / "res")
     made = Path(c.stdout.strip())
