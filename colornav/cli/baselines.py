@@ -15,7 +15,8 @@ import typer
 from colornav.baselines.curves import Targets
 from colornav.baselines.summary import SUMMARY_JSON, summarise
 from colornav.baselines.table import format_table
-from colornav.run.rundir import RunDirError, is_complete, read_json
+from colornav.run import board
+from colornav.run.rundir import RunDirError, is_complete, read_csv, read_json
 from colornav.run.training import command_line
 from colornav.scenario import Scenario, ScenarioError, load_scenario
 from colornav.scenario.yamlsafe import read_yaml
@@ -57,6 +58,26 @@ def stages_left_out(scenario: Scenario, steps: int) -> list[str]:
     return [st.name for st in scenario.curriculum if st.name not in reached]
 
 
+def _warn_left_out(sc: Scenario, steps: int, stage: str | None) -> None:
+    """One warning line naming the stages `steps` never reach (their figures would be empty)."""
+    left_out = stages_left_out(sc, steps) if stage is None else []
+    if left_out:
+        need = sum(st.iterations * st.repeat for st in sc.curriculum)
+        typer.echo(
+            f"warning: --steps {steps} plays only part of the curriculum ({need} steps); "
+            f"stages left out: {', '.join(left_out)}",
+            err=True,
+        )
+
+
+def _require_board(folder: Path | None) -> None:
+    if folder is not None:
+        try:
+            board.require()
+        except board.MissingTensorBoard as exc:
+            _fail(str(exc))
+
+
 def baseline(
     scenario: Path = typer.Argument(..., help="Scenario YAML file."),
     agents: list[str] = typer.Option(
@@ -95,10 +116,13 @@ def baseline(
         "--checkpoint",
         "-c",
         help="A finished run folder or checkpoint: its brain joins as agent 'trained' "
-        "(learning off; --trained-learn to let it learn).",
+        "(learning off).",
     ),
-    trained_learn: bool = typer.Option(
-        False, "--trained-learn", help="Let the --checkpoint brain go on learning."
+    tensorboard: Path | None = typer.Option(
+        None,
+        "--tensorboard",
+        help="A folder for TensorBoard scalars of every agent's curve, one run per agent and "
+        "seed (needs tensorboardX).",
     ),
     plot: bool = typer.Option(True, "--plot/--no-plot", help="Also draw RUN/plots/baselines.png."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress lines on stderr."),
@@ -133,6 +157,7 @@ def baseline(
             f"of {window}: no agent can reach a target rate",
             err=True,
         )
+    _require_board(tensorboard)
     rewards = _pairs(reward, "--reward")
     ppo_kwargs = _pairs(ppo, "--ppo")
 
@@ -141,19 +166,12 @@ def baseline(
 
     try:
         sc = load_scenario(scenario)
-        left_out = stages_left_out(sc, steps) if stage is None else []
-        if left_out:  # their figures would be empty without a word
-            need = sum(st.iterations * st.repeat for st in sc.curriculum)
-            typer.echo(
-                f"warning: --steps {steps} plays only part of the curriculum ({need} steps); "
-                f"stages left out: {', '.join(left_out)}",
-                err=True,
-            )
+        _warn_left_out(sc, steps, stage)
         trained = None
         if checkpoint is not None:
             from colornav.envs.agent import load_agent
 
-            trained = load_agent(checkpoint, learn=trained_learn, scenario=sc)
+            trained = load_agent(checkpoint, learn=False, scenario=sc)
             chosen = [*chosen, "trained"] if "trained" not in chosen else chosen
         path = run_baselines(
             sc,
@@ -179,6 +197,8 @@ def baseline(
     except KeyboardInterrupt:
         typer.echo("baseline: interrupted; no run folder written", err=True)
         raise typer.Exit(EXIT_INTERRUPTED) from None
+    if tensorboard is not None:
+        board.write_curves(read_csv(path / "curves.csv"), tensorboard)
     typer.echo(format_table(read_json(path / SUMMARY_JSON)))
     if plot:
         # lazy: matplotlib: ~0.7 s of start-up

@@ -128,6 +128,11 @@ def sweep(
     dashboard: bool = typer.Option(
         False, "--dashboard", help="Start Dask's dashboard (a free port; its link on stderr)."
     ),
+    tensorboard: Path | None = typer.Option(
+        None,
+        help="A folder for TensorBoard scalars of every finished job's metrics, one run per "
+        "job named by its settings (needs tensorboardX).",
+    ),
 ) -> None:
     """Train + evaluate every scenario x seed x --set combination on Dask; write summary.csv.
 
@@ -135,7 +140,9 @@ def sweep(
     """
 
     args = (scenarios, seeds, sets, workers, scheduler, out, retries, eval_scenario, quiet)
-    raise typer.Exit(run_sweep(*args, command=command_line(), dashboard=dashboard))
+    raise typer.Exit(
+        run_sweep(*args, command=command_line(), dashboard=dashboard, tensorboard=tensorboard)
+    )
 
 
 @app.command("plot-sweep")

@@ -19,7 +19,7 @@ from typing import Any, NamedTuple, NoReturn
 import typer
 
 from colornav.brain import Brain
-from colornav.run import rundir, training
+from colornav.run import board, rundir, training
 from colornav.run.checkpoint import read_checkpoint
 from colornav.run.evaluate import evaluate, render_class_table, render_tables
 from colornav.run.rundir import RunDirError
@@ -87,6 +87,20 @@ def _log_every(quiet: bool, seconds: float) -> float | None:
     return None if quiet or _show_progress(quiet) else seconds
 
 
+TENSORBOARD_HELP = (
+    "A folder for TensorBoard scalars of every metrics window and pass, per class too "
+    "(needs tensorboardX: the tensorboard extra)."
+)
+
+
+def _require_tensorboard(folder: Path | None) -> None:
+    if folder is not None:
+        try:
+            board.require()
+        except board.MissingTensorBoard as exc:
+            _fail(str(exc))
+
+
 LOG_EVERY_HELP = (
     "Without a terminal (a log file): a progress line every SECONDS and at each pass end "
     "(0: at pass ends only)."
@@ -137,6 +151,7 @@ def train(
     window: int = typer.Option(500, "--window", help="Iterations per metrics.csv window row."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar or lines."),
     log_every: float = typer.Option(30.0, "--log-every", metavar="SECONDS", help=LOG_EVERY_HELP),
+    tensorboard: Path | None = typer.Option(None, "--tensorboard", help=TENSORBOARD_HELP),
 ) -> None:
     """Train a fresh brain on SCENARIO's curriculum; print the run folder's path."""
 
@@ -150,6 +165,7 @@ def train(
         if checkpoint_every < 0 or window < 1:
             _fail("--checkpoint-every must be >= 0 and --window >= 1")
         every = _log_every(quiet, log_every)
+        _require_tensorboard(tensorboard)
         _finish_run(
             lambda: training.train(
                 s,
@@ -163,6 +179,7 @@ def train(
                 progress=_show_progress(quiet),
                 command=training.command_line(),
                 log_every=every,
+                tensorboard=tensorboard,
             )
         )
 
@@ -171,10 +188,12 @@ def resume(
     run_dir: Path = typer.Argument(..., help="Run folder of an interrupted train."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar or lines."),
     log_every: float = typer.Option(30.0, "--log-every", metavar="SECONDS", help=LOG_EVERY_HELP),
+    tensorboard: Path | None = typer.Option(None, "--tensorboard", help=TENSORBOARD_HELP),
 ) -> None:
     """Continue an interrupted run from its last checkpoint; print the run folder's path."""
 
     every = _log_every(quiet, log_every)
+    _require_tensorboard(tensorboard)
     with _expected_errors():
         _finish_run(
             lambda: training.resume(
@@ -182,6 +201,7 @@ def resume(
                 progress=_show_progress(quiet),
                 command=training.command_line(),
                 log_every=every,
+                tensorboard=tensorboard,
             )
         )
 

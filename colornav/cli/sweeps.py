@@ -7,18 +7,22 @@ Both return the exit status: 0 done; 1 some jobs failed (the sweep still finishe
 from __future__ import annotations
 
 import dataclasses
+import re
 import signal
 from collections.abc import Sequence
 from pathlib import Path
 from types import FrameType
+from typing import Any
 
 import typer
 
-from colornav.run import rundir
+from colornav.run import board, rundir
 from colornav.run.lock import FolderLock
+from colornav.scenario import load_scenario
 from colornav.store import atomic
 from colornav.sweep import (
     SWEEP_JSON,
+    Job,
     SweepError,
     build_jobs,
     parameters,
@@ -39,6 +43,39 @@ def _interrupt(signum: int, frame: FrameType | None) -> None:
     raise KeyboardInterrupt  # SIGTERM like Ctrl-C: stop, write the summary, exit 130
 
 
+def _option_problem(workers: int | None, retries: int, tensorboard: Path | None) -> str | None:
+    """The first bad option, as its one line, or None."""
+    if tensorboard is not None:
+        try:
+            board.require()
+        except board.MissingTensorBoard as exc:
+            return str(exc)
+    if workers is not None and workers < 1:
+        return f"--workers {workers}: must be at least 1"
+    if retries < 0:
+        return f"--retries {retries}: must be at least 0"
+    return None
+
+
+def board_name(job: Job) -> str:
+    """A job's TensorBoard run: its scenario, settings and seed, e.g. `room-eta=0.2-s3`."""
+    # lazy: matplotlib: ~0.7 s of start-up
+    from colornav.plotting.sweep import short_names
+
+    names = short_names([p for p, _ in job.overrides])
+    parts = [f"{n}={v}" for n, (_, v) in zip(names, job.overrides, strict=True)]
+    name = "-".join([job.scenario_name, *parts, f"s{job.seed}"])
+    return re.sub(r"[^\w.=+-]", "_", name)[:200]  # one folder name: no '/', nothing odd
+
+
+def _write_boards(jobs: Sequence[Job], records: Sequence[dict[str, Any]], folder: Path) -> None:
+    """Each finished job's metrics.csv as TensorBoard scalars under FOLDER/<board_name>."""
+    for job, rec in zip(jobs, records, strict=True):
+        if rec["status"] == "ok":
+            classes = list(load_scenario(job.run_dir / rundir.CONFIG).classes)
+            board.write_run(job.run_dir, folder / board_name(job), classes)
+
+
 def run_sweep(
     scenarios: Sequence[Path],
     seeds: str,
@@ -51,6 +88,7 @@ def run_sweep(
     quiet: bool,
     command: str,
     dashboard: bool = False,
+    tensorboard: Path | None = None,
 ) -> int:
     try:
         import distributed  # noqa: F401
@@ -58,11 +96,9 @@ def run_sweep(
         _err(INSTALL_HINT)
         return 2
 
-    if workers is not None and workers < 1:
-        _err(f"--workers {workers}: must be at least 1")
-        return 2
-    if retries < 0:
-        _err(f"--retries {retries}: must be at least 0")
+    problem = _option_problem(workers, retries, tensorboard)
+    if problem is not None:
+        _err(problem)
         return 2
     try:
         seed_list = parse_seeds(seeds)
@@ -127,6 +163,8 @@ def run_sweep(
             finally:
                 signal.signal(signal.SIGTERM, old)
             path = write_summary(out, jobs, records)
+            if tensorboard is not None:
+                _write_boards(jobs, records, tensorboard)
             failed = [r for r in records if r["status"] != "ok"]
             for r in failed:
                 _err(

@@ -141,6 +141,7 @@ class Run:
     world_state: dict[str, Any] | None = None  # restored world state for the open pass
     stop: StopFlag = field(default_factory=StopFlag)
     progress: Any = None  # a colornav.run.progress report, or None
+    board: Any = None  # a colornav.run.board.Board (train --tensorboard), or None
 
     def extra_arrays(self, world: World | None) -> dict[str, np.ndarray]:
         """The run's exact state at an iteration boundary (run.checkpoint's layout), brain aside."""
@@ -226,19 +227,20 @@ class Run:
 
     def metrics_row(self, kind: str, stage: StageSpec, tally: Tally, targets_left: int) -> None:
         c = self.cursor
-        self.metrics.write(
-            {
-                "kind": kind,
-                "stage": stage.name,
-                "stage_index": c.stage_index,
-                "pass": c.pass_no,
-                "global_iteration": c.global_iteration,
-                "iteration": c.iteration,
-                **tally.row(),
-                "targets_left": targets_left,
-                **tally.class_row(list(self.scenario.classes)),
-            }
-        )
+        row = {
+            "kind": kind,
+            "stage": stage.name,
+            "stage_index": c.stage_index,
+            "pass": c.pass_no,
+            "global_iteration": c.global_iteration,
+            "iteration": c.iteration,
+            **tally.row(),
+            "targets_left": targets_left,
+            **tally.class_row(list(self.scenario.classes)),
+        }
+        self.metrics.write(row)
+        if self.board is not None:
+            self.board.row(row)
 
 
 @contextmanager

@@ -30,6 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from colornav.run import rundir
+from colornav.run.board import Board
 from colornav.run.book import PROGRESS_TICK, StageBook, next_boundary
 from colornav.run.checkpoint import write_checkpoint
 from colornav.run.context import (
@@ -142,8 +143,18 @@ def _loop(r: Run) -> None:
     c.stage_index, c.finished = len(sc.curriculum), True
 
 
-def _execute(r: Run, progress: bool, handle_signals: bool, log_every: float | None) -> Path:
+def _execute(
+    r: Run,
+    progress: bool,
+    handle_signals: bool,
+    log_every: float | None,
+    tensorboard: Path | None = None,
+) -> Path:
     """Run the loop, then finish the folder; on a signal leave it resumable; on error say so."""
+    if tensorboard is not None:
+        # A resume writes again the rows after its checkpoint: TensorBoard drops its old ones.
+        g = r.cursor.global_iteration
+        r.board = Board(tensorboard, list(r.scenario.classes), purge_step=g + 1 if g else None)
     try:
         with catch_signals(r.stop, handle_signals), progress_bar(progress) as bar:
             r.progress = make_report(bar, log_every)
@@ -165,6 +176,9 @@ def _execute(r: Run, progress: bool, handle_signals: bool, log_every: float | No
     except BaseException as exc:
         r.close_failed(exc)  # best effort: a full disk may refuse meta.json too
         raise
+    finally:
+        if r.board is not None:
+            r.board.close()
     r.metrics.close()
     r.events.close()
     rundir.update_meta(
@@ -194,6 +208,7 @@ def train(
     handle_signals: bool = True,
     command: str | None = None,
     log_every: float | None = None,
+    tensorboard: Path | None = None,
 ) -> Path:
     """Train a fresh brain on the scenario's curriculum; return the (complete) run folder.
 
@@ -202,7 +217,8 @@ def train(
     `iterations_scale` are applied first and recorded; config.yaml is the scenario actually run.
     Raises Interrupted (folder resumable) when a signal stopped it. Progress on stderr
     (colornav.run.progress): a bar with `progress`, else with `log_every` a plain line at every
-    pass end and every `log_every` seconds (None: nothing).
+    pass end and every `log_every` seconds (None: nothing). `tensorboard`: a folder for
+    TensorBoard scalars of every metrics row (colornav.run.board; needs tensorboardX).
     """
 
     if window < 1:
@@ -267,7 +283,7 @@ def train(
             ),
             events=rundir.CsvLog(run_dir / rundir.EVENTS, rundir.EVENTS_COLUMNS),
         )
-        return _execute(r, progress, handle_signals, log_every)
+        return _execute(r, progress, handle_signals, log_every, tensorboard)
 
 
 def resume(
@@ -277,6 +293,7 @@ def resume(
     handle_signals: bool = True,
     command: str | None = None,
     log_every: float | None = None,
+    tensorboard: Path | None = None,
 ) -> Path:
     """Continue an interrupted (or killed) run from its newest checkpoint to the end.
 
@@ -300,7 +317,7 @@ def resume(
                 },
             ],
         )
-        return _execute(r, progress, handle_signals, log_every)
+        return _execute(r, progress, handle_signals, log_every, tensorboard)
 
 
 def command_line(argv: list[str] | None = None) -> str:

@@ -23,3 +23,18 @@ def test_dashboard_is_opt_in(
     err = capfd.readouterr().err
     assert ("Dask dashboard: http://" in err) == dashboard
     assert "8787" not in err  # no fixed port, so no "already in use" warning
+
+
+def test_tensorboard_runs_named_by_settings(tmp_path: Path) -> None:
+    from colornav.cli.sweeps import _write_boards, board_name
+    from colornav.sweep import parse_set
+    from tests.run.test_board import read_scalars
+
+    jobs = build_jobs(
+        [write_scenario(tmp_path, 40)], [3], [parse_set("brain.eta=0.2")], tmp_path / "out"
+    )
+    records = run_jobs(jobs, workers=0, progress=False, quiet=True)  # in-process
+    assert board_name(jobs[0]) == f"{jobs[0].scenario_name}-eta=0.2-s3"
+    _write_boards(jobs, records, tmp_path / "tb")
+    got = read_scalars(tmp_path / "tb" / board_name(jobs[0]))
+    assert "window/collisions_per_1000" in got and "pass/collisions_per_1000" in got
