@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: venv test lint format demo bench bench-memory bench-reproduce reproduce reliability long-run clean
+.PHONY: venv test lint format docs demo bench bench-memory bench-reproduce reproduce reliability long-run clean
 
 venv: $(STAMP)
 
@@ -26,6 +26,12 @@ lint: $(STAMP)
 format: $(STAMP)
 	$(BIN)/ruff check --fix colornav tests benchmarks
 	$(BIN)/ruff format colornav tests benchmarks
+
+# The documentation site in site/ (mkdocs-material + mkdocstrings: the docs extra): docs/*.md,
+# the tutorial (tests/docs/test_tutorial.py runs it) and API pages from the docstrings.
+docs: $(STAMP)
+	$(BIN)/python -m pip install -q -e '.[docs]'
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build -d site
 
 # Train the corridor curriculum, compare the trained brain with the untrained control (one pass
 # per stage, learning off), then draw it; the last lines printed are the pictures' paths.
