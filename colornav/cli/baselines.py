@@ -70,6 +70,16 @@ def _warn_left_out(sc: Scenario, steps: int, stage: str | None) -> None:
         )
 
 
+def _seed_list(text: str) -> list[int]:
+    """--seeds as `colornav sweep` reads it (colornav.sweep.parse_seeds), one line if bad."""
+    from colornav.sweep import SweepError, parse_seeds
+
+    try:
+        return parse_seeds(text)
+    except SweepError as exc:
+        _fail(str(exc))
+
+
 def _require_board(folder: Path | None) -> None:
     if folder is not None:
         try:
@@ -87,11 +97,15 @@ def baseline(
         help="paper, random, braitenberg or ppo (repeatable) "
         "\\[default: paper random braitenberg].",
     ),
-    seeds: int = typer.Option(3, "--seeds", help="Seeds 0..N-1 for every agent."),
+    seeds: str = typer.Option(
+        "3", "--seeds", help="Seeds for every agent: N (0..N-1), A:B (A..B-1) or a list: 0:5,9."
+    ),
     steps: int = typer.Option(20_000, "--steps", help="Steps of experience per agent and seed."),
     window: int = typer.Option(1000, "--window", help="Steps per learning-curve window."),
     out: Path = typer.Option(
-        Path("results/baselines"), "--out", help="Where the run folder is created."
+        Path("results/baselines"),
+        "--out",
+        help="The parent folder: the comparison's run folder is created inside it.",
     ),
     stage: str | None = typer.Option(
         None, "--stage", help="Play only this stage \\[default: walk the curriculum]."
@@ -138,8 +152,9 @@ def baseline(
     bad = [a for a in chosen if a not in AGENTS and not (a == "trained" and checkpoint)]
     if bad:
         _fail(f"--agent {bad[0]}: unknown agent; choose from {', '.join(AGENTS)}")
-    if seeds < 1 or steps < 1 or window < 1 or target_windows < 1:
-        _fail("--seeds, --steps, --window and --target-windows must be >= 1")
+    seed_list = _seed_list(seeds)
+    if steps < 1 or window < 1 or target_windows < 1:
+        _fail("--steps, --window and --target-windows must be >= 1")
     if "ppo" in chosen:
         # lazy: torch (the optional rl extra): seconds of start-up
         from colornav.baselines.ppo import (
@@ -176,7 +191,7 @@ def baseline(
         path = run_baselines(
             sc,
             chosen,
-            list(range(seeds)),
+            seed_list,
             steps,
             window,
             out,

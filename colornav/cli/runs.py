@@ -348,7 +348,9 @@ def _parse_pass(items: list[str]) -> list[tuple[str | None, int]]:
 
 def plot(
     run_dir: Path = typer.Argument(..., help="A finished run folder."),
-    out: Path | None = typer.Option(None, "--out", help="Folder for the PNGs (default RUN/plots)."),
+    out: Path | None = typer.Option(
+        None, "--out", help="The folder for the PNGs \\[default: RUN/plots]."
+    ),
     passes: list[str] = typer.Option(
         [], "--pass", help="Trajectory to draw: K or STAGE:K (repeatable; default first and last)."
     ),
@@ -369,8 +371,15 @@ def plot(
 def animate(
     run_dir: Path = typer.Argument(..., help="A finished run folder."),
     stage: str | None = typer.Option(None, "--stage", help="Stage (default: the last)."),
-    pass_no: int | None = typer.Option(None, "--pass", help="Pass, from 1 (default: the last)."),
-    out: Path | None = typer.Option(None, "--out", help="FILE.gif, or FILE.mp4 (needs ffmpeg)."),
+    pass_no: str | None = typer.Option(
+        None, "--pass", help="K or STAGE:K, as in plot (K from 1; default: the last)."
+    ),
+    out: Path | None = typer.Option(
+        None,
+        "--out",
+        help="The file to write: FILE.gif, or FILE.mp4 (needs ffmpeg) "
+        "\\[default: RUN/plots/<stage>_p<K>.gif].",
+    ),
     fps: int = typer.Option(20, "--fps", help="Frames per second."),
     frames: int = typer.Option(120, "--frames", help="At most this many frames (subsampled)."),
 ) -> None:
@@ -381,9 +390,15 @@ def animate(
     # lazy: matplotlib: ~0.7 s of start-up
     from colornav.plotting.runs import PlotError
 
+    k: int | None = None
+    if pass_no is not None:
+        ((named, k),) = _parse_pass([pass_no])
+        if named is not None and stage is not None and named != stage:
+            _fail(f"--pass {pass_no}: names stage '{named}' but --stage is '{stage}'")
+        stage = named if named is not None else stage
     with _expected_errors():
         try:
-            path = animate_pass(run_dir, stage, pass_no, out, fps=fps, max_frames=frames)
+            path = animate_pass(run_dir, stage, k, out, fps=fps, max_frames=frames)
         except PlotError as exc:
             _fail(str(exc))
     typer.echo(str(path))
