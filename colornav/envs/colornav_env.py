@@ -46,6 +46,16 @@ def reward_weights(reward: Mapping[str, float] | None) -> dict[str, float]:
     return out
 
 
+class SensorBox(spaces.Box[np.float32]):
+    """The observation space: a Box whose repr is one line (columns' bounds and the shape)
+    instead of its 67 x 3 bound arrays."""
+
+    def __repr__(self) -> str:
+        lo = "/".join(f"{v:g}" for v in self.low[0])
+        hi = "/".join(f"{v:g}" for v in self.high[0])
+        return f"Box(distance/hue/contact in [{lo}]..[{hi}], {self.shape}, {self.dtype})"
+
+
 class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     """
     ## Description
@@ -61,7 +71,10 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
 
     A `Box(-max_turn, max_turn, (1,), float32)`: the heading change in degrees before the move,
     positive = counter-clockwise = left. `max_turn` is the scenario's `robot.max_turn` (15 in the
-    shipped scenarios). Values outside the box are clipped, as the world clips turns.
+    shipped scenarios). Values outside the box are clipped, as the world clips turns. With
+    `normalized_actions=True` it is `Box(-1, 1, (1,), float32)`, the turn in units of
+    `max_turn` (what most RL learners expect; a colornav brain's turns are degrees: leave it off
+    for `load_agent` and the `paper` baseline).
 
     ## Observation Space
 
@@ -143,6 +156,7 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     | `stage`       | str or None         | None     | play only this stage (see Stages)           |
     | `render_mode` | "rgb_array" or None | None     | `render()` returns an (H, W, 3) uint8 image |
     | `reward`      | dict or None        | None     | `capture`, `collision`, `step` (Rewards)    |
+    | `normalized_actions` | bool | False | actions in [-1, 1] x max_turn (Action Space) |
 
     ## Version History
 
@@ -157,6 +171,7 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         stage: str | None = None,
         render_mode: str | None = None,
         reward: Mapping[str, float] | None = None,
+        normalized_actions: bool = False,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
@@ -175,10 +190,10 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self.max_turn = float(sc.robot.max_turn)
         n = int(sc.robot.sensors.count)
         low = np.tile(np.array([0.0, NO_HUE, 0.0], dtype=np.float32), (n, 1))
-        self.observation_space = spaces.Box(low=low, high=np.ones((n, 3), np.float32))
-        self.action_space = spaces.Box(
-            low=-self.max_turn, high=self.max_turn, shape=(1,), dtype=np.float32
-        )
+        self.observation_space = SensorBox(low=low, high=np.ones((n, 3), np.float32))
+        self.normalized_actions = bool(normalized_actions)
+        bound = 1.0 if self.normalized_actions else self.max_turn
+        self.action_space = spaces.Box(low=-bound, high=bound, shape=(1,), dtype=np.float32)
         self._worlds: dict[int, World] = {}
         self._drivers: dict[int, Driver] = {}  # `drive`'s, one per stage's world
         self._behaviour = 0  # the last step's behaviour: the paper agent's next innate signal
@@ -232,7 +247,8 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         a = np.asarray(action, dtype=np.float64).reshape(-1)
         if a.size != 1 or not math.isfinite(float(a[0])):
             raise ValueError(f"action: expected one finite turn in degrees, got {action!r}")
-        turn = min(max(float(a[0]), -self.max_turn), self.max_turn)
+        turn = float(a[0]) * self.max_turn if self.normalized_actions else float(a[0])
+        turn = min(max(turn, -self.max_turn), self.max_turn)
         result = self.world.step(turn)
         left = self.targets_left
         reward, terminated, truncated = self._rules(result, left)
