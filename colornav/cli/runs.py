@@ -382,6 +382,9 @@ def animate(
     ),
     fps: int = typer.Option(20, "--fps", help="Frames per second."),
     frames: int = typer.Option(120, "--frames", help="At most this many frames (subsampled)."),
+    dpi: int = typer.Option(
+        72, "--dpi", help="Frame resolution: pixels per inch of a 5.5-inch-wide frame (20-600)."
+    ),
 ) -> None:
     """Animate one pass of a run (GIF; MP4 when ffmpeg is on PATH and FILE ends in .mp4)."""
     # lazy: matplotlib: ~0.7 s of start-up
@@ -398,7 +401,7 @@ def animate(
         stage = named if named is not None else stage
     with _expected_errors():
         try:
-            path = animate_pass(run_dir, stage, k, out, fps=fps, max_frames=frames)
+            path = animate_pass(run_dir, stage, k, out, fps=fps, max_frames=frames, dpi=dpi)
         except PlotError as exc:
             _fail(str(exc))
     typer.echo(str(path))

@@ -41,6 +41,7 @@ from colornav.store import atomic
 from colornav.world.arena import World
 
 FRAME_DPI = 72
+MIN_DPI, MAX_DPI = 20, 600  # frames from ~130 to ~4000 pixels wide
 FRAME_WIDTH_IN = 5.5
 
 
@@ -198,8 +199,10 @@ def animate_pass(
     out: Path | None = None,
     fps: int = 20,
     max_frames: int = 120,
+    dpi: int = FRAME_DPI,
 ) -> Path:
-    """Write the animation of pass `pass_no` of `stage` (default: the last of the last stage)."""
+    """Write the animation of pass `pass_no` of `stage` (default: the last of the last stage);
+    `dpi` sets the frame size (FRAME_WIDTH_IN inches wide), fonts scaling with it."""
     run_dir = Path(run_dir)
     scenario = open_run(run_dir)
     st = scenario.stage(stage) if stage is not None else scenario.curriculum[-1]
@@ -208,6 +211,8 @@ def animate_pass(
         raise PlotError(f"--pass {k}: stage '{st.name}' has passes 1..{st.repeat}")
     if fps < 1 or max_frames < 2:
         raise PlotError("--fps must be >= 1 and --frames >= 2")
+    if not MIN_DPI <= dpi <= MAX_DPI:
+        raise PlotError(f"--dpi {dpi}: must be {MIN_DPI} to {MAX_DPI}")
     out = (
         Path(out)
         if out is not None
@@ -217,7 +222,7 @@ def animate_pass(
     traj = read_trajectory(run_dir, st.name, k)
     last = len(traj["x"]) - 1
     w, h = st.world.size
-    fig = Figure(figsize=(FRAME_WIDTH_IN, FRAME_WIDTH_IN * 0.8 * h / w + 1.4), dpi=FRAME_DPI)
+    fig = Figure(figsize=(FRAME_WIDTH_IN, FRAME_WIDTH_IN * 0.8 * h / w + 1.4), dpi=dpi)
     canvas = FigureCanvasAgg(fig)
     scene = _Scene(fig, scenario, st)
 

@@ -41,3 +41,19 @@ def test_animate_pass_stage_k(run: Path, tmp_path: Path) -> None:
     assert r.exit_code == 2 and "has passes 1..2" in r.output
     r = CliRunner().invoke(app, ["animate", str(run), "--stage", "open", "--pass", "box:1"])
     assert r.exit_code == 2 and "--stage is 'open'" in r.output
+
+
+def test_animate_dpi_sets_the_frame_size(run: Path, tmp_path: Path) -> None:
+    from PIL import Image
+
+    widths = []
+    for dpi in ("72", "144"):
+        out = tmp_path / f"a{dpi}.gif"
+        args = ["animate", str(run), "--frames", "3", "--dpi", dpi, "--out", str(out)]
+        r = CliRunner().invoke(app, args)
+        assert r.exit_code == 0, r.output
+        with Image.open(out) as im:
+            widths.append(im.width)
+    assert widths[1] == 2 * widths[0]
+    r = CliRunner().invoke(app, ["animate", str(run), "--dpi", "5"])
+    assert r.exit_code == 2 and "--dpi 5: must be 20 to 600" in r.output
