@@ -15,10 +15,12 @@ import typer
 from colornav.baselines.curves import Targets
 from colornav.baselines.summary import SUMMARY_JSON, summarise
 from colornav.baselines.table import format_table
-from colornav.run.rundir import RunDirError, is_complete, read_json
+from colornav.run import board
+from colornav.run.rundir import RunDirError, is_complete, read_csv, read_json
 from colornav.run.training import command_line
-from colornav.scenario import ScenarioError, load_scenario
+from colornav.scenario import Scenario, ScenarioError, load_scenario
 from colornav.scenario.yamlsafe import read_yaml
+from colornav.store.npz import CheckpointError
 
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
@@ -44,6 +46,48 @@ def _pairs(items: list[str], option: str) -> dict[str, Any]:
     return out
 
 
+def stages_left_out(scenario: Scenario, steps: int) -> list[str]:
+    """The stages of the curriculum walk that `steps` steps never reach, episodes at full
+    length (an episode that ends early, every target captured, only brings stages nearer)."""
+    start, reached = 0, set()
+    for st in scenario.curriculum:
+        for _ in range(st.repeat):
+            if start < steps:
+                reached.add(st.name)
+            start += st.iterations
+    return [st.name for st in scenario.curriculum if st.name not in reached]
+
+
+def _warn_left_out(sc: Scenario, steps: int, stage: str | None) -> None:
+    """One warning line naming the stages `steps` never reach (their figures would be empty)."""
+    left_out = stages_left_out(sc, steps) if stage is None else []
+    if left_out:
+        need = sum(st.iterations * st.repeat for st in sc.curriculum)
+        typer.echo(
+            f"warning: --steps {steps} plays only part of the curriculum ({need} steps); "
+            f"stages left out: {', '.join(left_out)}",
+            err=True,
+        )
+
+
+def _seed_list(text: str) -> list[int]:
+    """--seeds as `colornav sweep` reads it (colornav.sweep.parse_seeds), one line if bad."""
+    from colornav.sweep import SweepError, parse_seeds
+
+    try:
+        return parse_seeds(text)
+    except SweepError as exc:
+        _fail(str(exc))
+
+
+def _require_board(folder: Path | None) -> None:
+    if folder is not None:
+        try:
+            board.require()
+        except board.MissingTensorBoard as exc:
+            _fail(str(exc))
+
+
 def baseline(
     scenario: Path = typer.Argument(..., help="Scenario YAML file."),
     agents: list[str] = typer.Option(
@@ -53,11 +97,15 @@ def baseline(
         help="paper, random, braitenberg or ppo (repeatable) "
         "\\[default: paper random braitenberg].",
     ),
-    seeds: int = typer.Option(3, "--seeds", help="Seeds 0..N-1 for every agent."),
+    seeds: str = typer.Option(
+        "3", "--seeds", help="Seeds for every agent: N (0..N-1), A:B (A..B-1) or a list: 0:5,9."
+    ),
     steps: int = typer.Option(20_000, "--steps", help="Steps of experience per agent and seed."),
     window: int = typer.Option(1000, "--window", help="Steps per learning-curve window."),
     out: Path = typer.Option(
-        Path("results/baselines"), "--out", help="Where the run folder is created."
+        Path("results/baselines"),
+        "--out",
+        help="The parent folder: the comparison's run folder is created inside it.",
     ),
     stage: str | None = typer.Option(
         None, "--stage", help="Play only this stage \\[default: walk the curriculum]."
@@ -77,6 +125,19 @@ def baseline(
     ppo: list[str] = typer.Option(
         [], "--ppo", help="A Stable-Baselines3 PPO argument, e.g. --ppo ent_coef=0.01 (repeatable)."
     ),
+    checkpoint: Path | None = typer.Option(
+        None,
+        "--checkpoint",
+        "-c",
+        help="A finished run folder or checkpoint: its brain joins as agent 'trained' "
+        "(learning off).",
+    ),
+    tensorboard: Path | None = typer.Option(
+        None,
+        "--tensorboard",
+        help="A folder for TensorBoard scalars of every agent's curve, one run per agent and "
+        "seed (needs tensorboardX).",
+    ),
     plot: bool = typer.Option(True, "--plot/--no-plot", help="Also draw RUN/plots/baselines.png."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress lines on stderr."),
 ) -> None:
@@ -88,11 +149,12 @@ def baseline(
     from colornav.baselines.agents import AGENTS
 
     chosen = list(agents) or list(DEFAULT_AGENTS)
-    bad = [a for a in chosen if a not in AGENTS]
+    bad = [a for a in chosen if a not in AGENTS and not (a == "trained" and checkpoint)]
     if bad:
         _fail(f"--agent {bad[0]}: unknown agent; choose from {', '.join(AGENTS)}")
-    if seeds < 1 or steps < 1 or window < 1 or target_windows < 1:
-        _fail("--seeds, --steps, --window and --target-windows must be >= 1")
+    seed_list = _seed_list(seeds)
+    if steps < 1 or window < 1 or target_windows < 1:
+        _fail("--steps, --window and --target-windows must be >= 1")
     if "ppo" in chosen:
         # lazy: torch (the optional rl extra): seconds of start-up
         from colornav.baselines.ppo import (
@@ -110,6 +172,7 @@ def baseline(
             f"of {window}: no agent can reach a target rate",
             err=True,
         )
+    _require_board(tensorboard)
     rewards = _pairs(reward, "--reward")
     ppo_kwargs = _pairs(ppo, "--ppo")
 
@@ -118,10 +181,17 @@ def baseline(
 
     try:
         sc = load_scenario(scenario)
+        _warn_left_out(sc, steps, stage)
+        trained = None
+        if checkpoint is not None:
+            from colornav.envs.agent import load_agent
+
+            trained = load_agent(checkpoint, learn=False, scenario=sc)
+            chosen = [*chosen, "trained"] if "trained" not in chosen else chosen
         path = run_baselines(
             sc,
             chosen,
-            list(range(seeds)),
+            seed_list,
             steps,
             window,
             out,
@@ -131,16 +201,19 @@ def baseline(
             ppo_kwargs=ppo_kwargs,
             command=command_line(),
             log=None if quiet else (lambda line: typer.echo(line, err=True)),
+            trained=trained,
         )
     except ScenarioError as exc:
         for line in exc.problems:
             typer.echo(line, err=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
-    except (ValueError, RunDirError) as exc:
+    except (ValueError, RunDirError, CheckpointError) as exc:
         _fail(str(exc))
     except KeyboardInterrupt:
         typer.echo("baseline: interrupted; no run folder written", err=True)
         raise typer.Exit(EXIT_INTERRUPTED) from None
+    if tensorboard is not None:
+        board.write_curves(read_csv(path / "curves.csv"), tensorboard)
     typer.echo(format_table(read_json(path / SUMMARY_JSON)))
     if plot:
         # lazy: matplotlib: ~0.7 s of start-up

@@ -15,7 +15,7 @@ from colornav.brain.params import preset_params
 from colornav.cli import baselines, runs
 from colornav.cli.sweeps import run_plot_sweep, run_sweep
 from colornav.run.training import command_line
-from colornav.scenario import ScenarioError, load_scenario, parse_override
+from colornav.scenario import ScenarioError, load_scenario, parse_override, scenario_warnings
 
 app = typer.Typer(
     name="colornav",
@@ -67,6 +67,8 @@ def validate(
             continue
         stages = ", ".join(st.name for st in s.curriculum)
         typer.echo(f"{f}: ok ({s.name}: {len(s.curriculum)} stage(s): {stages})")
+        for line in scenario_warnings(s):
+            typer.echo(f"{f}: warning: {line}", err=True)
     if bad:
         raise typer.Exit(2)
 
@@ -123,6 +125,14 @@ def sweep(
         None, "--eval", help="Evaluate on this scenario's stages \\[default: the training one]."
     ),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, no tally."),
+    dashboard: bool = typer.Option(
+        False, "--dashboard", help="Start Dask's dashboard (a free port; its link on stderr)."
+    ),
+    tensorboard: Path | None = typer.Option(
+        None,
+        help="A folder for TensorBoard scalars of every finished job's metrics, one run per "
+        "job named by its settings (needs tensorboardX).",
+    ),
 ) -> None:
     """Train + evaluate every scenario x seed x --set combination on Dask; write summary.csv.
 
@@ -130,7 +140,9 @@ def sweep(
     """
 
     args = (scenarios, seeds, sets, workers, scheduler, out, retries, eval_scenario, quiet)
-    raise typer.Exit(run_sweep(*args, command=command_line()))
+    raise typer.Exit(
+        run_sweep(*args, command=command_line(), dashboard=dashboard, tensorboard=tensorboard)
+    )
 
 
 @app.command("plot-sweep")

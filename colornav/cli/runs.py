@@ -1,4 +1,5 @@
-"""The run commands of the CLI: train, resume, eval, plot, animate (registered by colornav.cli).
+"""The run commands of the CLI: train, resume, eval, compare, plot, animate (registered by
+colornav.cli).
 
 Thin wrappers: parse options, call colornav.run.training / evaluate / plotting, turn expected
 failures into one line on stderr and exit 2. `train` and `resume` print nothing on stdout but the
@@ -13,13 +14,14 @@ import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any, NamedTuple, NoReturn
 
 import typer
 
-from colornav.run import rundir, training
+from colornav.brain import Brain
+from colornav.run import board, rundir, training
 from colornav.run.checkpoint import read_checkpoint
-from colornav.run.evaluate import evaluate, render_table
+from colornav.run.evaluate import evaluate, render_class_table, render_tables
 from colornav.run.rundir import RunDirError
 from colornav.run.training import (
     EXIT_INTERRUPTED,
@@ -28,11 +30,25 @@ from colornav.run.training import (
     seed_streams,
     untrained_brain,
 )
-from colornav.scenario import ScenarioError, load_scenario, parse_override
+from colornav.scenario import (
+    Scenario,
+    ScenarioError,
+    load_scenario,
+    parse_override,
+    scenario_warnings,
+)
 from colornav.store.npz import CheckpointError
 
 EXIT_BAD_INPUT = 2
 MAX_SEED = 2**64 - 1  # the scenario's bound (numpy's SeedSequence refuses negative seeds)
+
+
+def _seed_range(value: int | None) -> int | None:
+    """--seed's check, as a callback: click's IntRange would print its 20-digit bound in every
+    help text, squeezing the other options' help in an 80-column terminal."""
+    if value is not None and not 0 <= value <= MAX_SEED:
+        raise typer.BadParameter(f"{value} is not in 0..2**64-1")
+    return value
 
 
 @contextmanager
@@ -64,6 +80,33 @@ def _show_progress(quiet: bool) -> bool:
     return not quiet and sys.stdout.isatty() and sys.stderr.isatty()
 
 
+def _log_every(quiet: bool, seconds: float) -> float | None:
+    """Plain progress lines (a log file, nohup, SLURM) wherever the bar is not shown."""
+    if not seconds >= 0 or seconds == math.inf:
+        _fail(f"--log-every: must be a finite number of seconds >= 0 (got {seconds})")
+    return None if quiet or _show_progress(quiet) else seconds
+
+
+TENSORBOARD_HELP = (
+    "A folder for TensorBoard scalars of every metrics window and pass, per class too "
+    "(needs tensorboardX: the tensorboard extra)."
+)
+
+
+def _require_tensorboard(folder: Path | None) -> None:
+    if folder is not None:
+        try:
+            board.require()
+        except board.MissingTensorBoard as exc:
+            _fail(str(exc))
+
+
+LOG_EVERY_HELP = (
+    "Without a terminal (a log file): a progress line every SECONDS and at each pass end "
+    "(0: at pass ends only)."
+)
+
+
 def _finish_run(run: Callable[[], Path]) -> None:
 
     try:
@@ -84,12 +127,14 @@ def train(
     seed: int | None = typer.Option(
         None,
         "--seed",
-        min=0,
-        max=MAX_SEED,
-        help="Seed of everything random (default: the scenario's, else 0).",
+        callback=_seed_range,
+        help="Seed of everything random, 0..2**64-1 (default: the scenario's, else 0).",
     ),
     out: Path | None = typer.Option(
-        None, "--out", help="Run folder to create (default: RESULTS/<scenario>/<time>_s<seed>/)."
+        None,
+        "--out",
+        help="The run folder to create "
+        "\\[default: RESULTS/<name>/<time>_s<seed>, name: the scenario's].",
     ),
     results: Path = typer.Option(
         Path("results"), "--results", help="Where default run folders go."
@@ -104,17 +149,23 @@ def train(
         5000, "--checkpoint-every", help="Iterations between checkpoints (0: only on a signal)."
     ),
     window: int = typer.Option(500, "--window", help="Iterations per metrics.csv window row."),
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar or lines."),
+    log_every: float = typer.Option(30.0, "--log-every", metavar="SECONDS", help=LOG_EVERY_HELP),
+    tensorboard: Path | None = typer.Option(None, "--tensorboard", help=TENSORBOARD_HELP),
 ) -> None:
     """Train a fresh brain on SCENARIO's curriculum; print the run folder's path."""
 
     with _expected_errors():
         s = load_scenario(scenario)
+        for line in scenario_warnings(s):
+            typer.echo(f"{scenario}: warning: {line}", err=True)
         overrides = dict(parse_override(item) for item in sets)
         if not 0 < iterations_scale < math.inf:  # also refuses nan
             _fail(f"--iterations-scale: must be a finite number > 0 (got {iterations_scale})")
         if checkpoint_every < 0 or window < 1:
             _fail("--checkpoint-every must be >= 0 and --window >= 1")
+        every = _log_every(quiet, log_every)
+        _require_tensorboard(tensorboard)
         _finish_run(
             lambda: training.train(
                 s,
@@ -127,20 +178,30 @@ def train(
                 window=window,
                 progress=_show_progress(quiet),
                 command=training.command_line(),
+                log_every=every,
+                tensorboard=tensorboard,
             )
         )
 
 
 def resume(
     run_dir: Path = typer.Argument(..., help="Run folder of an interrupted train."),
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar or lines."),
+    log_every: float = typer.Option(30.0, "--log-every", metavar="SECONDS", help=LOG_EVERY_HELP),
+    tensorboard: Path | None = typer.Option(None, "--tensorboard", help=TENSORBOARD_HELP),
 ) -> None:
     """Continue an interrupted run from its last checkpoint; print the run folder's path."""
 
+    every = _log_every(quiet, log_every)
+    _require_tensorboard(tensorboard)
     with _expected_errors():
         _finish_run(
             lambda: training.resume(
-                run_dir, progress=_show_progress(quiet), command=training.command_line()
+                run_dir,
+                progress=_show_progress(quiet),
+                command=training.command_line(),
+                log_every=every,
+                tensorboard=tensorboard,
             )
         )
 
@@ -160,6 +221,29 @@ def _checkpoint_file(path: Path) -> Path:
     return path
 
 
+class Loaded(NamedTuple):
+    """A checkpoint ready to evaluate: where, in which scenario, with which seed."""
+
+    path: Path
+    scenario: Scenario  # SCENARIO if given, else the run's own (as it ran: scaled, overridden)
+    own: Scenario  # the scenario the brain was trained on (SCENARIO for a bare brain file)
+    brain: Brain
+    seed: int  # --seed, else the run's
+
+
+def load_trained(checkpoint: Path, target: Scenario | None, seed: int | None) -> Loaded:
+    """CKPT (a finished run folder or a .npz) and the scenario to run it in."""
+    path = _checkpoint_file(checkpoint)
+    # A loaded brain draws nothing after its construction; the seed is recorded only.
+    ck = read_checkpoint(path, target, rng=seed_streams(seed or 0)[0])
+    run_seed = seed if seed is not None else int(ck.state["seed"] if ck.state else 0)
+    inner = target if target is not None else ck.scenario
+    if inner is None:  # read_checkpoint refuses this case; keeps the types honest
+        _fail(f"{path}: no scenario to evaluate in")
+    own = ck.scenario if ck.scenario is not None else inner
+    return Loaded(path, inner, own, ck.brain, run_seed)
+
+
 def eval_cmd(
     scenario: Path | None = typer.Argument(
         None, help="Scenario to run in (default: the checkpoint's own)."
@@ -168,11 +252,17 @@ def eval_cmd(
         None, "--checkpoint", "-c", help="Checkpoint file, or a finished run folder."
     ),
     untrained: bool = typer.Option(
-        False, "--untrained", help="Evaluate a fresh brain (the innate-only control)."
+        False,
+        "--untrained",
+        help="Evaluate a fresh brain (the innate-only control); with --checkpoint, the control "
+        "of that run's seed, built as its training started (see also colornav compare).",
     ),
     stages: list[str] = typer.Option([], "--stage", help="Only this stage (repeatable)."),
     seed: int | None = typer.Option(
-        None, "--seed", min=0, max=MAX_SEED, help="Seed (default: the run's / scenario's, else 0)."
+        None,
+        "--seed",
+        callback=_seed_range,
+        help="Seed (default: the run's / scenario's, else 0).",
     ),
     learn: bool = typer.Option(False, "--learn/--no-learn", help="Let the brain learn."),
     passes: int | None = typer.Option(
@@ -182,8 +272,8 @@ def eval_cmd(
 ) -> None:
     """Run each stage (learning off unless --learn) and report collisions, captures, coverage."""
 
-    if (checkpoint is None) == (not untrained):
-        _fail("eval: give exactly one of --checkpoint CKPT or --untrained")
+    if checkpoint is None and not untrained:
+        _fail("eval: give --checkpoint CKPT, --untrained, or both (the run's own control)")
     with _expected_errors():
         target = load_scenario(scenario) if scenario is not None else None
         if checkpoint is None:
@@ -193,14 +283,11 @@ def eval_cmd(
             sc, brain = target, untrained_brain(target, run_seed)
             what = f"untrained control, seed {run_seed}"
         else:
-            path = _checkpoint_file(checkpoint)
-            # A loaded brain draws nothing after its construction; the seed is recorded only.
-            ck = read_checkpoint(path, target, rng=seed_streams(seed or 0)[0])
-            run_seed = seed if seed is not None else int(ck.state["seed"] if ck.state else 0)
-            inner = target if target is not None else ck.scenario
-            if inner is None:  # read_checkpoint refuses this case; keeps the types honest
-                _fail(f"{path}: no scenario to evaluate in")
-            sc, brain, what = inner, ck.brain, str(path)
+            got = load_trained(checkpoint, target, seed)
+            sc, brain, what, run_seed = got.scenario, got.brain, str(got.path), got.seed
+            if untrained:  # the brain train started from: the run's own scenario and seed
+                brain = untrained_brain(got.own, got.seed)
+                what = f"untrained control of {got.path}, seed {got.seed}"
         result = evaluate(sc, brain, stages or None, learn=learn, seed=run_seed, passes=passes)
     if as_json:
         typer.echo(json.dumps(result))
@@ -209,7 +296,43 @@ def eval_cmd(
 
     mode = "learning on" if learn else "learning off"
     console = Console() if sys.stdout.isatty() else Console(width=160)
-    console.print(render_table(result, f"{sc.name}: {what} ({mode})"))
+    for table in render_tables(result, f"{sc.name}: {what} ({mode})", console.width):
+        console.print(table)
+    console.print(render_class_table(result))
+
+
+def compare_cmd(
+    run: Path = typer.Argument(..., help="A finished run folder, or a checkpoint file."),
+    scenario: Path | None = typer.Argument(
+        None, help="Scenario to run both in (default: the run's own, as it ran: scaled)."
+    ),
+    seed: int | None = typer.Option(
+        None,
+        "--seed",
+        callback=_seed_range,
+        help="Seed of the control (default: the run's).",
+    ),
+    as_json: bool = typer.Option(
+        False, "--json", help='Print {"trained", "control", "ratio"}, each in eval\'s schema.'
+    ),
+) -> None:
+    """The trained brain beside its untrained control (same seed, same worlds), learning off,
+    one pass per stage, per class; ratio = trained / control."""
+    from colornav.run.compare import compare, render_compare
+
+    with _expected_errors():
+        target = load_scenario(scenario) if scenario is not None else None
+        got = load_trained(run, target, seed)
+        result = compare(got.scenario, got.brain, untrained_brain(got.own, got.seed))
+    if as_json:
+        typer.echo(json.dumps(result))
+        return
+    from rich.console import Console
+
+    console = Console() if sys.stdout.isatty() else Console(width=160)
+    title = f"{got.scenario.name}: {got.path} against its untrained control (seed {got.seed})"
+    for table in render_compare(result, title):
+        console.print(table)
 
 
 def _parse_pass(items: list[str]) -> list[tuple[str | None, int]]:
@@ -225,7 +348,9 @@ def _parse_pass(items: list[str]) -> list[tuple[str | None, int]]:
 
 def plot(
     run_dir: Path = typer.Argument(..., help="A finished run folder."),
-    out: Path | None = typer.Option(None, "--out", help="Folder for the PNGs (default RUN/plots)."),
+    out: Path | None = typer.Option(
+        None, "--out", help="The folder for the PNGs \\[default: RUN/plots]."
+    ),
     passes: list[str] = typer.Option(
         [], "--pass", help="Trajectory to draw: K or STAGE:K (repeatable; default first and last)."
     ),
@@ -246,10 +371,20 @@ def plot(
 def animate(
     run_dir: Path = typer.Argument(..., help="A finished run folder."),
     stage: str | None = typer.Option(None, "--stage", help="Stage (default: the last)."),
-    pass_no: int | None = typer.Option(None, "--pass", help="Pass, from 1 (default: the last)."),
-    out: Path | None = typer.Option(None, "--out", help="FILE.gif, or FILE.mp4 (needs ffmpeg)."),
+    pass_no: str | None = typer.Option(
+        None, "--pass", help="K or STAGE:K, as in plot (K from 1; default: the last)."
+    ),
+    out: Path | None = typer.Option(
+        None,
+        "--out",
+        help="The file to write: FILE.gif, or FILE.mp4 (needs ffmpeg) "
+        "\\[default: RUN/plots/<stage>_p<K>.gif].",
+    ),
     fps: int = typer.Option(20, "--fps", help="Frames per second."),
     frames: int = typer.Option(120, "--frames", help="At most this many frames (subsampled)."),
+    dpi: int = typer.Option(
+        72, "--dpi", help="Frame resolution: pixels per inch of a 5.5-inch-wide frame (20-600)."
+    ),
 ) -> None:
     """Animate one pass of a run (GIF; MP4 when ffmpeg is on PATH and FILE ends in .mp4)."""
     # lazy: matplotlib: ~0.7 s of start-up
@@ -258,9 +393,15 @@ def animate(
     # lazy: matplotlib: ~0.7 s of start-up
     from colornav.plotting.runs import PlotError
 
+    k: int | None = None
+    if pass_no is not None:
+        ((named, k),) = _parse_pass([pass_no])
+        if named is not None and stage is not None and named != stage:
+            _fail(f"--pass {pass_no}: names stage '{named}' but --stage is '{stage}'")
+        stage = named if named is not None else stage
     with _expected_errors():
         try:
-            path = animate_pass(run_dir, stage, pass_no, out, fps=fps, max_frames=frames)
+            path = animate_pass(run_dir, stage, k, out, fps=fps, max_frames=frames, dpi=dpi)
         except PlotError as exc:
             _fail(str(exc))
     typer.echo(str(path))
@@ -272,6 +413,7 @@ def register(app: typer.Typer) -> None:
         ("train", train),
         ("resume", resume),
         ("eval", eval_cmd),
+        ("compare", compare_cmd),
         ("plot", plot),
         ("animate", animate),
     ]

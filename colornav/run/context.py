@@ -140,7 +140,8 @@ class Run:
     record: PassRecord | None = None
     world_state: dict[str, Any] | None = None  # restored world state for the open pass
     stop: StopFlag = field(default_factory=StopFlag)
-    progress: Any = None  # a rich Progress, or None
+    progress: Any = None  # a colornav.run.progress report, or None
+    board: Any = None  # a colornav.run.board.Board (train --tensorboard), or None
 
     @classmethod
     def open(
@@ -168,7 +169,11 @@ class Run:
             world_rng=rngs[1],
             checkpoint_every=checkpoint_every,
             window_size=window_size,
-            metrics=rundir.CsvLog(run_dir / rundir.METRICS, rundir.METRICS_COLUMNS),
+            # the class columns, unless a run folder written before them is resumed
+            metrics=rundir.CsvLog(
+                run_dir / rundir.METRICS,
+                rundir.metrics_columns(list(scenario.classes), run_dir / rundir.METRICS),
+            ),
             events=rundir.CsvLog(run_dir / rundir.EVENTS, rundir.EVENTS_COLUMNS),
         )
 
@@ -190,6 +195,8 @@ class Run:
             "trajectory_bytes": self.record.sync() if self.record is not None else None,
             "window": self.window.scalars(),
             "pass": self.pass_tally.scalars(),
+            "window_classes": self.window.class_state(),
+            "pass_classes": self.pass_tally.class_state(),
         }
         arrays: dict[str, np.ndarray] = {
             "run/format": np.array(FORMAT),
@@ -254,18 +261,20 @@ class Run:
 
     def metrics_row(self, kind: str, stage: StageSpec, tally: Tally, targets_left: int) -> None:
         c = self.cursor
-        self.metrics.write(
-            {
-                "kind": kind,
-                "stage": stage.name,
-                "stage_index": c.stage_index,
-                "pass": c.pass_no,
-                "global_iteration": c.global_iteration,
-                "iteration": c.iteration,
-                **tally.row(),
-                "targets_left": targets_left,
-            }
-        )
+        row = {
+            "kind": kind,
+            "stage": stage.name,
+            "stage_index": c.stage_index,
+            "pass": c.pass_no,
+            "global_iteration": c.global_iteration,
+            "iteration": c.iteration,
+            **tally.row(),
+            "targets_left": targets_left,
+            **tally.class_row(list(self.scenario.classes)),
+        }
+        self.metrics.write(row)
+        if self.board is not None:
+            self.board.row(row)
 
 
 @contextmanager
@@ -350,8 +359,12 @@ def rebuild(run_dir: Path) -> Run:
     cuts = [(metrics_path, *state["logs"]["metrics"]), (events_path, *state["logs"]["events"])]
     try:
         cursor = Cursor(**state["cursor"])
-        window = Tally.restore(state["window"], ck.arrays["run/window/cells"])
-        pass_tally = Tally.restore(state["pass"], ck.arrays["run/pass/cells"])
+        window = Tally.restore(
+            state["window"], ck.arrays["run/window/cells"], state.get("window_classes")
+        )
+        pass_tally = Tally.restore(
+            state["pass"], ck.arrays["run/pass/cells"], state.get("pass_classes")
+        )
         if cursor.pass_open:
             stage = scenario.curriculum[cursor.stage_index]
             new_world(stage, scenario).set_state(world_state(ck))  # refuses another world's
