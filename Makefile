@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: venv test lint format demo bench bench-memory bench-reproduce reproduce reliability long-run clean
+.PHONY: venv test lint format demo bench bench-memory bench-reproduce reproduce audit sensitivity reliability long-run clean
 
 venv: $(STAMP)
 
@@ -56,6 +56,17 @@ bench-reproduce: $(STAMP)
 # The paper's claims over 20 seeds (resumable: a rerun skips finished jobs).
 reproduce: $(STAMP)
 	$(BIN)/colornav reproduce --out results/reproduce
+
+# Decision audit (issue 15, item 6): each decision D1-D32 left out of the default and added alone
+# to the literal preset, 6 tuning seeds (resumable; SEEDS=confirmation for the reported run).
+SEEDS ?= 6
+audit: $(STAMP)
+	$(BIN)/colornav audit --seeds $(SEEDS) --out results/audit
+
+# Sensitivity (issue 15, item 7): one-at-a-time +-50% over 10 seeds and a 50-point Latin
+# hypercube x 10 seeds (730 jobs; resumable). QUICK=--quick for the smoke-test size.
+sensitivity: $(STAMP)
+	$(BIN)/colornav sensitivity $(QUICK) --out results/sensitivity
 
 # The reliability tests at full size (3000 fuzzed scenarios, 100 SIGKILL points, ...); their
 # figures go to results/reliability/figures.jsonl (docs/reliability.md quotes them).

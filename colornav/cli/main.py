@@ -12,7 +12,7 @@ import typer
 
 from colornav import __version__
 from colornav.brain.params import preset_params
-from colornav.cli import baselines, runs
+from colornav.cli import baselines, runs, studies
 from colornav.cli.sweeps import run_plot_sweep, run_sweep
 from colornav.run.training import command_line
 from colornav.scenario import ScenarioError, load_scenario, parse_override
@@ -43,6 +43,7 @@ def _main(
 
 runs.register(app)  # train, resume, eval, plot, animate
 baselines.register(app)  # baseline, plot-baselines (issue 8)
+studies.register(app)  # audit, sensitivity (issue 15)
 
 
 def fail(message: str, code: int = 2) -> None:

@@ -70,6 +70,9 @@ class Variant:
     )
     # a test "role:stage" restricts that test to one stage of its scenario
     test_stage: dict[str, str] = field(default_factory=dict)
+    # robot-block overrides ("radius", "sensors.range") applied to every training and test
+    # scenario (the sensitivity analysis; empty: the scenarios' own robot)
+    robot: dict[str, Any] = field(default_factory=dict)
 
 
 def variants(
@@ -108,13 +111,17 @@ def variants(
 
 
 def _scenario_text(
-    path: Path, repeats: dict[str, int] | None, scale: float, stage: str | None
+    path: Path,
+    repeats: dict[str, int] | None,
+    scale: float,
+    stage: str | None,
+    robot: dict[str, Any] | None = None,
 ) -> str:
-    """The resolved scenario with the given repeats (None: every stage once), scaled lengths
-    and optionally only one stage."""
+    """The resolved scenario with the given repeats (None: every stage once), scaled lengths,
+    optionally only one stage and robot-block overrides."""
 
     s = load_scenario(path)
-    over: dict[str, Any] = {}
+    over: dict[str, Any] = {f"robot.{k}": v for k, v in (robot or {}).items()}
     for i, st in enumerate(s.curriculum):
         if repeats is None or st.name in repeats:
             over[f"curriculum[{i}].repeat"] = 1 if repeats is None else repeats[st.name]
@@ -136,24 +143,28 @@ def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[s
 
     block = dict(v.brain)
     resolved = preset_params(str(block.pop("preset", "default")), **block).model_dump()
-    return {
+    spec: dict[str, Any] = {
         "variant": v.name,
         "label": v.label,
         "brain": v.brain,
         # The resolved parameters are part of the job's identity: a changed default must not
         # reuse jobs computed with the old one.
         "brain_resolved": resolved,
-        "train": [_scenario_text(scenarios / f, v.repeats, scale, None) for f in v.train],
+        "train": [_scenario_text(scenarios / f, v.repeats, scale, None, v.robot) for f in v.train],
         "tests": {
             role: _scenario_text(
                 scenarios / f,
                 None,  # tests: one pass per stage (with learning off, passes are identical)
                 scale if role != "spatial" else 1.0,
                 v.test_stage.get(role),
+                v.robot,
             )
             for role, f in v.tests.items()
         },
     }
+    if v.robot:  # only then: the reproduction's own job ids stay as they were
+        spec["robot"] = dict(v.robot)
+    return spec
 
 
 def make_jobs(vs: list[Variant], seeds: list[int], out: Path, quick: bool) -> list[Job]:
