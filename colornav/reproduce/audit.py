@@ -42,6 +42,7 @@ from colornav.reproduce.outcomes import (
     json_safe,
     paired,
     run_variants,
+    same_behaviour,
     series,
     write_run_files,
 )
@@ -94,7 +95,12 @@ DECISIONS: tuple[Decision, ...] = (
     Decision("D31", "surprise-gated learning (off by default)", (), False),
     Decision("D32", "heterosynaptic depression of u (off by default)", (), False),
 )
-DIRECTIONS = ("left_out", "added")  # left out of the default / added alone to literal
+DIRECTIONS = ("left_out", "added")
+QUIET = (
+    "identical behaviour",
+    "identical outcomes",
+    "none detected",
+)  # candidates to drop  # left out of the default / added alone to literal
 
 
 def field_map() -> dict[str, str]:
@@ -164,11 +170,13 @@ def select(only: str | None) -> list[Decision]:
     return [known[i] for i in ids]
 
 
-def _verdict(cmp: dict[str, dict[str, Paired]]) -> str:
+def _verdict(cmp: dict[str, dict[str, Paired]], same: dict[str, bool]) -> str:
     if not cmp:
         return "not auditable"
+    if all(same.values()):
+        return "identical behaviour"  # every pass of every seed, not only the outcomes
     if all(p.identical for per in cmp.values() for p in per.values()):
-        return "identical"
+        return "identical outcomes"
     hits = sorted({o for per in cmp.values() for o, p in per.items() if detected(p)})
     return "effect: " + ", ".join(hits) if hits else "none detected"
 
@@ -208,9 +216,11 @@ def audit(
     rows: list[dict[str, Any]] = []
     for d in which:
         cmp: dict[str, dict[str, Paired]] = {}
+        same: dict[str, bool] = {}
         for direction in toggles(d):
             base = "literal" if direction == "added" else "main"
             mine = table.get(f"audit-{d.id}-{direction}", {})
+            same[direction] = same_behaviour(table.get(base, {}), mine, seed_list)
             cmp[direction] = {
                 o: paired(series(table.get(base, {}), seed_list, o), series(mine, seed_list, o))
                 for o in NAMES
@@ -221,7 +231,8 @@ def audit(
                 "title": d.title,
                 "fields": list(d.fields),
                 "mechanism": d.mechanism,
-                "verdict": _verdict(cmp),
+                "verdict": _verdict(cmp, same),
+                "identical_behaviour": same,
                 "comparisons": {
                     k: {o: p._asdict() for o, p in per.items()} for k, per in cmp.items()
                 },
@@ -273,7 +284,8 @@ def audit_markdown(data: dict[str, Any]) -> str:
         f"Seeds: {data['seed_set']} ({len(seeds)} seeds: {', '.join(map(str, seeds))})"
         + ("; **quick mode** (stages at a tenth of their length)" if data["quick"] else "")
         + f". {data['computed_jobs']} of {data['jobs']} jobs computed now, "
-        f"{data['wall_s']:.0f} s wall.",
+        f"{data['wall_s']:.0f} s wall; median CPU per job "
+        f"{fmt(data.get('cpu_s_per_job_median', float('nan')))} s.",
         "",
         "Each cell: the median over seeds of the per-seed difference (toggled brain minus its "
         "baseline) with its 95% percentile bootstrap interval and the Wilcoxon signed-rank p; "
@@ -306,7 +318,7 @@ def audit_markdown(data: dict[str, Any]) -> str:
             lines.append(
                 f"- `{name}`: " + "; ".join(f"{o['label']} {fmt(med[o['name']])}" for o in outs)
             )
-    none = [r for r in data["decisions"] if r["verdict"] in ("identical", "none detected")]
+    none = [r for r in data["decisions"] if r["verdict"] in QUIET]
     na = [r for r in data["decisions"] if r["verdict"] == "not auditable"]
     lines += [
         "",

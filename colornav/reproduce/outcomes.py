@@ -21,6 +21,8 @@ difference with its percentile bootstrap interval (`scipy.stats.bootstrap`, seed
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 import os
 import warnings
@@ -89,6 +91,16 @@ def outcomes(record: dict[str, Any]) -> dict[str, float]:
         ]
         out["nearest_first"] = float(np.mean(hits))
     return out
+
+
+DIGEST = "behaviour_sha256"  # per seed beside the outcomes: see behaviour_digest
+
+
+def behaviour_digest(record: dict[str, Any]) -> str:
+    """SHA-256 of everything a job measured (every pass's counts, captures and test rows; not
+    its timing or name): two brains with the same digest behaved identically in every pass."""
+    text = json.dumps({"train": record["train"], "tests": record["tests"]}, sort_keys=True)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
 class Paired(NamedTuple):
@@ -161,7 +173,7 @@ class Sweep(NamedTuple):
 
 def run_variants(
     vs: Sequence[Variant], seeds: list[int], out: Path, quick: bool, how: Sweep
-) -> tuple[dict[str, dict[int, dict[str, float]]], dict[str, Any]]:
+) -> tuple[dict[str, dict[int, dict[str, Any]]], dict[str, Any]]:
     """Run (or reuse) every (variant, seed) as a reproduce job in `out/runs/`; return
     ({variant: {seed: outcomes}}, {"jobs", "computed_jobs", "failed"})."""
     jobs = make_jobs(list(vs), seeds, out, quick)
@@ -173,19 +185,33 @@ def run_variants(
         fn=run_reproduce_job,
     )
     records = read_records(jobs)
-    table = {name: {int(r["seed"]): outcomes(r) for r in recs} for name, recs in records.items()}
+    table = {
+        name: {int(r["seed"]): {**outcomes(r), DIGEST: behaviour_digest(r)} for r in recs}
+        for name, recs in records.items()
+    }
     failed = [f"{r['job']['job_id']}: {r.get('error')}" for r in results if r["status"] != "ok"]
+    # the jobs' own CPU seconds (records since cpu_s was added): what sizes a full run
+    cpu = [float(r["cpu_s"]) for recs in records.values() for r in recs if "cpu_s" in r]
     info = {
         "jobs": len(jobs),
         "computed_jobs": sum(1 for r in results if not r.get("reused")),
         "failed": failed,
+        "cpu_s_measured_jobs": len(cpu),
+        "cpu_s_per_job_median": float(np.median(cpu)) if cpu else math.nan,
     }
     return table, info
 
 
-def series(table: dict[int, dict[str, float]], seeds: list[int], name: str) -> list[float]:
+def series(table: dict[int, dict[str, Any]], seeds: list[int], name: str) -> list[float]:
     """One outcome over `seeds` (NaN for a seed whose job did not finish)."""
-    return [table.get(s, {}).get(name, math.nan) for s in seeds]
+    return [float(table.get(s, {}).get(name, math.nan)) for s in seeds]
+
+
+def same_behaviour(
+    a: dict[int, dict[str, Any]], b: dict[int, dict[str, Any]], seeds: list[int]
+) -> bool:
+    """Every seed finished in both and behaved identically (`behaviour_digest`)."""
+    return all(s in a and s in b and a[s][DIGEST] == b[s][DIGEST] for s in seeds)
 
 
 def write_run_files(out: Path, command: str, config: dict[str, Any]) -> None:

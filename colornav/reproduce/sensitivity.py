@@ -234,6 +234,10 @@ def sensitivity(
         "jobs": info_oat.get("jobs", 0) + info_lhs.get("jobs", 0),
         "computed_jobs": info_oat.get("computed_jobs", 0) + info_lhs.get("computed_jobs", 0),
         "failed": info_oat.get("failed", []) + info_lhs.get("failed", []),
+        "cpu_s_per_job_median": {
+            "oat": info_oat.get("cpu_s_per_job_median", math.nan),
+            "lhs": info_lhs.get("cpu_s_per_job_median", math.nan),
+        },
     }
     atomic.atomic_write_json(out / "sensitivity.json", json_safe(data))
     atomic.atomic_write_text(out / "oat.csv", _csv(oat_rows))
@@ -256,7 +260,7 @@ def _select(factors: str | None) -> list[str]:
 
 
 def _spearman(
-    pts: list[dict[str, float]], lhs: dict[str, dict[int, dict[str, float]]], seeds: list[int]
+    pts: list[dict[str, float]], lhs: dict[str, dict[int, dict[str, Any]]], seeds: list[int]
 ) -> dict[str, dict[str, dict[str, float]]]:
     """{factor: {outcome: {rho, p}}} over the points' per-point median outcomes."""
     if len(pts) < 3:

@@ -208,9 +208,10 @@ def run_reproduce_job(job: Job) -> dict[str, Any]:
     tmp = Path(job.out_dir) / RUNS / TMP / f"{job.job_id}-{uuid.uuid4().hex[:8]}"
     tmp.mkdir(parents=True)
     try:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         rec = run_protocol(protocol, job.seed, tmp, lambda *_: first_seed)
         rec["wall_s"] = time.perf_counter() - t0
+        rec["cpu_s"] = time.process_time() - c0  # the job's own CPU: sizes runs on a busy host
         rec["variant"] = spec["variant"]
         rec["seed"] = job.seed
         rec["job_id"] = job.job_id
