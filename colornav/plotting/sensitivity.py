@@ -3,7 +3,8 @@
 One panel per outcome; one row per factor, the factor with the largest effect on top. Each row
 has two bars from 0: the median per-seed difference from the default brain with the factor at
 its low end (-50%) and at its high end (+50%), each with its 95% bootstrap interval as an error
-bar. A bar drawn solid has an interval that excludes 0; hatched: one that covers 0.
+bar. A bar drawn solid has an interval that excludes 0 (over 3 or more seeds, as
+`colornav.reproduce.outcomes.detected`); hatched: not.
 """
 
 from __future__ import annotations
@@ -51,7 +52,7 @@ def draw_tornado(data: dict[str, Any], stem: Path) -> list[Path]:
                 r = rows.get((name, lv, o))
                 if r is None or not math.isfinite(r["diff"]):
                     continue
-                hit = r["ci_low"] > 0 or r["ci_high"] < 0
+                hit = r["n"] >= 3 and (r["ci_low"] > 0 or r["ci_high"] < 0)
                 yy = y + (0.2 if j == 0 else -0.2)
                 ax.barh(
                     yy,
@@ -84,7 +85,7 @@ def draw_tornado(data: dict[str, Any], stem: Path) -> list[Path]:
     n = len(data["oat_seeds"])
     fig.suptitle(
         f"One at a time, {n} seeds: median per-seed difference, 95% bootstrap CI "
-        "(solid: the CI excludes 0)",
+        "(solid: the CI excludes 0, >= 3 seeds)",
         fontsize=8,
     )
     if handles:

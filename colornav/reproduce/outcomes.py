@@ -43,6 +43,7 @@ from colornav.sweep import run_jobs
 RESAMPLES = 4000
 BOOT_SEED = 20240605  # the protocol's bootstrap seed: same values, same interval
 CONFIDENCE = 0.95
+MIN_SEEDS = 3  # pairs needed before an interval can call an effect
 
 
 @dataclass(frozen=True)
@@ -155,9 +156,10 @@ def detected(p: Paired) -> bool:
 
     By the interval, as the reproduction's verdicts. The signed-rank p is reported beside it
     and not required: with n seeds its smallest two-sided value is 2 / 2^n (0.125 at 4 seeds,
-    0.031 at 6), so below 6 seeds no p could reach 0.05 whatever the effect.
+    0.031 at 6), so below 6 seeds no p could reach 0.05 whatever the effect. Fewer than
+    `MIN_SEEDS` pairs decide nothing (the interval of one or two values is no interval).
     """
-    return p.n > 0 and (p.ci_low > 0 or p.ci_high < 0)
+    return p.n >= MIN_SEEDS and (p.ci_low > 0 or p.ci_high < 0)
 
 
 # --------------------------------------------------------------------------- running variants

@@ -73,6 +73,7 @@ def test_paired_by_hand() -> None:
     p6 = paired([0] * 6, [1, 2, 3, 4, 5, 6])
     assert p6.p == pytest.approx(2 / 64) and detected(p6)
     assert p6.diff == 3.5 and p6.ci_low <= 3.5 <= p6.ci_high and p6.ci_low >= 1
+    assert not detected(paired([0.0, 0.0], [1.0, 2.0]))  # two seeds decide nothing
     same = paired([1.0, 2.0], [1.0, 2.0])
     assert same.identical and same.p == 1.0 and same.diff == 0.0
     # a NaN seed is left out of the pairs, and then the series are not called identical
