@@ -322,7 +322,8 @@ def audit_markdown(data: dict[str, Any]) -> str:
     na = [r for r in data["decisions"] if r["verdict"] == "not auditable"]
     lines += [
         "",
-        "**Candidates to drop** (no detectable effect in either direction on these seeds): "
+        "**Candidates to drop** (no interval excludes 0, on these four outcomes, in either "
+        "direction, on these seeds; check the claims they were adopted for first): "
         + (", ".join(f"{r['id']} ({r['verdict']})" for r in none) or "none"),
         "",
         "**Not auditable** (no field of their own, or the same value in both presets): "
