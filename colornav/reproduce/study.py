@@ -78,6 +78,9 @@ class Variant:
     agent: str = "brain"
     # a test role -> (training scenario whose hues it takes, swapped?) (hueworld.recolour)
     recolour: dict[str, tuple[str, bool]] = field(default_factory=dict)
+    # robot-block overrides ("radius", "sensors.range") applied to every training and test
+    # scenario (the sensitivity analysis; empty: the scenarios' own robot)
+    robot: dict[str, Any] = field(default_factory=dict)
 
 
 def variants(
@@ -122,13 +125,17 @@ def variants(
 
 
 def _scenario_text(
-    path: Path, repeats: dict[str, int] | None, scale: float, stage: str | None
+    path: Path,
+    repeats: dict[str, int] | None,
+    scale: float,
+    stage: str | None,
+    robot: dict[str, Any] | None = None,
 ) -> str:
-    """The resolved scenario with the given repeats (None: every stage once), scaled lengths
-    and optionally only one stage."""
+    """The resolved scenario with the given repeats (None: every stage once), scaled lengths,
+    optionally only one stage and robot-block overrides."""
 
     s = load_scenario(path)
-    over: dict[str, Any] = {}
+    over: dict[str, Any] = {f"robot.{k}": v for k, v in (robot or {}).items()}
     for i, st in enumerate(s.curriculum):
         if repeats is None or st.name in repeats:
             over[f"curriculum[{i}].repeat"] = 1 if repeats is None else repeats[st.name]
@@ -157,7 +164,7 @@ def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[s
         # The resolved parameters are part of the job's identity: a changed default must not
         # reuse jobs computed with the old one.
         "brain_resolved": resolved,
-        "train": [_scenario_text(scenarios / f, v.repeats, scale, None) for f in v.train],
+        "train": [_scenario_text(scenarios / f, v.repeats, scale, None, v.robot) for f in v.train],
         "tests": {
             role: _scenario_text(
                 scenarios / f,
@@ -166,6 +173,7 @@ def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[s
                 {} if role == LIFELONG else None,
                 scale if role != "spatial" else 1.0,
                 v.test_stage.get(role),
+                v.robot,
             )
             for role, f in v.tests.items()
         },
@@ -186,6 +194,8 @@ def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[s
         test = parse_scenario(out["tests"][role], f"reproduce:{v.name}:{role}")
         recoloured = recolour(test, load_scenario(scenarios / source), swap)
         out["tests"][role] = dump_scenario_yaml(recoloured)
+    if v.robot:  # only then: the reproduction's own job ids stay as they were
+        out["robot"] = dict(v.robot)
     return out
 
 
@@ -235,9 +245,10 @@ def run_reproduce_job(job: Job) -> dict[str, Any]:
     tmp = Path(job.out_dir) / RUNS / TMP / f"{job.job_id}-{uuid.uuid4().hex[:8]}"
     tmp.mkdir(parents=True)
     try:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         rec = run_protocol(protocol, job.seed, tmp, lambda *_: keep_traj)
         rec["wall_s"] = time.perf_counter() - t0
+        rec["cpu_s"] = time.process_time() - c0  # the job's own CPU: sizes runs on a busy host
         rec["variant"] = spec["variant"]
         rec["seed"] = job.seed
         rec["job_id"] = job.job_id
