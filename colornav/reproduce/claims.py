@@ -468,9 +468,11 @@ def seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
     m: dict[str, Any] = {
         "first_pass_collisions_per_1000": c_first,
         "last_pass_collisions_per_1000": c_last,
+        # no collision in the first pass leaves no fall to show: 1 (no learning shown), not 0
+        # (a reactive avoider that never collides passed claim 1a as 0/0 = 0; issue 15, D42)
         "last_over_first": (c_last / c_first)
         if c_first > 0
-        else (0.0 if c_last == 0 else math.inf),
+        else (1.0 if c_last == 0 else math.inf),
         "first_pass_coverage": first["cells_visited"] / max(first["free_cells"], 1),
         "last_pass_coverage": last["cells_visited"] / max(last["free_cells"], 1),
         "corridor_collisions_per_1000": [_rate(p["collisions"], p["iterations"]) for p in corridor],

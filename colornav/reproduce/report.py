@@ -175,7 +175,7 @@ def _section(c: Claim, figs: dict[str, Any], seeds: int) -> list[str]:
         )
     else:
         verdict = good if c.passed else bad
-    if any(n.verdict == "pass" for n in c.nulls):
+    if null_passes(c):
         verdict += (
             "; but a null that lacks the ability meets the threshold too, so the metric does "
             "not measure the named ability"
@@ -192,6 +192,17 @@ def _section(c: Claim, figs: dict[str, Any], seeds: int) -> list[str]:
             "",
         ]
     return lines
+
+
+def null_passes(c: Claim) -> bool:
+    """Whether a null meets the claim's threshold: the metric cannot tell the ability apart.
+
+    Not for an ablation claim (the intact `main` brain is among its references): it passes when
+    the ability is gone, so a null passing it is the expected reading of chance.
+    """
+    if any(r.name == "main" for r in c.references):
+        return False
+    return any(n.verdict == "pass" for n in c.nulls)
 
 
 def write_report(
@@ -212,7 +223,7 @@ def write_report(
         atomic.atomic_write_json(out / "claims_literal.json", claims_json(claims["literal"], meta))
     main = claims["main"]
     counts = {v: sum(c.verdict == v for c in main) for v in ("pass", "inconclusive", "fail")}
-    broken = [c.id for c in main if any(n.verdict == "pass" for n in c.nulls)]
+    broken = [c.id for c in main if null_passes(c)]
     proto = meta.get("protocol") or {}
     lines = [
         "# colornav reproduction report",

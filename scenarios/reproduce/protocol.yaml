@@ -237,7 +237,10 @@ claims:
     test: training
     threshold: 2.0
     direction: "<="
-    nulls: [literal, random, avoider]
+    # the hue-blind avoider avoids by construction: it has this claim's ability (avoidance,
+    # not its learning, which 1a and the heldout-learning claims test): a reference (D42)
+    nulls: [literal, random]
+    references: [avoider]
   - id: "1c"
     group: "1"
     paper: *paper1
@@ -255,7 +258,10 @@ claims:
     test: training
     threshold: 0.6
     direction: ">="
-    nulls: [literal, no-colour, random, avoider]
+    # the hue-blind avoider avoids by construction: it has this claim's ability (avoidance,
+    # not its learning, which 1a and the heldout-learning claims test): a reference (D42)
+    nulls: [literal, no-colour, random]
+    references: [avoider]
   - id: "2"
     group: "2"
     paper: >-
@@ -274,7 +280,10 @@ claims:
     test: transfer
     threshold: 0.5
     direction: "<="
-    nulls: [literal, random, avoider]
+    # the hue-blind avoider avoids by construction: it has this claim's ability (avoidance,
+    # not its learning, which 1a and the heldout-learning claims test): a reference (D42)
+    nulls: [literal, random]
+    references: [avoider]
   - id: "3a"
     group: "3"
     paper: &paper3 >-
@@ -526,7 +535,10 @@ claims:
     test: heldout
     threshold: 0.5
     direction: "<="
-    nulls: [literal, random, avoider]
+    # the hue-blind avoider avoids by construction: it has this claim's ability (avoidance,
+    # not its learning, which 1a and the heldout-learning claims test): a reference (D42)
+    nulls: [literal, random]
+    references: [avoider]
   - id: "heldout-seeking"
     group: "heldout"
     paper: *paperH

@@ -16,6 +16,8 @@ from colornav.reproduce.claims import (
     FAIL,
     INCONCLUSIVE,
     PASS,
+    Claim,
+    Null,
     Resampling,
     bootstrap,
     discrimination_ratio,
@@ -569,3 +571,27 @@ def test_a_null_without_the_events_is_shown_not_measurable() -> None:
     assert math.isnan(n.value) and n.verdict == INCONCLUSIVE
     assert n.public()["value"] is None and n.test == ""
     assert [n.name for n in c.nulls] == ["no-colour"]  # corridors-only was not run: left out
+
+
+def test_last_over_first_shows_no_learning_without_first_pass_collisions() -> None:
+    # a brain (or the reactive avoider) that never collides in the first corridor pass has no
+    # fall to show: 1 (no learning shown), not 0/0 = 0 (which passed claim 1a; D42)
+    rec = _record()
+    for p in rec["train"][:3]:
+        p["collisions"] = 0
+    assert seed_metrics(rec)["last_over_first"] == 1.0
+    rec["train"][2]["collisions"] = 4  # none first, some last: worse without bound
+    assert seed_metrics(rec)["last_over_first"] == math.inf
+
+
+def test_a_null_passing_flags_the_metric_except_in_an_ablation_claim() -> None:
+    from colornav.reproduce.report import null_passes
+
+    passing = Null("avoider", "a", 0.0, 0.0, 0.0, PASS, [0.0])
+    intact = Null("main", "m", 1.0, 1.0, 1.0, FAIL, [1.0])
+    c = Claim("1a", "s", "m", 0.1, 0.0, 0.2, 0.25, PASS, "<=", [0.1], nulls=[passing])
+    assert null_passes(c)
+    c.references = [Null("avoider", "a", 0.0, 0.0, 0.0, PASS, [0.0])]  # a reference: still
+    assert null_passes(c)
+    c.references = [intact]  # an ablation claim (the intact brain beside it): chance expected
+    assert not null_passes(c)
