@@ -499,9 +499,7 @@ def apply(
             cb.rate[cb.pi[i]] = 0.0  # these columns took their (9) step in PI learning
         compiled.map_update(st.pi_w, b.x_d, wr.h, cb.rate, b.pi_win)
     if ipar[cq.I_KEEP_PREV] != 0:
-        for i in range(distance.size):
-            st.prev_distance[i] = distance[i]
-            st.prev_hue[i] = hue[i]
+        cq.keep_previous(st, distance, hue)
     return OK
 
 

@@ -317,10 +317,16 @@ def quiet_core(
     if ipar[I_MAP] != 0:
         compiled.map_update(st.pi_w, b.x_d, wr.h, wr.map_rate, b.pi_win)  # (9) at pi_map_rate
     if ipar[I_KEEP_PREV] != 0:
-        for i in range(distance.size):
-            st.prev_distance[i] = distance[i]
-            st.prev_hue[i] = hue[i]
+        keep_previous(st, distance, hue)
     return turn
+
+
+@jit_inline
+def keep_previous(st: Any, distance: FloatArray, hue: FloatArray) -> None:
+    """The observation kept for the next contact's lesson (capture_input: previous)."""
+    for i in range(distance.size):
+        st.prev_distance[i] = distance[i]
+        st.prev_hue[i] = hue[i]
 
 
 @jit

@@ -111,39 +111,29 @@ def gallery_figures(
         return figs
     train = {s.name: s for s in (parse_scenario(t, "train") for t in spec["train"])}
     order = ", ".join(str(r["seed"]) for r in picked)
-    items = []
+    corridors = []
     for r in picked:
         p = _corridor_passes(r)[-1]
         sc = train[p["scenario"]]
         tr = _traj(out, r["job_id"], f"train_{sc.name}_{p['stage']}_p{p['pass']}")
         if tr is not None:
-            items.append((sc, sc.stage(p["stage"]), tr, f"seed {r['seed']}, {p['stage']}"))
-    if items:
-        path = _panels(
-            out,
-            items,
-            f"Last corridor pass of {len(picked)} seeds, best to worst (seeds {order})",
-            out / FIGURES / "gallery_corridors.png",
-            3,
-        )
-        figs["gallery-corridors"] = str(path.relative_to(out))
+            corridors.append((sc, sc.stage(p["stage"]), tr, f"seed {r['seed']}, {p['stage']}"))
+    targets = []
     if "targets" in spec["tests"]:
         sc = parse_scenario(spec["tests"]["targets"], "targets")
-        items = []
         for r in picked:
             for st in sc.curriculum:
                 tr = _traj(out, r["job_id"], f"targets_trained_{st.name}")
                 if tr is not None:
-                    items.append((sc, st, tr, f"seed {r['seed']}, {st.name}"))
+                    targets.append((sc, st, tr, f"seed {r['seed']}, {st.name}"))
+    for key, items, what in (
+        ("corridors", corridors, f"Last corridor pass of {len(picked)} seeds, best to worst"),
+        ("targets", targets, f"Targets test (learning off) of the same {len(picked)} seeds"),
+    ):
         if items:
-            path = _panels(
-                out,
-                items,
-                f"Targets test (learning off) of the same {len(picked)} seeds (seeds {order})",
-                out / FIGURES / "gallery_targets.png",
-                3,
-            )
-            figs["gallery-targets"] = str(path.relative_to(out))
+            title = f"{what} (seeds {order})"
+            path = _panels(out, items, title, out / FIGURES / f"gallery_{key}.png", 3)
+            figs[f"gallery-{key}"] = str(path.relative_to(out))
     return figs
 
 

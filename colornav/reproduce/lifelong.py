@@ -137,33 +137,16 @@ def brain_pass(brain: Brain, learn: bool) -> PassFn:
     return fn
 
 
-def random_pass(rng: np.random.Generator) -> PassFn:
-    """A pass of the uniform random-turn walk."""
-
-    def fn(world: World, n: int) -> Events:
-        world.reset()
-        coll, capt = [], []
-        for t in range(n):
-            s = world.step(float(rng.uniform(-world.max_turn, world.max_turn)))
-            if s.collision:
-                coll.append(t)
-            if s.captured >= 0:
-                capt.append(t)
-        return coll, capt
-
-    return fn
-
-
-def braitenberg_pass(agent: BraitenbergAgent) -> PassFn:
-    """A pass of the reactive reference (it reads the last step's contact, 0 after a reset)."""
+def stepped_pass(turn: Callable[[World, int, int], float]) -> PassFn:
+    """A pass of an agent stepped from Python: `turn(world, sensor, behaviour)` gives each
+    iteration's turn from the world and the last step's contact (-1 and 0 after a reset)."""
 
     def fn(world: World, n: int) -> Events:
         world.reset()
         coll, capt = [], []
         sensor, behaviour = -1, 0
         for t in range(n):
-            obs = world.sense()
-            s = world.step(agent.turn(obs.distance, obs.hue, sensor, behaviour))
+            s = world.step(turn(world, sensor, behaviour))
             sensor, behaviour = s.contact_sensor, s.behaviour
             if s.collision:
                 coll.append(t)
@@ -172,6 +155,21 @@ def braitenberg_pass(agent: BraitenbergAgent) -> PassFn:
         return coll, capt
 
     return fn
+
+
+def random_pass(rng: np.random.Generator) -> PassFn:
+    """A pass of the uniform random-turn walk."""
+    return stepped_pass(lambda w, _s, _b: float(rng.uniform(-w.max_turn, w.max_turn)))
+
+
+def braitenberg_pass(agent: BraitenbergAgent) -> PassFn:
+    """A pass of the reactive reference (it reads the last step's contact)."""
+
+    def turn(world: World, sensor: int, behaviour: int) -> float:
+        obs = world.sense()
+        return agent.turn(obs.distance, obs.hue, sensor, behaviour)
+
+    return stepped_pass(turn)
 
 
 # The Braitenberg reference depends on the world only (not on the seed): one curve per process.
