@@ -335,7 +335,9 @@ def stage_problems(
     known = sorted(classes) if classes is not None else []
 
     def unknown_class(name: str) -> str:
-        return f"unknown class '{name}'{suggest(name, known)}; defined: {', '.join(known)}"
+        # a problem line stays one readable line: a huge name (a fuzzed scalar) is cut
+        shown = name if len(name) <= 40 else name[:37] + "..."
+        return f"unknown class '{shown}'{suggest(name, known)}; defined: {', '.join(known)}"
 
     walls = stage.world.walls
     if classes is not None and walls is not None and walls not in classes:

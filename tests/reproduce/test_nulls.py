@@ -242,8 +242,12 @@ def test_every_claim_stands_beside_the_shipped_nulls_of_issue_15() -> None:
     spec = plan.spec
     by_id = {c.id: c for c in spec.claims}
     agents = {"random", "avoider"}
-    for cid in ("1a", "1b", "1c", "2", "3a", "3b", "4", "5", "5-alone"):
+    for cid in ("1a", "3a", "3b", "4", "5", "5-alone"):
         assert agents <= set(by_id[cid].nulls), cid
+    # the avoidance-level claims: the avoider has their ability (it avoids by construction), so
+    # it stands beside them as a reference, the random walk as a null (D42)
+    for cid in ("1b", "1c", "2", "heldout-avoidance"):
+        assert "random" in by_id[cid].nulls and by_id[cid].references == ["avoider"], cid
     for cid in ("3a", "3b", "4"):
         assert "hue-blind" in by_id[cid].nulls, cid
     for cid in ("3b-swapped", "4-swapped"):
