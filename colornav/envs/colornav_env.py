@@ -23,9 +23,7 @@ from colornav.scenario import Scenario, StageSpec, load_scenario
 from colornav.world.arena import Observation, StepResult, World
 
 DEFAULT_REWARD: dict[str, float] = {"capture": 1.0, "collision": -1.0, "step": 0.0}
-RENDER_WIDTH_IN = 6.0
 DRIVE_CHUNK = 4096  # iterations per Driver.run in `drive`
-RENDER_DPI = 100  # 600 pixels wide: enough to tell the objects and rays apart, cheap to draw
 
 
 def reward_weights(reward: Mapping[str, float] | None) -> dict[str, float]:
@@ -290,7 +288,9 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         return out
 
     def render(self) -> NDArray[np.uint8] | None:
-        """The scene as `colornav show` draws it, at the current pose: (H, W, 3) uint8."""
+        """The scene at the current pose as an (H, W, 3) uint8 frame, 600 pixels wide: the
+        objects, rays and robot of `colornav show`, drawn with Pillow (`colornav.envs.render`;
+        fast enough for `RecordVideo`), without its legend and axes."""
         if self.render_mode is None:
             gym.logger.warn(
                 "You are calling render method without specifying any render mode. "
@@ -299,21 +299,10 @@ class ColorNavEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             return None
         if self.world is None:
             raise RuntimeError("ColorNavEnv.render: call reset() first")
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
+        # lazy: its colours come from colornav.plotting.scene (matplotlib: ~0.7 s, once)
+        from colornav.envs.render import render_frame
 
-        # lazy: matplotlib: ~0.7 s of start-up
-        from colornav.plotting.scene import draw_scene
-
-        w, h = self.world.size
-        fig = Figure(figsize=(RENDER_WIDTH_IN, RENDER_WIDTH_IN * h / w + 0.9), dpi=RENDER_DPI)
-        canvas = FigureCanvasAgg(fig)
-        ax = fig.add_subplot()
-        title = f"{self.current_stage.name}: iteration {self.iteration}"
-        draw_scene(ax, self.world, title=title, classes=dict(self.scenario.classes))
-        fig.tight_layout()
-        canvas.draw()
-        return np.array(canvas.buffer_rgba(), dtype=np.uint8)[:, :, :3]
+        return render_frame(self.world, f"{self.current_stage.name}: iteration {self.iteration}")
 
     # -- helpers -------------------------------------------------------------------------------
     def _stage_index(self, name: str) -> int:

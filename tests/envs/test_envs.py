@@ -12,9 +12,9 @@ from gymnasium.utils.env_checker import check_env
 import colornav.envs
 from colornav.conventions import NO_HUE
 from colornav.envs import ENV_ID, ColorNavEnv
-from colornav.scenario import parse_scenario
+from colornav.scenario import load_scenario, parse_scenario
 from colornav.world.arena import StepResult
-from tests.helpers import ROOT
+from tests.helpers import ROOT, SCENARIOS
 
 TINY = ROOT / "scenarios" / "tiny.yaml"
 
@@ -263,3 +263,32 @@ def test_drive_gives_the_paper_agents_steps(two: object, source: str, steps: int
     assert np.array_equal(driven.last_observation.distance, stepped.last_observation.distance)
     for k, v in a.brain.state_dict().items():
         np.testing.assert_array_equal(v, b.brain.state_dict()[k], err_msg=k)
+
+
+def test_render_draws_objects_in_their_class_fill_and_the_robot() -> None:
+    # the Pillow frame (issue 17 item 9): an object's inside is its class's fill colour, the
+    # robot's heading half is dark, and the world's y axis points up
+    from shapely.geometry import Polygon
+
+    from colornav.envs.render import HEADER_PX, ROBOT_RGB, _rgb8, render_frame
+    from colornav.plotting.scene import fill_colour
+
+    env = ColorNavEnv(load_scenario(SCENARIOS / "corridors.yaml"), render_mode="rgb_array")
+    env.reset(seed=0)
+    world = env.world
+    assert world is not None
+    img = render_frame(world)
+    w, h = world.size
+    s = img.shape[1] / w
+    k = next(i for i, g in enumerate(world.objects.geoms) if isinstance(g, Polygon))
+    inside = world.objects.geoms[k].representative_point()
+    row = round(HEADER_PX + (h - inside.y) * s)
+    col = round(inside.x * s)
+    assert tuple(img[row, col]) == _rgb8(fill_colour(float(world.objects.hues[k])))
+    x, y, heading = world.pose
+    ahead = (
+        x + 0.5 * world.radius * np.cos(np.radians(heading)),
+        y + 0.5 * world.radius * np.sin(np.radians(heading)),
+    )
+    r, c = round(HEADER_PX + (h - ahead[1]) * s), round(ahead[0] * s)
+    assert tuple(img[r, c]) == ROBOT_RGB
