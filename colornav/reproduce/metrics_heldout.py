@@ -22,7 +22,7 @@ from __future__ import annotations
 from typing import Any
 
 from colornav.reproduce.claims import _available, _rate, _sum, ratio
-from colornav.reproduce.metrics_motion import restricted_mean, seek_speed
+from colornav.reproduce.metrics_motion import restricted_mean, seek_speed, sight_pool
 
 HELDOUT = "heldout"  # the test role of the held-out worlds
 
@@ -39,7 +39,7 @@ def heldout_seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
     out: dict[str, Any] = {}
     if all("sight_durations" in e["trained"] for e in t):
         horizon = float(t[0]["trained"]["seek_horizon"])
-        tr, co = _sights(t, "trained"), _sights(t, "control")
+        tr, co = sight_pool(t, "trained"), sight_pool(t, "control")
         out["heldout_seek_rmst_trained"] = restricted_mean(*tr, horizon)
         out["heldout_seek_rmst_control"] = restricted_mean(*co, horizon)
         out["heldout_seek_speed"] = seek_speed(tr, co, horizon)
@@ -52,10 +52,3 @@ def heldout_seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
         "heldout_capture_count_ratio": ratio(ct, cc),
         "heldout_capture_ratio": ((ct + 1.0) / at) / ((cc + 1.0) / ac),
     }
-
-
-def _sights(entries: list[dict[str, Any]], who: str) -> tuple[list[float], list[bool]]:
-    """Every target sighting of the role's stages: time to capture (or censoring), captured."""
-    d = [float(x) for e in entries for x in e[who]["sight_durations"]]
-    c = [bool(x) for e in entries for x in e[who]["sight_captured"]]
-    return d, c

@@ -293,7 +293,8 @@ def motion_row(
 # --------------------------------------------------------------------------- per seed
 
 
-def _pool(entries: Sequence[dict[str, Any]], who: str) -> tuple[list[float], list[bool]]:
+def sight_pool(entries: Sequence[dict[str, Any]], who: str) -> tuple[list[float], list[bool]]:
+    """Every target sighting of `who` over the entries: time to capture (or censoring), taken."""
     d = [float(x) for e in entries for x in e[who].get("sight_durations", [])]
     c = [bool(x) for e in entries for x in e[who].get("sight_captured", [])]
     return d, c
@@ -333,7 +334,7 @@ def motion_seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
     if "targets" in tests and any("sight_durations" in e["trained"] for e in tests["targets"]):
         t = tests["targets"]
         horizon = float(t[0]["trained"]["seek_horizon"])
-        tr, co = _pool(t, "trained"), _pool(t, "control")
+        tr, co = sight_pool(t, "trained"), sight_pool(t, "control")
         m["seek_rmst_trained"] = restricted_mean(*tr, horizon)
         m["seek_rmst_control"] = restricted_mean(*co, horizon)
         m["seek_speed"] = seek_speed(tr, co, horizon)
