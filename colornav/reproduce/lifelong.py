@@ -206,9 +206,3 @@ def run_lifelong(
         "random": stationary_curve(random_pass(rng), *args),
         "braitenberg": _braitenberg_curve(*args),
     }
-
-
-def per_1000(curve: dict[str, Any], key: str) -> list[float]:
-    """A curve's counts per 1000 iterations, bin by bin."""
-    width = curve["iterations"] / curve["bins"]
-    return [1000.0 * c / width for c in curve[key]]
