@@ -41,7 +41,7 @@ demo: $(STAMP)
 	rm -rf $(DEMO_RUN)
 	$(BIN)/colornav train scenarios/corridors.yaml --out $(DEMO_RUN) --quiet
 	$(BIN)/colornav eval --checkpoint $(DEMO_RUN) --passes 1
-	$(BIN)/colornav eval scenarios/corridors.yaml --untrained --passes 1
+	$(BIN)/colornav compare $(DEMO_RUN) --save
 	$(BIN)/colornav plot $(DEMO_RUN)
 	$(BIN)/colornav animate $(DEMO_RUN)
 

@@ -315,15 +315,25 @@ def compare_cmd(
     as_json: bool = typer.Option(
         False, "--json", help='Print {"trained", "control", "ratio"}, each in eval\'s schema.'
     ),
+    save: bool = typer.Option(
+        False,
+        "--save",
+        help="Also write RUN/compare.json (a run folder, its own scenario and seed only); "
+        "colornav plot then draws the control in the learning curves.",
+    ),
 ) -> None:
     """The trained brain beside its untrained control (same seed, same worlds), learning off,
     one pass per stage, per class; ratio = trained / control."""
-    from colornav.run.compare import compare, render_compare
+    from colornav.run.compare import compare, render_compare, save_compare
 
+    if save and (not run.is_dir() or scenario is not None or seed is not None):
+        _fail(f"compare --save: {run}: give a run folder alone (its own scenario and seed)")
     with _expected_errors():
         target = load_scenario(scenario) if scenario is not None else None
         got = load_trained(run, target, seed)
         result = compare(got.scenario, got.brain, untrained_brain(got.own, got.seed))
+        if save:
+            save_compare(run, result, got.seed)
     if as_json:
         typer.echo(json.dumps(result))
         return

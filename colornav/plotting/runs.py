@@ -3,15 +3,18 @@
 - `trajectories_<stage>.png`: chosen passes of a stage side by side, as the paper's Fig. 6/7: the
   world as it was at the end of the pass (objects in their class hues; captured targets as dashed
   outlines where they stood), the trajectory as a black line, collisions as open and captures
-  as filled marks in the colour and marker of the class hit (events.csv), the robot as a
-  semicircle at its final pose.
+  as filled marks in the colour and marker of the class hit (events.csv), the start pose as a
+  triangle pointing along the start heading, the robot as a semicircle at its final pose.
 - `learning_curves.png`: collisions and captures per 1000 iterations of every metrics window
   over the whole training (and per class, where two or more classes add to a total), stage
-  boundaries as solid lines, pass boundaries dotted.
+  boundaries as solid lines, pass boundaries dotted; where the run holds compare.json (`colornav
+  compare RUN --save`), the untrained control's rate in each stage (learning off) as a dashed
+  line across that stage.
 - `brain.png`: the learned state: AR and RR weights from each column's CI neurons, the PI
   activation potentials u, and the actuator weights.
 
-Sources: config.yaml (worlds, hues), metrics.csv, events.csv, trajectories/*.npz, checkpoint.npz.
+Sources: config.yaml (worlds, hues), metrics.csv, events.csv, trajectories/*.npz, checkpoint.npz,
+compare.json (optional).
 """
 
 from __future__ import annotations
@@ -25,8 +28,10 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
+from matplotlib.markers import MarkerStyle
 from matplotlib.patches import Patch, Wedge
 from matplotlib.patches import Polygon as PolygonPatch
+from matplotlib.transforms import Affine2D
 from shapely.geometry import Polygon
 
 from colornav.plotting.scene import ROBOT_COLOUR, draw_scene, edge_colour, fill_colour
@@ -38,6 +43,8 @@ from colornav.store.npz import load_npz
 from colornav.world.arena import World
 
 DPI = 150
+START_COLOUR = "#2ca02c"  # the start mark; its shape (a triangle) tells it from the class marks
+CONTROL_COLOUR = "0.35"  # the untrained control's dashed lines in the learning curves
 PassChoice = tuple[str | None, int]  # (stage or None = every stage, 1-based pass)
 
 
@@ -171,6 +178,18 @@ def draw_pass(
     draw_scene(ax, world, rays=False, legend=False)
     draw_captured(ax, world)
     ax.plot(traj["x"], traj["y"], color="k", lw=0.8, zorder=7)
+    # The start: a triangle pointing along the start heading (">" rotated; degrees, + = left).
+    ax.scatter(
+        traj["x"][:1],
+        traj["y"][:1],
+        s=70,
+        marker=MarkerStyle(">", transform=Affine2D().rotate_deg(float(traj["heading"][0]))),
+        facecolors=START_COLOUR,
+        edgecolors="k",
+        linewidths=0.8,
+        zorder=9,
+        gid="start",
+    )
     markers = class_markers(scenario)
     for key, filled in (("collision_iterations", False), ("capture_iterations", True)):
         its = np.asarray(traj[key], dtype=np.int64)
@@ -207,6 +226,9 @@ def legend_handles(scenario: Scenario, stage: StageSpec, by_class: bool = False)
         if name in used
     ]
     handles.append(Line2D([], [], color="k", lw=0.8, label="trajectory"))
+    handles.append(
+        Line2D([], [], ls="", marker=">", mfc=START_COLOUR, mec="k", ms=8, label="start (heading)")
+    )
     markers = class_markers(scenario)
     attractive = any(scenario.classes[n].behaviour == "attractive" for n in used)
     if by_class:
@@ -299,6 +321,7 @@ def plot_learning_curves(run_dir: Path, scenario: Scenario, out: Path) -> Path:
     n = np.array([int(r["iterations"]) for r in windows])
     mid = end - n / 2.0  # plot each window's rate at its centre
     short = n < size  # a pass shorter than one window: a hollow mark, not a full point
+    control = read_control(Path(run_dir))
     fig = Figure(figsize=(10, 6), layout="constrained")
     axes = fig.subplots(2, 1, sharex=True)
     series = (
@@ -314,6 +337,8 @@ def plot_learning_curves(run_dir: Path, scenario: Scenario, out: Path) -> Path:
                 mid[short], rate[short], ls="", marker="o", mfc="white", mec=colour, ms=4, zorder=3
             )
         _class_curves(ax, scenario, windows, key, mid, n)
+        if control is not None:
+            _control_lines(ax, scenario, control, f"{key}_per_1000")
         ax.set_ylabel(label)
         ax.set_ylim(bottom=0)
         ax.grid(alpha=0.3)
@@ -339,20 +364,53 @@ def plot_learning_curves(run_dir: Path, scenario: Scenario, out: Path) -> Path:
         ax.axvline(start, color="0.3", lw=1.0)
     axes[1].set_xlabel(
         f"training iteration (windows of {size} iterations; a pass's shorter last window is "
-        "merged into the one before; open circles: a pass shorter than one window)"
+        "merged into the one before;\nopen circles: a pass shorter than one window)",
+        fontsize=9,
     )
     axes[0].legend(
         handles=[
             Line2D([], [], color="0.3", lw=1.0, label="stage boundary"),
             Line2D([], [], color="0.6", ls=":", lw=0.8, label="pass boundary"),
+            *(
+                [Line2D([], [], color=CONTROL_COLOUR, ls="--", lw=1.2, label=CONTROL_LABEL)]
+                if control is not None
+                else []
+            ),
         ],
         fontsize=8,
-        loc="upper right",
+        loc="best",
     )
     fig.suptitle(
         f"{scenario.name}: learning curves (seed {rundir.read_meta(run_dir)['seed']})", fontsize=11
     )
     return save_figure(fig, out)
+
+
+CONTROL_LABEL = "untrained control, learning off (compare.json)"
+
+
+def read_control(run_dir: Path) -> dict[str, dict[str, Any]] | None:
+    """{stage: the control's eval entry} from RUN/compare.json (`colornav compare RUN --save`),
+    or None when the run has none."""
+    path = run_dir / rundir.COMPARE
+    if not path.exists():
+        return None
+    stages = rundir.read_json(path).get("control", {}).get("stages", [])
+    return {str(e["name"]): e for e in stages}
+
+
+def _control_lines(
+    ax: Axes, scenario: Scenario, control: dict[str, dict[str, Any]], key: str
+) -> None:
+    """The control's rate of each stage as a dashed line across that stage's training span."""
+    start = 0
+    for st in scenario.curriculum:
+        span = st.iterations * st.repeat
+        entry = control.get(st.name)
+        if entry is not None and entry.get(key) is not None:
+            y = float(entry[key])
+            ax.plot([start, start + span], [y, y], color=CONTROL_COLOUR, ls="--", lw=1.2, zorder=2)
+        start += span
 
 
 def merge_short_windows(windows: list[dict[str, str]], size: int) -> list[dict[str, str]]:

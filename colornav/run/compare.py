@@ -10,16 +10,21 @@ keys with every count and rate trained / control (null where the control's is 0:
 `name` and `pass` as in the others, `capture_order` null, and in `by_class` the class's
 `behaviour` and `hue` with its counts' ratios. The control is the brain `train` started from:
 `colornav.run.context.untrained_brain(the run's own scenario, the run's seed)`.
+
+`save_compare(run_dir, result, seed)` writes it to RUN/compare.json (atomically), with the seed;
+`colornav plot` draws the control's rates from there.
 """
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 from colornav.brain import Brain
 from colornav.run import rundir
 from colornav.run.evaluate import evaluate
 from colornav.scenario import Scenario
+from colornav.store import atomic
 
 COUNTED = (
     "iterations",
@@ -65,6 +70,13 @@ def compare(scenario: Scenario, trained: Brain, control: Brain) -> dict[str, Any
         "total": ratio_entry(a["total"], b["total"]),
     }
     return {"trained": a, "control": b, "ratio": ratio}
+
+
+def save_compare(run_dir: Path, result: dict[str, Any], seed: int) -> Path:
+    """RUN/compare.json: `result` (compare's object) and the control's seed, written atomically."""
+    path = Path(run_dir) / rundir.COMPARE
+    atomic.atomic_write_json(path, {"seed": seed, **result})
+    return path
 
 
 def _pair(a: int | float, b: int | float, rate: bool = False) -> str:

@@ -46,6 +46,9 @@ TRAJECTORIES = "trajectories"
 CHECKPOINTS = "checkpoints"
 FINAL_CHECKPOINT = "checkpoint.npz"
 DONE = "DONE"
+# `colornav compare RUN --save`: the trained brain beside its untrained control (run.compare);
+# `colornav plot` draws the control from it.
+COMPARE = "compare.json"
 
 # Counts in a metrics row cover exactly the row's own iterations (a window or a whole pass).
 METRICS_COLUMNS = (

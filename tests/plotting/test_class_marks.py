@@ -67,7 +67,7 @@ def test_collisions_drawn_by_class(run: Path, scenario: Scenario) -> None:
     fig = Figure()
     ax = fig.subplots()
     draw_pass(ax, scenario, scenario.curriculum[0], dict(traj), hits)
-    marks = [c for c in ax.collections if isinstance(c, PathCollection)]
+    marks = [c for c in ax.collections if isinstance(c, PathCollection) and c.get_gid() != "start"]
     edges = {tuple(np.round(c.get_edgecolors()[0][:3], 3)) for c in marks}
     assert len(marks) == len(set(hits.values())) and len(edges) == len(marks)
     sizes = sorted(len(c.get_offsets()) for c in marks)
