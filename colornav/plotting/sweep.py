@@ -27,6 +27,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
+from colornav.plotting.runs import merge_short_windows
 from colornav.run import rundir
 from colornav.store import atomic
 from colornav.sweep import METRIC_COLUMNS, SUMMARY
@@ -133,7 +134,10 @@ def curves(out_dir: Path, setting: Setting, what: str) -> tuple[NDArray[np.float
             rows = rundir.read_csv(Path(out_dir) / r["run_dir"] / rundir.METRICS)
         except rundir.RunDirError as exc:
             raise SweepPlotError(str(exc)) from None
-        windows = [w for w in rows if w["kind"] == "window"]
+        size = int(rundir.read_meta(Path(out_dir) / r["run_dir"]).get("window", 0))
+        # As in `colornav plot`: a pass's short last window joins the one before it, so a
+        # 600-iteration pass in windows of 500 is one point, not a 500 + 100 zigzag.
+        windows = merge_short_windows([w for w in rows if w["kind"] == "window"], size)
         xs.append(np.array([int(w["global_iteration"]) for w in windows]))
         ys.append(np.array([1000 * int(w[what]) / int(w["iterations"]) for w in windows]))
     if not xs:
@@ -142,6 +146,14 @@ def curves(out_dir: Path, setting: Setting, what: str) -> tuple[NDArray[np.float
     if any(not np.array_equal(x[:n], xs[0][:n]) for x in xs):
         raise SweepPlotError(f"{setting.scenario}: seeds of one setting have different windows")
     return xs[0][:n].astype(np.float64), np.stack([y[:n] for y in ys])
+
+
+def control_level(setting: Setting, what: str) -> float | None:
+    """The median over a setting's seeds of its untrained control's eval rate of `what`
+    (collisions or captures per 1000, summary.csv's eval_control_* column); None without one."""
+    column = f"eval_control_{what}_per_1000"
+    values = [float(r[column]) for r in setting.rows if r.get(column) not in (None, "")]
+    return float(np.median(values)) if values else None
 
 
 def stage_starts(run_dir: Path) -> list[tuple[int, str]]:
@@ -163,6 +175,7 @@ def plot_curves(
 ) -> Path:
     fig = Figure(figsize=(9, 7), layout="constrained")
     axes = fig.subplots(len(CURVES), 1, sharex=True)
+    drew_control = False
     for ax, (what, ylabel) in zip(axes, CURVES, strict=True):
         for k, s in enumerate(settings):
             x, y = curves(out_dir, s, what)
@@ -178,6 +191,10 @@ def plot_curves(
             marker = "o" if len(x) <= 20 else None
             ax.plot(x, med, color=color, lw=1.5, marker=marker, ms=3, label=label)
             ax.fill_between(x, lo, hi, color=color, alpha=0.2, lw=0)
+            level = control_level(s, what)
+            if level is not None:  # the untrained control's eval, learning off: a flat line
+                ax.axhline(level, color=color, ls="--", lw=1.0)
+                drew_control = True
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
     scenarios = {s.scenario for s in settings if s.rows}
@@ -196,7 +213,10 @@ def plot_curves(
                 ha="right",
                 color="0.4",
             )
-    axes[0].set_title(f"median over seeds, 95% {band} band")
+    title = f"median over seeds, 95% {band} band"
+    if drew_control:
+        title += "; dashed: the untrained control's eval (learning off), median over seeds"
+    axes[0].set_title(title, fontsize="medium")
     axes[-1].set_xlabel("training iteration")
     axes[0].legend(fontsize="small", loc="upper right")
     path = dest / "curves.png"
