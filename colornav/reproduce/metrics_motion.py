@@ -31,8 +31,14 @@ Per pass (`motion_row`, added to `run_pass`'s row) and per seed (the `claimset` 
   least `SEEK_TURN_MIN` degrees more than its habitual turning predicts (its mean signed turn
   over the pass times the approach's length, signed by the target's side): a straight driver
   that hits what lies ahead, and a circler whose constant turn sweeps over a target, are not
-  seeking. Contacts per target: per target id, the captures of that target during training
-  before its first sought capture (inf if never); the seed's value is their median.
+  seeking. That geometric test alone took the hue-blind avoider's turn away from a wall onto a
+  target, and a hue-blind circler's slowing sweep, for seeking (docs/model.md D43), so a capture
+  counts as sought (`sought_caused`) only when the counterfactual replay of
+  `colornav.reproduce.counterfactual` also says the target caused it: the same driver from the
+  same state at first sight, with that target removed, does not get to its place in the same
+  time. Contacts per target: per target id, the captures of that target during training
+  before its first sought capture (inf if never); the seed's value is their median, and inf
+  when the seed's very first capture was already sought (no onset through contacts).
 """
 
 from __future__ import annotations
@@ -204,15 +210,8 @@ def sought_capture(
 ) -> bool:
     """Whether the capture at step `t_capture` was sought (see the module docstring); `habit`
     is the pass's mean heading change per iteration (deg, signed: + = left)."""
-    before = np.flatnonzero(contact[:t_capture] != 0)
-    start = int(before[-1]) + 2 if before.size else 0  # after the reflex step of a contact
-    if start > t_capture:
-        return False
-    seen = np.flatnonzero(in_view(poses[start : t_capture + 1], target, body))
-    if seen.size == 0:
-        return False
-    t0 = start + int(seen[0])
-    if t0 >= t_capture:
+    t0 = approach_start(poses, contact, t_capture, target, body)
+    if t0 is None:
         return False
     if _straight_hits(poses[t0], target, body):
         return False  # driving straight on would have hit it: no steering needed
@@ -221,6 +220,27 @@ def sought_capture(
     turned = float(heading_steps(poses[t0 : t_capture + 1, 2]).sum()) * side
     expected = habit * (t_capture - t0) * side
     return bool(turned - expected >= SEEK_TURN_MIN)
+
+
+def approach_start(
+    poses: FloatArray,
+    contact: NDArray[np.int8],
+    t_capture: int,
+    target: BaseGeometry,
+    body: Body,
+) -> int | None:
+    """The iteration of the target's first sight in the contact-free stretch before the capture
+    at `t_capture` (after the reflex step of the last contact); None if it was never in view
+    there or only at the capture itself."""
+    before = np.flatnonzero(contact[:t_capture] != 0)
+    start = int(before[-1]) + 2 if before.size else 0  # after the reflex step of a contact
+    if start > t_capture:
+        return None
+    seen = np.flatnonzero(in_view(poses[start : t_capture + 1], target, body))
+    if seen.size == 0:
+        return None
+    t0 = start + int(seen[0])
+    return t0 if t0 < t_capture else None
 
 
 def _straight_hits(pose: FloatArray, target: BaseGeometry, body: Body) -> bool:
@@ -241,19 +261,30 @@ def transfer_ratio_covered(collision_ratio: float, coverage_ratio: float) -> flo
     return collision_ratio
 
 
-def contacts_per_target(passes: Sequence[dict[str, Any]]) -> float:
-    """Median over target ids of the captures of that target before its first sought capture
-    (inf for a target never sought; inf when no target was captured at all)."""
+def contacts_per_target(passes: Sequence[dict[str, Any]], key: str = "sought_caused") -> float:
+    """Claim 3a's per-seed value (D43): the median over target ids of the captures of that
+    target before its first sought capture, `key` naming the passes' sought flags
+    (`sought_caused`: the geometric test and the counterfactual replay). inf for a target never
+    sought; inf when no target was captured; and inf when the seed's very first capture of
+    training was already sought: seeking that was there before any target was touched did not
+    appear through contacts, so the seed cannot show the claim (a null that "seeks" from the
+    start by accident scores inf, not 0)."""
     seen: dict[str, int] = {}
     first: dict[str, float] = {}
-    for p in passes:
-        for tid, sought in zip(p.get("capture_order", []), p.get("sought", []), strict=False):
-            if tid in first:
-                continue
-            if sought:
-                first[tid] = float(seen.get(tid, 0))
-            else:
-                seen[tid] = seen.get(tid, 0) + 1
+    flags = [
+        (tid, bool(f))
+        for p in passes
+        for tid, f in zip(p.get("capture_order", []), p.get(key, []), strict=False)
+    ]
+    if flags and flags[0][1]:
+        return math.inf  # sought before any contact with a target: no onset to count
+    for tid, sought in flags:
+        if tid in first:
+            continue
+        if sought:
+            first[tid] = float(seen.get(tid, 0))
+        else:
+            seen[tid] = seen.get(tid, 0) + 1
     counts = [first.get(t, math.inf) for t in set(seen) | set(first)]
     return float(np.median(counts)) if counts else math.inf
 
@@ -313,10 +344,13 @@ def motion_seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
         m["first_pass_laps_per_1000"] = float(first["laps_per_1000"])
         m["last_pass_laps_per_1000"] = float(last["laps_per_1000"])
         m["last_pass_full_turn_share"] = float(last["full_turn_share"])
-    if any("sought" in p for p in train):
+    if any("sought_caused" in p for p in train):  # D43; a record without it has no 3a value
         m["contacts_per_target"] = contacts_per_target(train)
-        flags = [f for p in train for f in p.get("sought", [])]
+        flags = [f for p in train for f in p.get("sought_caused", [])]
         m["train_sought_share"] = float(np.mean(flags)) if flags else math.nan
+        geometric = [f for p in train for f in p.get("sought", [])]
+        m["train_sought_geometric_share"] = float(np.mean(geometric)) if geometric else math.nan
+        m["contacts_per_target_geometric"] = contacts_per_target(train, "sought")
     if "transfer" in tests:
         t = tests["transfer"]
         cells = {w: float(sum(e[w]["cells_visited"] for e in t)) for w in ("trained", "control")}

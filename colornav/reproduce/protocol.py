@@ -33,6 +33,7 @@ from shapely.geometry import Point, Polygon, box
 from colornav.brain import Brain
 from colornav.brain.params import preset_params
 from colornav.reproduce.claims import reactive_capture
+from colornav.reproduce.counterfactual import Start, sought_caused
 from colornav.reproduce.hueworld import views
 from colornav.reproduce.lifelong import LIFELONG, run_lifelong
 from colornav.reproduce.metrics_motion import motion_row
@@ -76,6 +77,10 @@ def run_pass(
     reactive by the turning test alone.
     """
     world.reset()
+    # claim 3a's counterfactual replays start from the pass's own start (issue 15, 3a): a
+    # training pass in a world with targets keeps a copy of its driver as it begins
+    replays = learn and bool(world.objects.attractive.any())
+    start = Start(copy.deepcopy(brain), learn, None) if replays else None
     if isinstance(brain, Brain):
         bits = np.left_shift(np.int64(1), np.arange(brain.params.columns, dtype=np.int64))
         tr = Driver(brain, world, learn, iterations, bits).run(iterations)
@@ -118,6 +123,8 @@ def run_pass(
     )
     # issue 15, motion: circling, travel, time from sight to capture, sought captures
     row.update(motion_row(poses, contact, captures, world))
+    if start is not None:  # issue 15, 3a (docs/model.md D43): was a sought capture caused?
+        row["sought_caused"] = sought_caused(start, world, poses, contact, captures, row["sought"])
     if not learn:  # test passes: per object, first seen and first touched (claim 4, issue 15)
         touches = [(t, s.captured if s.captured >= 0 else s.contact_obj) for t, s in tr.contacts]
         row["views"] = views(world, poses[: tr.n + 1], [(t, k) for t, k in touches if k >= 0])

@@ -169,6 +169,7 @@ def _row(**kw: Any) -> dict[str, Any]:
         "laps_per_1000": 0.0,
         "full_turn_share": 0.0,
         "sought": [],
+        "sought_caused": [],  # claim 3a's counterfactual flags (D43)
         "sight_durations": [10.0],
         "sight_captured": [True],
         "seek_horizon": 286.0,

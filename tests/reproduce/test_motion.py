@@ -237,12 +237,20 @@ def test_contacts_per_target_by_hand() -> None:
         {"capture_order": ["b", "a", "c"], "sought": [True, False, False]},
     ]
     # a: never sought (inf); b: one capture before its sought one (1); c: sought at once (0)
-    assert contacts_per_target(passes) == 1.0
-    assert contacts_per_target([{"capture_order": ["a"], "sought": [False]}]) == math.inf
-    # only the first sought capture counts: sought at once (0), whatever comes after
-    again = [{"capture_order": ["a"], "sought": [s]} for s in (True, False, True)]
-    assert contacts_per_target(again) == 0.0
-    assert contacts_per_target([{"capture_order": [], "sought": []}]) == math.inf
+    assert contacts_per_target(passes, "sought") == 1.0
+    assert contacts_per_target([{"capture_order": ["a"], "sought": [False]}], "sought") == math.inf
+    # only the first sought capture counts, whatever comes after: c sought at once (0)
+    again = [
+        {"capture_order": ["b", "c"], "sought": [False, s]} for s in (True, False, True)
+    ]  # b never (inf), c 0: the median of [inf, 0] is inf; a third target d sought: 0
+    assert contacts_per_target(again, "sought") == math.inf
+    again[0]["capture_order"] += ["d"]
+    again[0]["sought"] += [True]
+    assert contacts_per_target(again, "sought") == 0.0
+    # sought at the very first capture of training: no onset (D43), inf
+    first = [{"capture_order": ["a"], "sought": [s]} for s in (True, False, True)]
+    assert contacts_per_target(first, "sought") == math.inf
+    assert contacts_per_target([{"capture_order": [], "sought": []}], "sought") == math.inf
     c = CLAIMS["3a"]
     assert c.metric == "contacts_per_target"
     assert _judge("3a", 1.0) == PASS and _judge("3a", math.inf) == FAIL
