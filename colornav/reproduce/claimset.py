@@ -226,7 +226,11 @@ METRICS: dict[str, Callable[[Metrics], Any]] = {
         **{"travel (trained)": _cols(ms, "transfer_travel_trained")},
     ),
     "contacts_per_target": lambda ms: _with(
-        _col(ms, "contacts_per_target"), **{"sought share": _cols(ms, "train_sought_share")}
+        _col(ms, "contacts_per_target"),
+        **{"sought share": _cols(ms, "train_sought_share")},
+        # the geometric test alone (D35), beside the counterfactual one (D43)
+        **{"sought share (geometric)": _cols(ms, "train_sought_geometric_share")},
+        **{"value (geometric)": _cols(ms, "contacts_per_target_geometric")},
     ),
     "seek_speed": lambda ms: _with(
         _col(ms, "seek_speed"),

@@ -35,7 +35,8 @@ INTERPRET = {
     ),
     "3a": (
         "seeking appears after a few contacts with each target, as the paper reports",
-        "targets are not sought after the paper's two or three contacts each",
+        "most targets are not sought (the target steering the robot) within the training's "
+        "contacts with them",
     ),
     "3b": (
         "once it sees a target the trained robot takes it well faster than the control",
@@ -401,8 +402,10 @@ def _setup(specs: dict[str, Any], meta: dict[str, Any]) -> list[str]:
         "the control's cells as no better than the control; claim 3a counts per target the "
         "captures before its first sought one (from first sight, contact-free, a target "
         "straight driving would have missed, turned towards beyond the robot's habitual "
-        "turn); claim 3b is the control's restricted mean time from first sight to capture "
-        "over the trained brain's (Kaplan-Meier, uncaptured targets censored).",
+        "turn, and caused by the target: replayed without it, the same driver does not get "
+        "to its place; a seed sought at its very first capture scores inf); claim 3b is "
+        "the control's restricted mean time from first sight to capture over the trained "
+        "brain's (Kaplan-Meier, uncaptured targets censored).",
         "- **Intervals and verdicts**: median over seeds (for 5, 6a and 6a-distance the "
         "pooled share of (seed, arrangement) outcomes, a seed's arrangements resampled "
         "together) with a 95% percentile bootstrap interval over seeds "

@@ -290,14 +290,18 @@ claims:
       "The robot needs touching two or three times each target until it reactively seeks them."
     statement: >-
       Reactive target seeking appears after at most 3 contacts with each target: the median
-      target's captures before its first sought capture is at most 3
+      target's captures before its first sought capture is at most 3, and the seed sought
+      nothing before its first contact with a target
     metric: contacts_per_target
     description: >-
       median over seeds of the median over target ids of the captures of that target during
-      training before its first sought capture (inf if never sought). Sought: from first sight,
-      contact-free, driving straight on would have missed the target and the robot turned
-      towards it at least 15 degrees more than its habitual turn predicts (issue 15, motion;
-      docs/model.md D35)
+      training before its first sought capture (inf if never sought; inf for a seed whose very
+      first capture was already sought: seeking there before any contact did not appear
+      through contacts). Sought: from first sight, contact-free, driving straight on would
+      have missed the target, the robot turned towards it at least 15 degrees more than its
+      habitual turn predicts (issue 15, motion; docs/model.md D35), and the target caused it:
+      the same driver replayed from the same state at first sight with that target removed
+      does not reach its place within 1.5x the approach's time (issue 15, 3a; D43)
     variant: main
     test: training
     threshold: 3.0
