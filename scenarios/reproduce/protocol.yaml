@@ -32,7 +32,9 @@ repeats:
   narrow-ring: 2
   blocks: 1
   hexagon-ring-final: 2
-  targets: 2
+  # 4, not 2 (D45): claim 3a ("touching two or three times each target until it seeks them")
+  # can only be told apart from "not yet" when a target can be met a 4th time
+  targets: 4
 
 variants:
   main:
