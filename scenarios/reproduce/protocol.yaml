@@ -17,8 +17,10 @@ version: 1
 
 seeds:
   tuning: "0:40"
-  confirmation: "100:140"
-  retired: []  # earlier confirmation sets ("START:STOP"): the confirmation may not reuse them
+  # 200:240 since the metrics of 3a (D43) and held-out avoidance (D44) and the targets repeats
+  # (D45) changed after the first confirmation run (100:140, docs/records/confirmation-2026-12-17*)
+  confirmation: "200:240"
+  retired: ["100:140"]  # earlier confirmation sets ("START:STOP"): the confirmation may not reuse them
 
 bootstrap:
   resamples: 4000

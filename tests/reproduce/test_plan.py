@@ -32,8 +32,8 @@ def _problems(text: str) -> list[str]:
             "claims[0].metric",
             "unknown metric",
         ),
-        ('confirmation: "100:140"', 'confirmation: "30:60"', "seeds.confirmation", "overlaps"),
-        ("retired: []", 'retired: ["120:130"]', "seeds.retired[0]", "reuses these retired"),
+        ('confirmation: "200:240"', 'confirmation: "30:60"', "seeds.confirmation", "overlaps"),
+        ('retired: ["100:140"]', 'retired: ["220:230"]', "seeds.retired[0]", "reuses these retired"),
         (
             "nulls: [literal, random, avoider]",
             "nulls: [literall, random, avoider]",
@@ -79,10 +79,11 @@ def test_seeds_argument() -> None:
     from colornav.reproduce.plan import load_protocol
 
     p = load_protocol()
-    assert resolve_seeds("confirmation", p) == ("confirmation", list(range(100, 140)))
+    assert resolve_seeds("confirmation", p) == ("confirmation", list(range(200, 240)))
     assert resolve_seeds("tuning", p) == ("tuning", list(range(40)))
     assert resolve_seeds("0:40", p) == ("0:40", list(range(40)))
-    assert resolve_seeds("100:140", p) == ("confirmation", list(range(100, 140)))
+    assert resolve_seeds("200:240", p) == ("confirmation", list(range(200, 240)))
+    assert resolve_seeds("100:140", p) == ("100:140", list(range(100, 140)))  # a retired set
     assert resolve_seeds("3", p) == ("tuning[:3]", [0, 1, 2])
     for bad in ("0", "41", "4:2", "x", "1,2"):
         with pytest.raises(ValueError, match="--seeds"):
@@ -120,6 +121,6 @@ def test_protocol_worlds_resolve_beside_the_file(tmp_path: Path) -> None:
 
 def test_adjacent_seed_sets_do_not_overlap() -> None:
     # half-open ranges: 0:40 and 40:80 share no seed
-    p = parse_protocol(SHIPPED.replace('confirmation: "100:140"', 'confirmation: "40:80"'), "p")
+    p = parse_protocol(SHIPPED.replace('confirmation: "200:240"', 'confirmation: "40:80"'), "p")
     assert p.seed_set("confirmation") == list(range(40, 80))
     assert p.seed_set("tuning")[-1] == 39
