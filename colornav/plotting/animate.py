@@ -16,7 +16,7 @@ import subprocess
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -30,6 +30,7 @@ from colornav.plotting.runs import (
     PlotError,
     legend_handles,
     move_to,
+    no_such_pass,
     open_run,
     plural,
     read_trajectory,
@@ -49,6 +50,12 @@ from colornav.world.arena import World
 FRAME_DPI = 72
 MIN_DPI, MAX_DPI = 20, 600  # frames from ~130 to ~4000 pixels wide
 FRAME_WIDTH_IN = 5.5
+# Text in points of the 5.5-inch frame, so it keeps its share of the frame at any --dpi: at the
+# default 72 dpi a point is a pixel, and 11 pixels is about the smallest text that stays legible
+# in a GIF (the 7-9 points before were 7-9 pixels, a blur).
+FONT_PT = 11  # ticks, axis labels, legend
+TITLE_PT = 12
+LEGEND_COLUMNS = 3
 
 
 def frame_rows(n_rows: int, max_frames: int) -> list[int]:
@@ -109,10 +116,43 @@ def write_mp4(path: Path, frames: Iterator[np.ndarray], fps: int) -> None:
             raise PlotError(f"{path}: ffmpeg failed: {err.strip().splitlines()[-1:] or '?'}")
 
 
+class Layout(NamedTuple):
+    """A frame's height and margins in inches (its width is FRAME_WIDTH_IN): room for a
+    two-line title, the tick labels and axis labels, and the legend's rows, at their sizes."""
+
+    height: float
+    top: float
+    bottom: float
+    left: float
+    right: float
+
+    def margins(self) -> dict[str, float]:
+        """`Figure.subplots_adjust`'s fractions."""
+        return {
+            "left": self.left / FRAME_WIDTH_IN,
+            "right": 1 - self.right / FRAME_WIDTH_IN,
+            "top": 1 - self.top / self.height,
+            "bottom": self.bottom / self.height,
+        }
+
+
+def frame_layout(w: float, h: float, legend_entries: int) -> Layout:
+    """The layout of a frame of a w x h arena with `legend_entries` legend entries."""
+    pt = 1 / 72  # inches
+    left, right = 5.2 * FONT_PT * pt, 0.2
+    rows = -(-legend_entries // LEGEND_COLUMNS)
+    top = 2 * 1.3 * TITLE_PT * pt + 0.12  # two title lines and the gap to the axes
+    # tick labels and the axis label below the axes, then the legend's rows
+    bottom = 3.2 * FONT_PT * pt + rows * 1.5 * FONT_PT * pt + 0.15
+    axes_w = FRAME_WIDTH_IN - left - right
+    return Layout(top + bottom + axes_w * h / w, top, bottom, left, right)
+
+
 class _Scene:
     """The static world and the artists a frame moves."""
 
     def __init__(self, fig: Figure, scenario: Scenario, stage: StageSpec) -> None:
+        self.handles = self.legend_of(scenario, stage)
         self.world = World(stage, scenario.classes, scenario.robot)
         world, objs = self.world, self.world.objects
         w, h = world.size
@@ -145,16 +185,30 @@ class _Scene:
         ax.add_patch(self.disc)
         ax.add_patch(self.robot)
         frame_arena(ax, w, h)
-        self.title = ax.set_title("", fontsize=9)
+        ax.tick_params(labelsize=FONT_PT)
+        ax.xaxis.label.set_fontsize(FONT_PT)
+        ax.yaxis.label.set_fontsize(FONT_PT)
+        self.title = ax.set_title("", fontsize=TITLE_PT)
         # Drawn every frame: what moves, and the targets that vanish when captured.
         self.moving: list[Any] = [
             *(self.alive_patches[j] for j in self.alive_patches if objs.behaviours[j] > 0),
             *(self.ghosts[j] for j in self.ghosts if objs.behaviours[j] > 0),
             self.rays, self.trail, self.coll, self.capt, self.disc, self.robot, self.title,
         ]  # fmt: skip
-        handles = [hd for hd in legend_handles(scenario, stage) if "final" not in hd.get_label()]
-        fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=7, frameon=False)
-        fig.subplots_adjust(left=0.12, right=0.97, top=0.9, bottom=0.2)
+        fig.legend(
+            handles=self.handles,
+            loc="lower center",
+            ncol=LEGEND_COLUMNS,
+            fontsize=FONT_PT,
+            frameon=False,
+            borderaxespad=0.2,
+        )
+        layout = frame_layout(w, h, len(self.handles))
+        fig.subplots_adjust(**layout.margins())
+
+    @staticmethod
+    def legend_of(scenario: Scenario, stage: StageSpec) -> list[Any]:
+        return [hd for hd in legend_handles(scenario, stage) if "final" not in hd.get_label()]
 
     def show(self, traj: dict[str, np.ndarray], i: int) -> tuple[int, int]:
         """Move every artist to trajectory row `i`; returns (collisions, captures) so far."""
@@ -193,6 +247,16 @@ class _Scene:
         return len(coll), len(capt)
 
 
+def frame_figure(
+    scenario: Scenario, stage: StageSpec, dpi: int = FRAME_DPI
+) -> tuple[Figure, _Scene]:
+    """The figure of `stage`'s frames (FRAME_WIDTH_IN wide, `dpi`) and its moving artists."""
+    w, h = stage.world.size
+    layout = frame_layout(w, h, len(_Scene.legend_of(scenario, stage)))
+    fig = Figure(figsize=(FRAME_WIDTH_IN, layout.height), dpi=dpi)
+    return fig, _Scene(fig, scenario, stage)
+
+
 def animate_pass(
     run_dir: Path,
     stage: str | None = None,
@@ -209,7 +273,7 @@ def animate_pass(
     st = scenario.stage(stage) if stage is not None else scenario.curriculum[-1]
     k = pass_no if pass_no is not None else st.repeat
     if not 1 <= k <= st.repeat:
-        raise PlotError(f"--pass {k}: stage '{st.name}' has passes 1..{st.repeat}")
+        raise no_such_pass(st, k)
     if fps < 1 or max_frames < 2:
         raise PlotError("--fps must be >= 1 and --frames >= 2")
     if not MIN_DPI <= dpi <= MAX_DPI:
@@ -222,10 +286,8 @@ def animate_pass(
     suffix = _check_format(out)
     traj = read_trajectory(run_dir, st.name, k)
     last = len(traj["x"]) - 1
-    w, h = st.world.size
-    fig = Figure(figsize=(FRAME_WIDTH_IN, FRAME_WIDTH_IN * 0.8 * h / w + 1.4), dpi=dpi)
+    fig, scene = frame_figure(scenario, st, dpi)
     canvas = FigureCanvasAgg(fig)
-    scene = _Scene(fig, scenario, st)
 
     def frames() -> Iterator[np.ndarray]:
         # Blitting: the static scene is rendered once; each frame restores it and draws only

@@ -281,9 +281,16 @@ def choose_passes(scenario: Scenario, choices: Sequence[PassChoice]) -> dict[str
                     out[st.name].append(k)
                 hit = True
         if not hit:
-            where = f"stage '{stage}' has no pass {k}" if stage else f"no stage has a pass {k}"
-            raise PlotError(f"--pass {k}: {where} (passes count from 1)")
+            if stage is not None:
+                raise no_such_pass(scenario.stage(stage), k)
+            raise PlotError(f"--pass {k}: no stage has a pass {k} (passes count from 1)")
     return {n: sorted(v) for n, v in out.items()}
+
+
+def no_such_pass(stage: StageSpec, k: int) -> PlotError:
+    """A pass number the stage lacks, in the words of both `plot` and `animate` (`--pass
+    STAGE:K` in each)."""
+    return PlotError(f"--pass {stage.name}:{k}: stage '{stage.name}' has passes 1..{stage.repeat}")
 
 
 # --------------------------------------------------------------------------- learning curves

@@ -47,7 +47,8 @@ def test_pass_choice(multi: Scenario) -> None:
     # one negative, not two (issue 17: it read "no stage has no pass 3")
     with pytest.raises(PlotError, match="--pass 3: no stage has a pass 3"):
         choose_passes(s, [(None, 3)])
-    with pytest.raises(PlotError, match="--pass 2: stage 'open' has no pass 2"):
+    # plot and animate say it alike (issue 17 item 7)
+    with pytest.raises(PlotError, match="--pass open:2: stage 'open' has passes 1..1"):
         choose_passes(s, [("open", 2)])
     with pytest.raises(PlotError, match="no stage 'nope'"):
         choose_passes(s, [("nope", 1)])
