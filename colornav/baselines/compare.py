@@ -11,7 +11,8 @@ a folder with the final name is always whole):
 
     config.yaml    the resolved scenario
     command.txt    the command line
-    meta.json      agents, seeds, steps, window, stage, reward, targets, versions, timings
+    meta.json      agents, seeds, steps, window, iterations_scale, stage, reward, targets,
+                   versions, timings
     curves.csv     one row per agent x seed x window (colornav.baselines.curves.CURVE_COLUMNS)
     summary.csv    one row per agent x seed (colornav.baselines.summary, from curves.csv)
     summary.json   per agent: median, min and max over seeds of every summary number
@@ -38,6 +39,7 @@ from colornav.brain import Brain
 from colornav.envs.agent import BrainAgent
 from colornav.envs.colornav_env import ColorNavEnv, reward_weights
 from colornav.run import rundir
+from colornav.run.context import scale_iterations
 from colornav.scenario import Scenario, dump_scenario_yaml, scenario_hash
 from colornav.store import atomic
 
@@ -131,8 +133,13 @@ def run_baselines(
     command: str | None = None,
     log: Callable[[str], None] | None = None,
     trained: BrainAgent | None = None,
+    iterations_scale: float = 1.0,
 ) -> Path:
     """Run every agent for every seed; write and return the run folder (under `out_dir`).
+
+    `iterations_scale` multiplies every stage's iterations (the episodes' lengths) first, as
+    `colornav train --iterations-scale` does; config.yaml is the scaled scenario and meta.json
+    records the factor.
 
     With `trained` (colornav.load_agent) the agent "trained" is that brain, learning or not as
     the agent says, a fresh copy for every seed: it joins the comparison (add it to `agents`).
@@ -149,6 +156,7 @@ def run_baselines(
     if not seeds:
         raise ValueError("seeds: at least one")
     agents = list(dict.fromkeys(agents))  # once each, in the order given
+    scenario = scale_iterations(scenario, iterations_scale)  # ValueError if not finite > 0
     weights = reward_weights(reward)
     targets = targets or Targets()
     if stage is not None:
@@ -215,6 +223,7 @@ def run_baselines(
                 "seeds": list(seeds),
                 "steps": steps,
                 "window": window,
+                "iterations_scale": iterations_scale,
                 "stage": stage,
                 "reward": weights,
                 "targets": targets_dict(targets),

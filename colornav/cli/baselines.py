@@ -15,7 +15,10 @@ import typer
 from colornav.baselines.curves import Targets
 from colornav.baselines.summary import SUMMARY_JSON, summarise
 from colornav.baselines.table import format_table
+from colornav.cli.options import SEEDS_HELP, check_scale, grouped
+from colornav.cli.options import seed_list as seed_list_of
 from colornav.run import board
+from colornav.run.context import scale_iterations
 from colornav.run.rundir import RunDirError, is_complete, read_csv, read_json
 from colornav.run.training import command_line
 from colornav.scenario import Scenario, ScenarioError, load_scenario
@@ -70,16 +73,6 @@ def _warn_left_out(sc: Scenario, steps: int, stage: str | None) -> None:
         )
 
 
-def _seed_list(text: str) -> list[int]:
-    """--seeds as `colornav sweep` reads it (colornav.sweep.parse_seeds), one line if bad."""
-    from colornav.sweep import SweepError, parse_seeds
-
-    try:
-        return parse_seeds(text)
-    except SweepError as exc:
-        _fail(str(exc))
-
-
 def _require_board(folder: Path | None) -> None:
     if folder is not None:
         try:
@@ -88,6 +81,29 @@ def _require_board(folder: Path | None) -> None:
             _fail(str(exc))
 
 
+TARGET_OPTIONS = {  # grouped into one Targets: `baseline` keeps a short argument list
+    "collision_target": (
+        float,
+        typer.Option(
+            5.0, "--collision-target", help="Collisions / 1000 it. counted as 'reached' (<=)."
+        ),
+    ),
+    "capture_target": (
+        float,
+        typer.Option(
+            5.0, "--capture-target", help="Captures / 1000 it. counted as 'reached' (>=)."
+        ),
+    ),
+    "target_windows": (
+        int,
+        typer.Option(
+            5, "--target-windows", help="Consecutive windows the target rates are measured over."
+        ),
+    ),
+}
+
+
+@grouped("targets", Targets, TARGET_OPTIONS)
 def baseline(
     scenario: Path = typer.Argument(..., help="Scenario YAML file."),
     agents: list[str] = typer.Option(
@@ -97,10 +113,13 @@ def baseline(
         help="paper, random, braitenberg or ppo (repeatable) "
         "\\[default: paper random braitenberg].",
     ),
-    seeds: str = typer.Option(
-        "3", "--seeds", help="Seeds for every agent: N (0..N-1), A:B (A..B-1) or a list: 0:5,9."
-    ),
+    seeds: str = typer.Option("3", "--seeds", help=f"{SEEDS_HELP} The same for every agent."),
     steps: int = typer.Option(20_000, "--steps", help="Steps of experience per agent and seed."),
+    iterations_scale: float = typer.Option(
+        1.0,
+        "--iterations-scale",
+        help="Multiply every stage's iterations, the episodes' length (e.g. 0.1: quick run).",
+    ),
     window: int = typer.Option(1000, "--window", help="Steps per learning-curve window."),
     out: Path = typer.Option(
         Path("results/baselines"),
@@ -112,15 +131,6 @@ def baseline(
     ),
     reward: list[str] = typer.Option(
         [], "--reward", help="Reward weight, e.g. --reward collision=-2 (capture, collision, step)."
-    ),
-    collision_target: float = typer.Option(
-        5.0, "--collision-target", help="Collisions / 1000 it. counted as 'reached' (<=)."
-    ),
-    capture_target: float = typer.Option(
-        5.0, "--capture-target", help="Captures / 1000 it. counted as 'reached' (>=)."
-    ),
-    target_windows: int = typer.Option(
-        5, "--target-windows", help="Consecutive windows the target rates are measured over."
     ),
     ppo: list[str] = typer.Option(
         [], "--ppo", help="A Stable-Baselines3 PPO argument, e.g. --ppo ent_coef=0.01 (repeatable)."
@@ -140,6 +150,7 @@ def baseline(
     ),
     plot: bool = typer.Option(True, "--plot/--no-plot", help="Also draw RUN/plots/baselines.png."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress lines on stderr."),
+    targets: Targets = Targets(),  # the --collision-target, --capture-target, --target-windows
 ) -> None:
     """Compare agents on SCENARIO: learning curves and a summary table in one run folder.
 
@@ -152,8 +163,9 @@ def baseline(
     bad = [a for a in chosen if a not in AGENTS and not (a == "trained" and checkpoint)]
     if bad:
         _fail(f"--agent {bad[0]}: unknown agent; choose from {', '.join(AGENTS)}")
-    seed_list = _seed_list(seeds)
-    if steps < 1 or window < 1 or target_windows < 1:
+    seed_list = seed_list_of(seeds)
+    check_scale(iterations_scale)
+    if steps < 1 or window < 1 or targets.windows < 1:
         _fail("--steps, --window and --target-windows must be >= 1")
     if "ppo" in chosen:
         # lazy: torch (the optional rl extra): seconds of start-up
@@ -166,9 +178,9 @@ def baseline(
             require_sb3()
         except MissingExtra as exc:
             _fail(str(exc))
-    if steps < window * target_windows and not quiet:
+    if steps < window * targets.windows and not quiet:
         typer.echo(
-            f"note: --steps {steps} gives fewer than --target-windows {target_windows} windows "
+            f"note: --steps {steps} gives fewer than --target-windows {targets.windows} windows "
             f"of {window}: no agent can reach a target rate",
             err=True,
         )
@@ -181,7 +193,7 @@ def baseline(
 
     try:
         sc = load_scenario(scenario)
-        _warn_left_out(sc, steps, stage)
+        _warn_left_out(scale_iterations(sc, iterations_scale), steps, stage)
         trained = None
         if checkpoint is not None:
             from colornav.envs.agent import load_agent
@@ -197,11 +209,12 @@ def baseline(
             out,
             stage=stage,
             reward=rewards,
-            targets=Targets(collision_target, capture_target, target_windows),
+            targets=targets,
             ppo_kwargs=ppo_kwargs,
             command=command_line(),
             log=None if quiet else (lambda line: typer.echo(line, err=True)),
             trained=trained,
+            iterations_scale=iterations_scale,
         )
     except ScenarioError as exc:
         for line in exc.problems:
@@ -256,7 +269,9 @@ def baseline_summary(
 
 def plot_baselines_cmd(
     run_dir: Path = typer.Argument(..., help="A folder written by `colornav baseline`."),
-    out: Path | None = typer.Option(None, "--out", help="Where to write \\[default: RUN/plots]."),
+    out: Path | None = typer.Option(
+        None, "--out", help="The folder for the PNG \\[default: RUN/plots]."
+    ),
 ) -> None:
     """Learning curves of every agent (median and range over seeds) as RUN/plots/baselines.png."""
     # lazy: matplotlib: ~0.7 s of start-up

@@ -13,9 +13,11 @@ import typer
 from colornav import __version__
 from colornav.brain.params import preset_params
 from colornav.cli import baselines, runs, studies
+from colornav.cli.options import ITERATIONS_SCALE_HELP, SEEDS_HELP, STUDY_SEEDS_HELP, check_scale
 from colornav.cli.sweeps import run_plot_sweep, run_sweep
 from colornav.run.training import command_line
 from colornav.scenario import ScenarioError, load_scenario, parse_override, scenario_warnings
+from colornav.sweep import SeedsError
 
 app = typer.Typer(
     name="colornav",
@@ -83,7 +85,8 @@ def show(
     out: Path | None = typer.Option(
         None,
         "--out",
-        help="PNG to write (default: results/<name>/show.png; show_<stage>.png with --stage).",
+        help="The PNG file to write "
+        "(default: results/<name>/show.png; show_<stage>.png with --stage).",
     ),
 ) -> None:
     """Draw the arena, the objects in their class hues, the robot at its start pose and its sensor
@@ -112,7 +115,7 @@ def show(
 @app.command()
 def sweep(
     scenarios: list[Path] = typer.Argument(..., help="Scenario YAML files (one grid axis)."),
-    seeds: str = typer.Option("0:30", help="N (0..N-1), A:B (A..B-1) or a list: 0:5,9."),
+    seeds: str = typer.Option("0:30", help=SEEDS_HELP),
     sets: list[str] = typer.Option(
         [], "--set", help="PATH=V1,V2,... a grid axis over a scenario field (repeatable)."
     ),
@@ -120,7 +123,14 @@ def sweep(
     scheduler: str | None = typer.Option(
         None, help="Use a running Dask cluster instead, e.g. tcp://HOST:8786."
     ),
-    out: Path | None = typer.Option(None, help="Sweep folder \\[default: results/sweeps/<name>]."),
+    out: Path | None = typer.Option(
+        None,
+        help="The sweep folder (created, or resumed): summary.csv, sweep.json and one run "
+        "folder per job in OUT/runs \\[default: results/sweeps/<name>].",
+    ),
+    iterations_scale: float = typer.Option(
+        1.0, "--iterations-scale", help=ITERATIONS_SCALE_HELP + " Training and evaluation."
+    ),
     retries: int = typer.Option(2, help="Extra attempts for a job that fails."),
     eval_scenario: Path | None = typer.Option(
         None, "--eval", help="Evaluate on this scenario's stages \\[default: the training one]."
@@ -141,15 +151,17 @@ def sweep(
     """
 
     args = (scenarios, seeds, sets, workers, scheduler, out, retries, eval_scenario, quiet)
-    raise typer.Exit(
-        run_sweep(*args, command=command_line(), dashboard=dashboard, tensorboard=tensorboard)
-    )
+    scale = check_scale(iterations_scale)
+    more = (command_line(), dashboard, tensorboard, scale)
+    raise typer.Exit(run_sweep(*args, *more))
 
 
 @app.command("plot-sweep")
 def plot_sweep(
     sweep_dir: Path = typer.Argument(..., help="A folder written by `colornav sweep`."),
-    out: Path | None = typer.Option(None, help="Where to write \\[default: SWEEP_DIR/plots]."),
+    out: Path | None = typer.Option(
+        None, help="The folder for the PNGs and tables \\[default: SWEEP_DIR/plots]."
+    ),
     band: str = typer.Option("bootstrap", help="95% band: bootstrap (median) or percentile."),
 ) -> None:
     """Learning curves (median over seeds, 95% band) per setting and a table of final metrics."""
@@ -164,11 +176,20 @@ def plot_sweep(
 def reproduce(
     seeds: str = typer.Option(
         "confirmation",
-        help="confirmation (the protocol's reported set), tuning, START:STOP, or N (the first "
-        "N tuning seeds).",
+        help="confirmation (the protocol's reported set), " + STUDY_SEEDS_HELP,
     ),
-    out: Path = typer.Option(Path("results/reproduce"), help="Output folder (resumable)."),
+    out: Path = typer.Option(
+        Path("results/reproduce"),
+        help="The study folder (created, or resumed): report.md, claims.json, figures and "
+        "one job folder per variant and seed in OUT/runs.",
+    ),
     quick: bool = typer.Option(False, help="Every stage at a tenth of its length (smoke test)."),
+    iterations_scale: float = typer.Option(
+        1.0,
+        "--iterations-scale",
+        help=ITERATIONS_SCALE_HELP + " Times --quick's tenth; at any scale but 1 the report "
+        "and claims.json say the run is not the protocol's size.",
+    ),
     preset: str = typer.Option("default", help="Brain preset of the main variant."),
     workers: int | None = typer.Option(None, help="Local worker processes \\[default: cores]."),
     scheduler: str | None = typer.Option(None, help="A running Dask cluster, tcp://HOST:8786."),
@@ -186,6 +207,7 @@ def reproduce(
     from colornav.reproduce.plan import ProtocolError
     from colornav.reproduce.study import reproduce as run
 
+    check_scale(iterations_scale)
     if preset not in ("default", "literal"):
         fail(f"--preset {preset}: unknown preset (default, literal)")
     brain: dict[str, object] = {}
@@ -204,9 +226,12 @@ def reproduce(
     if out.exists() and not out.is_dir():
         fail(f"{out}: exists and is not a folder")
     try:
-        path = run(seeds, out, quick, workers, preset, scheduler, not quiet, brain, protocol)
+        how = (workers, preset, scheduler, not quiet, brain, protocol)
+        path = run(seeds, out, quick, *how, iterations_scale=iterations_scale)
     except ProtocolError as exc:
         fail(exc.problems[0] if len(exc.problems) == 1 else "\n".join(exc.problems))
+    except SeedsError as exc:  # `--seeds TEXT: problem`, as every command says it
+        fail(str(exc))
     except ValueError as exc:
         fail(f"reproduce: {exc}")
     except OSError as exc:  # --out /proc/x, a full disk: one line naming the file

@@ -12,6 +12,7 @@ from typing import NoReturn
 
 import typer
 
+from colornav.cli.options import STUDY_SEEDS_HELP
 from colornav.run.training import command_line
 
 
@@ -38,12 +39,16 @@ def _run(fn: object, out: Path, scheduler: str | None) -> None:
     typer.echo(str(path))
 
 
-SEEDS_HELP = "tuning, confirmation, START:STOP, or N (the first N tuning seeds)."
+SEEDS_HELP = STUDY_SEEDS_HELP
 
 
 def audit(
     seeds: str = typer.Option("6", help=SEEDS_HELP),
-    out: Path = typer.Option(Path("results/audit"), help="Output folder (resumable)."),
+    out: Path = typer.Option(
+        Path("results/audit"),
+        help="The study folder (created, or resumed): audit.md, audit.json, audit.csv and "
+        "one job folder per decision and seed in OUT/runs.",
+    ),
     quick: bool = typer.Option(False, help="Every stage at a tenth of its length (smoke test)."),
     only: str | None = typer.Option(None, help="Only these decisions, e.g. D17,D24."),
     workers: int | None = typer.Option(None, help="Local worker processes \\[default: cores]."),
@@ -70,10 +75,15 @@ def sensitivity(
         None, min=0, max=10_000, help="Latin-hypercube points \\[default: 50; --quick 8]."
     ),
     lhs_seeds: str | None = typer.Option(
-        None, help="Seeds of every Latin-hypercube point \\[default: 10; --quick 2]."
+        None,
+        help="Seeds of every Latin-hypercube point \\[default: 10; --quick 2]: " + SEEDS_HELP,
     ),
     factors: str | None = typer.Option(None, help="Only these OAT factors, e.g. eta,range."),
-    out: Path = typer.Option(Path("results/sensitivity"), help="Output folder (resumable)."),
+    out: Path = typer.Option(
+        Path("results/sensitivity"),
+        help="The study folder (created, or resumed): sensitivity.md, sensitivity.json, the "
+        "tables, the tornado figure and one job folder per run in OUT/runs.",
+    ),
     quick: bool = typer.Option(
         False, help="Stages at a tenth of their length; smaller default sizes."
     ),

@@ -7,7 +7,6 @@ Both return the exit status: 0 done; 1 some jobs failed (the sweep still finishe
 from __future__ import annotations
 
 import dataclasses
-import re
 import signal
 from collections.abc import Sequence
 from pathlib import Path
@@ -31,6 +30,7 @@ from colornav.sweep import (
     run_jobs,
     write_summary,
 )
+from colornav.sweep.naming import setting_parts
 
 INSTALL_HINT = "colornav sweep needs Dask distributed: pip install 'colornav[sweep]'"
 
@@ -58,14 +58,10 @@ def _option_problem(workers: int | None, retries: int, tensorboard: Path | None)
 
 
 def board_name(job: Job) -> str:
-    """A job's TensorBoard run: its scenario, settings and seed, e.g. `room-eta=0.2-s3`."""
-    # lazy: matplotlib: ~0.7 s of start-up
-    from colornav.plotting.sweep import short_names
-
-    names = short_names([p for p, _ in job.overrides])
-    parts = [f"{n}={v}" for n, (_, v) in zip(names, job.overrides, strict=True)]
-    name = "-".join([job.scenario_name, *parts, f"s{job.seed}"])
-    return re.sub(r"[^\w.=+-]", "_", name)[:200]  # one folder name: no '/', nothing odd
+    """A job's TensorBoard run: its run folder's name without the digest, e.g.
+    `room-eta=0.2-s3` (colornav.sweep.naming)."""
+    parts = setting_parts(job.overrides, job.iterations_scale)
+    return "-".join([rundir.safe_name(job.scenario_name), *parts, f"s{job.seed}"])
 
 
 def _write_boards(jobs: Sequence[Job], records: Sequence[dict[str, Any]], folder: Path) -> None:
@@ -89,6 +85,7 @@ def run_sweep(
     command: str,
     dashboard: bool = False,
     tensorboard: Path | None = None,
+    iterations_scale: float = 1.0,
 ) -> int:
     try:
         import distributed  # noqa: F401
@@ -103,7 +100,7 @@ def run_sweep(
     try:
         seed_list = parse_seeds(seeds)
         grid = [parse_set(text) for text in sets]
-        jobs = build_jobs(scenarios, seed_list, grid, out or ".", eval_scenario)
+        jobs = build_jobs(scenarios, seed_list, grid, out or ".", eval_scenario, iterations_scale)
     except SweepError as exc:
         _err(str(exc))
         return 2
@@ -134,6 +131,7 @@ def run_sweep(
                     "seeds": seed_list,
                     "parameters": {p: v for p, v in grid},
                     "eval_scenario": None if eval_scenario is None else str(eval_scenario),
+                    "iterations_scale": iterations_scale,
                     "jobs": [j.job_id for j in jobs],
                     "started": rundir.timestamp(),
                 },

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import csv
 import io
-import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -30,6 +29,7 @@ from numpy.typing import NDArray
 from colornav.run import rundir
 from colornav.store import atomic
 from colornav.sweep import METRIC_COLUMNS, SUMMARY
+from colornav.sweep.naming import short_names
 
 BANDS = ("bootstrap", "percentile")
 N_BOOT = 2000
@@ -63,18 +63,6 @@ class Setting:
         names = short_names(params)
         parts = [f"{p}={v}" for p, v in zip(names, self.values, strict=True)]
         return ", ".join([self.scenario, *parts])
-
-
-def short_names(params: Sequence[str]) -> list[str]:
-    """The shortest dotted tails that tell the `--set` paths apart, a stage selector read as its
-    name: `brain.eta` -> `eta`, but `curriculum[explore].iterations` and
-    `curriculum[targets].iterations` -> `explore.iterations`, `targets.iterations`."""
-    parts = [[re.sub(r"^\w+\[(.+)\]$", r"\1", q) for q in p.split(".")] for p in params]
-    for k in range(1, max((len(x) for x in parts), default=1) + 1):
-        names = [".".join(x[-k:]) for x in parts]
-        if len(set(names)) == len(names):
-            return names
-    return list(params)
 
 
 def median_ci(

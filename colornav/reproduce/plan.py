@@ -30,6 +30,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from colornav.scenario.schema import fmt_path
 from colornav.scenario.yamlsafe import read_yaml
+from colornav.sweep import SeedsError, parse_seeds
 
 PROTOCOL = FsPath(__file__).resolve().parents[2] / "scenarios" / "reproduce" / "protocol.yaml"
 CONTROL = "control"  # the reserved null: the untrained brain of each seed, learning off
@@ -317,26 +318,28 @@ def load_protocol(path: str | FsPath = PROTOCOL) -> LoadedProtocol:
     return parse_protocol(text, str(p))
 
 
-def resolve_seeds(text: str, protocol: LoadedProtocol) -> tuple[str, list[int]]:
+def resolve_seeds(
+    text: str, protocol: LoadedProtocol, option: str = "--seeds"
+) -> tuple[str, list[int]]:
     """(label, seeds) of a `--seeds` value.
 
-    `tuning` / `confirmation`: the protocol's sets; `START:STOP`: that range; `N`: the first N
-    seeds of the tuning set (for development and the CI smoke run: never confirmation seeds).
+    `tuning` / `confirmation`: the protocol's sets; `N`: the first N seeds of the tuning set (for
+    development and the CI smoke run: never confirmation seeds); anything else (`A:B`, a comma
+    list `0,3,7` or `0:5,9`) as every command reads it (`colornav.sweep.parse_seeds`). Raises
+    ValueError (`colornav.sweep.SeedsError`), one line naming `option`.
     """
     t = text.strip()
     if t in ("tuning", "confirmation"):
         return t, protocol.seed_set(t)
-    m = _RANGE.match(t)
-    if m:
-        a, b = int(m.group(1)), int(m.group(2))
-        if a >= b:
-            raise ValueError(f"--seeds {text}: empty range")
-        seeds = list(range(a, b))
-        return ("confirmation" if seeds == protocol.seed_set("confirmation") else t), seeds
     if t.isdigit():
-        n = int(t)
+        n = int(t) if len(t) < 7 else 0  # a huge N is refused like 0, without a huge int
         tuning = protocol.seed_set("tuning")
         if not 1 <= n <= len(tuning):
-            raise ValueError(f"--seeds {text}: N must be 1..{len(tuning)} (the tuning set)")
+            raise SeedsError(f"{option} {t[:40]}: N must be 1..{len(tuning)} (the tuning set)")
         return f"tuning[:{n}]", tuning[:n]
-    raise ValueError(f"--seeds {text}: expected tuning, confirmation, START:STOP or N")
+    if not t or not t[0].isdigit():  # a misspelt set name: list the names too
+        raise SeedsError(
+            f"{option} {t[:40]}: expected tuning, confirmation, N, A:B or a list like 0,3,7"
+        )
+    seeds = parse_seeds(t, option)
+    return ("confirmation" if seeds == protocol.seed_set("confirmation") else t), seeds

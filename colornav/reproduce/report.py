@@ -1,12 +1,14 @@
 """The reproduction's report: `report.md` (one section per claim) and `claims.json`.
 
 `claims.json`: `{"claims": [...], "seeds", "seed_set", "seed_list", "protocol": {"path",
-"sha256"}, "git": {"commit", "dirty"}, "colornav_version"}`. Each claim has issue 5's keys ("id",
-"statement", "metric", "value", "ci_low", "ci_high", "threshold", "passed") and issue 15's:
-"direction", "verdict" (pass / fail / inconclusive by the interval; "passed" is kept, true
-exactly when the verdict is pass), "nulls" and "references" (`{"name", "label", "value",
-"ci_low", "ci_high", "verdict", "paired_test", "p"}`), and the protocol's "group", "paper",
-"variant", "test" and "seeds". The literal preset's claims go into `claims_literal.json`.
+"sha256"}, "quick", "iterations_scale", "protocol_size", "git": {"commit", "dirty"},
+"colornav_version"}`, and "size_note" when the stages were not at the protocol's length. Each
+claim has issue 5's keys ("id", "statement", "metric", "value", "ci_low", "ci_high", "threshold",
+"passed") and issue 15's: "direction", "verdict" (pass / fail / inconclusive by the interval;
+"passed" is kept, true exactly when the verdict is pass), "nulls" and "references" (`{"name",
+"label", "value", "ci_low", "ci_high", "verdict", "paired_test", "p"}`), and the protocol's
+"group", "paper", "variant", "test" and "seeds". The literal preset's claims go into
+`claims_literal.json`.
 """
 
 from __future__ import annotations
@@ -91,9 +93,35 @@ def claims_json(claims: list[Claim], meta: dict[str, Any]) -> dict[str, Any]:
         "seed_set": meta.get("seed_set"),
         "seed_list": meta.get("seed_list"),
         "protocol": meta.get("protocol"),
+        # The stage lengths against the protocol's: anything but 1 (--quick, --iterations-scale)
+        # is not the protocol's size, and says so here as well as in the report.
+        "quick": bool(meta.get("quick")),
+        "iterations_scale": float(meta.get("iterations_scale", 1.0)),
+        "protocol_size": _scale(meta) == 1.0,
+        **({"size_note": _size_note(meta)} if _scale(meta) != 1.0 else {}),
         "git": {"commit": git.get("commit"), "dirty": git.get("dirty")},
         "colornav_version": __version__,
     }
+
+
+def _scale(meta: dict[str, Any]) -> float:
+    """Every stage's length against the protocol's (older folders' meta: from --quick alone)."""
+    return float(meta.get("scale", 0.1 if meta.get("quick") else 1.0))
+
+
+def _size_note(meta: dict[str, Any]) -> str:
+    """Why a run at another scale is no reproduction, for claims.json and the report."""
+    how = " ".join([*(["--quick"] if meta.get("quick") else []), *_scale_flag(meta)])
+    return (
+        f"{'quick mode, ' if meta.get('quick') else ''}not the protocol's size: every stage at "
+        f"{_scale(meta):g} of its length ({how}; the spatial tests at full length); a smoke "
+        "test, not a reproduction"
+    )
+
+
+def _scale_flag(meta: dict[str, Any]) -> list[str]:
+    scale = float(meta.get("iterations_scale", 1.0))
+    return [] if scale == 1.0 else [f"--iterations-scale {scale:g}"]
 
 
 MARK = {"pass": "PASS", "fail": "**FAIL**", "inconclusive": "*inconclusive*"}
@@ -232,6 +260,7 @@ def write_report(
         f"{' (dirty)' if git.get('dirty') else ''}; written {rundir.timestamp()}.",
         f"Command: `colornav reproduce --seeds {meta.get('seeds_arg', seeds)}"
         f"{' --quick' if meta['quick'] else ''}"
+        f"{''.join(' ' + f for f in _scale_flag(meta))}"
         f"{'' if meta['preset'] == 'default' else ' --preset ' + meta['preset']}"
         f"{''.join(f' --set brain.{k}={v}' for k, v in meta.get('brain', {}).items())}`. "
         f"Wall time {meta['wall_s']:.0f} s for {meta['computed_jobs']} of {meta['jobs']} jobs "
@@ -267,12 +296,9 @@ def write_report(
             "confirmation seeds; verdicts to choose by, not to report.",
             "",
         ]
-    if meta["quick"]:
-        lines += [
-            "**Quick mode: every stage at a tenth of its length. The numbers below are a "
-            "smoke test, not a reproduction.**",
-            "",
-        ]
+    if _scale(meta) != 1.0:
+        note = _size_note(meta)
+        lines += [f"**{note[0].upper()}{note[1:]}.**", ""]
     if meta["failed"]:
         lines += ["**Failed jobs:** " + "; ".join(meta["failed"]), ""]
     lines += [

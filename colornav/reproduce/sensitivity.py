@@ -161,8 +161,8 @@ def sensitivity(
         raise ValueError(f"{plan.path}: the sensitivity analysis needs the variant main")
     main = base["main"]
     chosen = _select(factors)
-    oat_label, oat_seeds = resolve_seeds(size.oat_seeds, plan)
-    lhs_label, lhs_seeds = resolve_seeds(size.lhs_seeds, plan)
+    oat_label, oat_seeds = resolve_seeds(size.oat_seeds, plan, "--oat-seeds")
+    lhs_label, lhs_seeds = resolve_seeds(size.lhs_seeds, plan, "--lhs-seeds")
     rs = ranges(main)
     pts = lhs_points(rs, size.lhs_points) if size.lhs_points > 0 else []
     out.mkdir(parents=True, exist_ok=True)

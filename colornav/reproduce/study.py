@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import os
 import shutil
 import time
@@ -151,9 +152,22 @@ def _scenario_text(
     return dump_scenario_yaml(s)
 
 
-def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[str, Any]:
-    """JSON-able description of a variant's protocol (resolved scenario texts included)."""
-    scale = QUICK_SCALE if quick else 1.0
+def run_scale(quick: bool, iterations_scale: float = 1.0) -> float:
+    """The factor on every stage's length: --quick's tenth times --iterations-scale (1: the
+    protocol's size)."""
+    if not (iterations_scale > 0 and math.isfinite(iterations_scale)):
+        raise ValueError(
+            f"--iterations-scale: must be a finite number > 0 (got {iterations_scale})"
+        )
+    return (QUICK_SCALE if quick else 1.0) * iterations_scale
+
+
+def variant_spec(
+    v: Variant, quick: bool, scenarios: Path = SCENARIOS, iterations_scale: float = 1.0
+) -> dict[str, Any]:
+    """JSON-able description of a variant's protocol (resolved scenario texts included); the
+    stages' lengths times `run_scale(quick, iterations_scale)`."""
+    scale = run_scale(quick, iterations_scale)
 
     block = dict(v.brain)
     resolved = preset_params(str(block.pop("preset", "default")), **block).model_dump()
@@ -199,11 +213,14 @@ def variant_spec(v: Variant, quick: bool, scenarios: Path = SCENARIOS) -> dict[s
     return out
 
 
-def make_jobs(vs: list[Variant], seeds: list[int], out: Path, quick: bool) -> list[Job]:
+def make_jobs(
+    vs: list[Variant], seeds: list[int], out: Path, quick: bool, iterations_scale: float = 1.0
+) -> list[Job]:
     jobs = []
     root = str(out.resolve())
     for v in vs:
-        spec = variant_spec(v, quick)
+        # The scaled stage lengths are in the spec's texts: another scale gives other job ids.
+        spec = variant_spec(v, quick, iterations_scale=iterations_scale)
         text = json.dumps(spec, sort_keys=True)
         digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
         limit = (v.lifelong or {}).get("seeds")
@@ -304,18 +321,23 @@ def reproduce(
     progress: bool = True,
     brain: dict[str, Any] | None = None,
     protocol: Path | None = None,
+    iterations_scale: float = 1.0,
 ) -> Path:
     """Run (or resume) the reproduction and write OUT/report.md; returns its path.
 
-    `seeds`: a seed set of the protocol (`confirmation`, `tuning`), `START:STOP`, or `N` (the
-    first N tuning seeds); `protocol`: the protocol file (default: the shipped one).
+    `seeds`: a seed set of the protocol (`confirmation`, `tuning`), `N` (the first N tuning
+    seeds), `A:B` or a list (`colornav.reproduce.plan.resolve_seeds`); `protocol`: the protocol
+    file (default: the shipped one); `iterations_scale` multiplies every stage's length (after
+    `quick`'s tenth): at any scale but 1, claims.json and the report say the run is not the
+    protocol's size.
     """
 
     plan = load_protocol(protocol) if protocol is not None else load_protocol()
     seed_label, seed_list = resolve_seeds(str(seeds), plan)
+    scale = run_scale(quick, iterations_scale)  # a bad scale: ValueError before anything runs
     out.mkdir(parents=True, exist_ok=True)
     vs = variants(preset, brain, plan)
-    jobs = make_jobs(vs, seed_list, out, quick)
+    jobs = make_jobs(vs, seed_list, out, quick, iterations_scale)
     t0 = time.perf_counter()
     results = run_jobs(
         jobs, workers=workers, scheduler=scheduler, progress=progress, fn=run_reproduce_job
@@ -323,7 +345,7 @@ def reproduce(
     wall = time.perf_counter() - t0
     failed = [r for r in results if r.get("status") != "ok"]
     records = read_records(jobs)
-    specs = {v.name: variant_spec(v, quick) for v in vs}
+    specs = {v.name: variant_spec(v, quick, iterations_scale=iterations_scale) for v in vs}
     claims = evaluate_claims(records, plan, {v.name: v.label for v in vs})
     figures = write_figures(out, records, specs, claims)
     computed = sum(1 for r in results if not r.get("reused"))
@@ -341,6 +363,8 @@ def reproduce(
         "seeds_arg": str(seeds),
         "protocol": {"path": _shown(Path(plan.path)), "sha256": plan.sha256},
         "quick": quick,
+        "iterations_scale": iterations_scale,
+        "scale": scale,  # every stage's length against the protocol's (1: the protocol's size)
         "preset": preset,
         "brain": brain or {},
         "wall_s": wall,

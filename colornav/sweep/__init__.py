@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 from collections import Counter
 from collections.abc import Sequence
 from pathlib import Path
@@ -47,6 +48,7 @@ __all__ = [
     "RUNS",
     "SUMMARY",
     "Job",
+    "SeedsError",
     "SweepError",
     "build_jobs",
     "completed_record",
@@ -70,6 +72,10 @@ class SweepError(Exception):
     """Bad sweep input (seeds, --set, scenario); the message is one line naming the culprit."""
 
 
+class SeedsError(SweepError, ValueError):
+    """A bad `--seeds` value (a SweepError for the sweep, a ValueError for the studies)."""
+
+
 # --------------------------------------------------------------------------- parsing
 
 
@@ -77,41 +83,48 @@ MAX_SEED = 2**64 - 1  # the scenario's bound on a seed
 MAX_SEEDS = 100_000  # seeds in one sweep: each is a training; more is a typo, not a plan
 
 
-def parse_seeds(text: str) -> list[int]:
-    """`N` -> 0..N-1; `A:B` -> A..B-1; `3,8,11` or `0:5,10` -> that list (no duplicates)."""
+def parse_seeds(text: str, option: str = "--seeds") -> list[int]:
+    """`N` -> 0..N-1; `A:B` -> A..B-1; `3,8,11` or `0:5,10` -> that list (no duplicates).
+
+    The one reader of seed lists: every command's --seeds goes through it (the studies first
+    take their set names and their own N, `colornav.reproduce.plan.resolve_seeds`). Raises
+    SeedsError, one line `OPTION TEXT: problem` (`option` names the option, e.g. --oat-seeds).
+    """
     text = text.strip()
-    shown = text if len(text) <= 40 else text[:37] + "..."
+    shown = f"{option} {text if len(text) <= 40 else text[:37] + '...'}"
     items = [t.strip() for t in text.split(",")]
     try:
         if len(items) == 1 and ":" not in items[0]:
             n = int(items[0])
             if n < 1:
-                raise SweepError(f"--seeds {shown}: a seed count must be at least 1")
+                raise SeedsError(f"{shown}: a seed count must be at least 1")
             if n > MAX_SEEDS:
-                raise SweepError(f"--seeds {shown}: more than {MAX_SEEDS:,} seeds")
+                raise SeedsError(f"{shown}: more than {MAX_SEEDS:,} seeds")
             return list(range(n))
         seeds: list[int] = []
         for item in items:
             if ":" in item:
                 a, b = (int(x) for x in item.split(":"))
                 if b <= a:
-                    raise SweepError(f"--seeds {shown}: empty range {item} (A:B means A..B-1)")
+                    raise SeedsError(f"{shown}: empty range {item} (A:B means A..B-1)")
                 if b - a + len(seeds) > MAX_SEEDS:
-                    raise SweepError(f"--seeds {shown}: more than {MAX_SEEDS:,} seeds")
+                    raise SeedsError(f"{shown}: more than {MAX_SEEDS:,} seeds")
                 seeds.extend(range(a, b))
             else:
                 seeds.append(int(item))
             if len(seeds) > MAX_SEEDS:
-                raise SweepError(f"--seeds {shown}: more than {MAX_SEEDS:,} seeds")
+                raise SeedsError(f"{shown}: more than {MAX_SEEDS:,} seeds")
+    except SeedsError:
+        raise  # itself a ValueError: its own message, not the generic one below
     except ValueError:  # also int() of a 5,000-digit number
-        raise SweepError(f"--seeds {shown}: expected N, A:B or a comma list like 0:5,9") from None
+        raise SeedsError(f"{shown}: expected N, A:B or a comma list like 0:5,9") from None
     if min(seeds) < 0:
-        raise SweepError(f"--seeds {shown}: seeds must be >= 0")
+        raise SeedsError(f"{shown}: seeds must be >= 0")
     if max(seeds) > MAX_SEED:
-        raise SweepError(f"--seeds {shown}: seeds must be <= {MAX_SEED} (2**64 - 1)")
+        raise SeedsError(f"{shown}: seeds must be <= {MAX_SEED} (2**64 - 1)")
     dup = sorted(k for k, c in Counter(seeds).items() if c > 1)
     if dup:
-        raise SweepError(f"--seeds {shown}: seed {dup[0]} listed twice")
+        raise SeedsError(f"{shown}: seed {dup[0]} listed twice")
     return seeds
 
 
@@ -203,12 +216,20 @@ def build_jobs(
     sets: Sequence[tuple[str, Sequence[Value]]],
     out_dir: Path | str,
     eval_scenario: Path | str | None = None,
+    iterations_scale: float = 1.0,
 ) -> list[Job]:
     """The grid, scenario-major then setting then seed; every combination validated first.
 
-    Raises SweepError (one line) for an unreadable scenario, a duplicate --set path, or a value
-    that `apply_overrides` rejects, before any job runs.
+    `iterations_scale` multiplies every stage's iterations of the training and the evaluation
+    (as `colornav train --iterations-scale`); it is part of each job's identity and folder name.
+    Raises SweepError (one line) for an unreadable scenario, a duplicate --set path, a value
+    that `apply_overrides` rejects or a scale that is not a finite number > 0, before any job
+    runs.
     """
+    if not (iterations_scale > 0 and math.isfinite(iterations_scale)):
+        raise SweepError(
+            f"--iterations-scale: must be a finite number > 0 (got {iterations_scale})"
+        )
 
     paths = [p for p, _ in sets]
     dup = sorted({p for p in paths if paths.count(p) > 1})
@@ -234,7 +255,8 @@ def build_jobs(
             _check_setting(s, setting, str(src))
             for seed in seeds:
                 ev_src = None if eval_scenario is None else str(eval_scenario)
-                jobs.append(make_job(s, seed, out_dir, setting, str(src), ev, ev_src))
+                job = make_job(s, seed, out_dir, setting, str(src), ev, ev_src, iterations_scale)
+                jobs.append(job)
     ids = [j.job_id for j in jobs]
     if len(set(ids)) != len(ids):
         raise SweepError("the same scenario is listed twice (two jobs would share a run folder)")

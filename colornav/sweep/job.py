@@ -24,11 +24,13 @@ from typing import Any
 
 from colornav.brain.checkpoint import load_checkpoint
 from colornav.run import rundir
+from colornav.run.context import scale_iterations
 from colornav.run.evaluate import evaluate
 from colornav.run.lock import FolderLock
 from colornav.run.training import train, untrained_brain
 from colornav.scenario import apply_overrides, dump_scenario_yaml, parse_scenario, scenario_hash
 from colornav.store import atomic
+from colornav.sweep.naming import setting_parts
 
 Value = Any  # a --set value: plain YAML data (number, text, bool, null, list, mapping)
 RUNS = "runs"
@@ -57,6 +59,7 @@ class Job:
     eval_source: str | None = None
     eval_text: str | None = None
     eval_hash: str | None = None
+    iterations_scale: float = 1.0  # every stage's iterations times this, in training and eval
 
     @property
     def run_dir(self) -> Path:
@@ -72,16 +75,26 @@ class Job:
 
 
 def make_job_id(
-    name: str, scenario_hash: str, seed: int, overrides: Sequence[tuple[str, Any]]
+    name: str,
+    scenario_hash: str,
+    seed: int,
+    overrides: Sequence[tuple[str, Any]],
+    iterations_scale: float = 1.0,
 ) -> str:
-    """`<scenario>-s<seed>-<hash>`: readable prefix, the hash decides identity."""
-    key = json.dumps(
-        {"scenario": scenario_hash, "seed": seed, "overrides": sorted(map(list, overrides))},
-        sort_keys=True,
-        allow_nan=False,
-    )
+    """`<scenario>-<setting>...-s<seed>-<hash>`, e.g. `room-eta=0.2-s3-1f0c2a9b8e7d`: the
+    readable part tells a person the settings apart (colornav.sweep.naming), the hash decides
+    identity (and so the name is unique and the same on every resume)."""
+    identity: dict[str, Any] = {
+        "scenario": scenario_hash,
+        "seed": seed,
+        "overrides": sorted(map(list, overrides)),
+    }
+    if iterations_scale != 1.0:  # only then: the ids of unscaled jobs stay as they were
+        identity["iterations_scale"] = iterations_scale
+    key = json.dumps(identity, sort_keys=True, allow_nan=False)
     digest = hashlib.sha256(key.encode("utf-8")).hexdigest()[:12]
-    return f"{rundir.safe_name(name)}-s{seed}-{digest}"
+    settings = setting_parts(overrides, iterations_scale)
+    return "-".join([rundir.safe_name(name), *settings, f"s{seed}", digest])
 
 
 def make_job(
@@ -92,16 +105,18 @@ def make_job(
     source: str = "<scenario>",
     eval_scenario: Any | None = None,
     eval_source: str | None = None,
+    iterations_scale: float = 1.0,
 ) -> Job:
     """The job training `scenario` (a Scenario, overrides not yet applied) with `seed`.
 
-    For callers that hold Scenario objects (`colornav reproduce`); `build_jobs` does the same
-    from files after validating the grid. `overrides` are not validated here: train applies them.
+    For callers that hold Scenario objects; `build_jobs` does the same from files after
+    validating the grid. `overrides` are not validated here: train applies them.
     """
 
     base_hash = scenario_hash(scenario)
+    job_id = make_job_id(scenario.name, base_hash, int(seed), tuple(overrides), iterations_scale)
     return Job(
-        job_id=make_job_id(scenario.name, base_hash, int(seed), tuple(overrides)),
+        job_id=job_id,
         scenario_name=scenario.name,
         scenario_source=source,
         scenario_text=dump_scenario_yaml(scenario),
@@ -112,6 +127,7 @@ def make_job(
         eval_source=None if eval_scenario is None else (eval_source or eval_scenario.name),
         eval_text=None if eval_scenario is None else dump_scenario_yaml(eval_scenario),
         eval_hash=None if eval_scenario is None else scenario_hash(eval_scenario),
+        iterations_scale=float(iterations_scale),
     )
 
 
@@ -277,6 +293,8 @@ def job_command(job: Job) -> str:
     args = ["colornav", "sweep", job.scenario_source, "--seeds", f"{job.seed}:{job.seed + 1}"]
     for k, v in job.overrides:  # JSON is YAML: the value reads back as the same value
         args += ["--set", f"{k}={json.dumps(v)}"]
+    if job.iterations_scale != 1.0:
+        args += ["--iterations-scale", repr(job.iterations_scale)]
     return shlex.join(args)
 
 
@@ -289,6 +307,7 @@ def _evaluate(job: Job, run_dir: Path) -> dict[str, Any]:
     if job.eval_text is not None:
         agent = {k: v for k, v in job.overrides if k.startswith(AGENT_PREFIXES)}
         target = apply_overrides(parse_scenario(job.eval_text, str(job.eval_source)), agent)
+        target = scale_iterations(target, job.iterations_scale)  # as the training was scaled
     brain = load_checkpoint(run_dir / rundir.FINAL_CHECKPOINT)[0]
     # The control is the very brain this training started from, learning nothing.
     control = untrained_brain(trained_scenario, job.seed)
@@ -332,6 +351,7 @@ def _run_job(job: Job) -> dict[str, Any]:
                 job.seed,
                 tmp / "run",
                 overrides=dict(job.overrides),  # applied and recorded in meta.json by train
+                iterations_scale=job.iterations_scale,  # config.yaml: the scaled scenario
                 progress=False,
                 handle_signals=False,  # the sweep's client handles signals, not its jobs
                 command=job_command(job),

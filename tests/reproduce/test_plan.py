@@ -84,7 +84,8 @@ def test_seeds_argument() -> None:
     assert resolve_seeds("0:40", p) == ("0:40", list(range(40)))
     assert resolve_seeds("100:140", p) == ("confirmation", list(range(100, 140)))
     assert resolve_seeds("3", p) == ("tuning[:3]", [0, 1, 2])
-    for bad in ("0", "41", "4:2", "x", "1,2"):
+    assert resolve_seeds("0,3,7", p) == ("0,3,7", [0, 3, 7])  # lists, as every command reads them
+    for bad in ("0", "41", "4:2", "x", "1,1", "tunning"):
         with pytest.raises(ValueError, match="--seeds"):
             resolve_seeds(bad, p)
 

@@ -27,6 +27,8 @@ KEYS = sorted(
 )
 NULL_KEYS = ["ci_high", "ci_low", "label", "name", "p", "paired_test", "value", "verdict"]
 TOP = ["claims", "colornav_version", "git", "protocol", "seed_list", "seed_set", "seeds"]
+# the stage lengths against the protocol's (issue 17 item 7); size_note only when not 1
+TOP = sorted([*TOP, "quick", "iterations_scale", "protocol_size", "size_note"])
 
 
 @pytest.fixture(scope="module")
@@ -44,6 +46,9 @@ def test_claims_json_schema(run: Path) -> None:
     assert sorted(data) == TOP
     # --seeds 2: the first two tuning seeds, never confirmation seeds
     assert data["seeds"] == 2 and data["seed_list"] == [0, 1] and data["seed_set"] == "tuning[:2]"
+    # --quick: not the protocol's size, and claims.json says so
+    assert data["quick"] is True and data["protocol_size"] is False
+    assert data["iterations_scale"] == 1.0 and "not the protocol's size" in data["size_note"]
     shipped = load_protocol()
     assert data["protocol"] == {
         "path": "scenarios/reproduce/protocol.yaml",
@@ -179,15 +184,18 @@ def test_reactive_capture_counts_only_turns_made_while_attraction_is_active() ->
 @pytest.mark.parametrize(
     ("args", "message"),
     [
-        (["--seeds", "many"], "--seeds many: expected tuning, confirmation, START:STOP or N"),
-        (["--seeds", "5:5"], "--seeds 5:5: empty range"),
+        (
+            ["--seeds", "many"],
+            "--seeds many: expected tuning, confirmation, N, A:B or a list like 0,3,7",
+        ),
+        (["--seeds", "5:5"], "--seeds 5:5: empty range 5:5 (A:B means A..B-1)"),
         (["--seeds", "41"], "--seeds 41: N must be 1..40 (the tuning set)"),
     ],
 )
 def test_bad_seeds_are_one_line_exit_2(tmp_path: Path, args: list[str], message: str) -> None:
     res = CliRunner().invoke(app, ["reproduce", *args, "--out", str(tmp_path / "o"), "-q"])
     assert res.exit_code == 2
-    assert res.output.strip() == f"reproduce: {message}"
+    assert res.output.strip() == message  # `--seeds TEXT: problem`, as every command says it
     assert not (tmp_path / "o").exists()  # nothing written
 
 
