@@ -85,7 +85,8 @@ def test_seeds_argument() -> None:
     assert resolve_seeds("200:240", p) == ("confirmation", list(range(200, 240)))
     assert resolve_seeds("100:140", p) == ("100:140", list(range(100, 140)))  # a retired set
     assert resolve_seeds("3", p) == ("tuning[:3]", [0, 1, 2])
-    for bad in ("0", "41", "4:2", "x", "1,2"):
+    assert resolve_seeds("0,3,7", p) == ("0,3,7", [0, 3, 7])  # lists, as every command reads them
+    for bad in ("0", "41", "4:2", "x", "1,1", "tunning"):
         with pytest.raises(ValueError, match="--seeds"):
             resolve_seeds(bad, p)
 
