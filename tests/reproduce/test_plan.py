@@ -33,7 +33,12 @@ def _problems(text: str) -> list[str]:
             "unknown metric",
         ),
         ('confirmation: "200:240"', 'confirmation: "30:60"', "seeds.confirmation", "overlaps"),
-        ('retired: ["100:140"]', 'retired: ["220:230"]', "seeds.retired[0]", "reuses these retired"),
+        (
+            'retired: ["100:140"]',
+            'retired: ["220:230"]',
+            "seeds.retired[0]",
+            "reuses these retired",
+        ),
         (
             "nulls: [literal, random, avoider]",
             "nulls: [literall, random, avoider]",
