@@ -200,6 +200,14 @@ METRICS: dict[str, Callable[[Metrics], Any]] = {
         trained=_cols(ms, "heldout_trained_collisions_per_1000"),
         control=_cols(ms, "heldout_control_collisions_per_1000"),
     ),
+    # issue 15, held-out avoidance (D44): against the seed's random walk in the same worlds
+    "heldout_collision_vs_walk": lambda ms: _with(
+        _col(ms, "heldout_collision_vs_walk"),
+        trained=_cols(ms, "heldout_trained_collisions_per_1000"),
+        **{"random walk": _cols(ms, "heldout_walk_collisions_per_1000")},
+        control=_cols(ms, "heldout_control_collisions_per_1000"),
+        **{"vs control (old)": _cols(ms, "heldout_collision_ratio")},
+    ),
     "heldout_seek_speed": lambda ms: _with(
         _col(ms, "heldout_seek_speed"),
         trained=_cols(ms, "heldout_seek_rmst_trained"),

@@ -9,7 +9,12 @@ own hues. The quantities are those of claims 2 and 3b, so the held-out claims re
 thresholds:
 
 - `heldout_collision_ratio`: (collisions trained + 1) / (collisions control + 1), summed over
-  the role's stages (claim 2's `transfer_ratio`);
+  the role's stages (claim 2's `transfer_ratio`): shown, no longer a claim's metric (a null
+  passed it: the untrained control drives straight into walls, so anything that turns beats it);
+- `heldout_collision_vs_walk`: (collisions trained + 1) / (collisions random walk + 1), summed
+  over the role's stages, where the random walk is that of the same seed in the same worlds
+  (`WALK`, run by `colornav.reproduce.protocol` in every `WALK_ROLES` test; docs/model.md D44):
+  a reference that lacks avoidance without driving straight, so turning alone cannot halve it;
 - `heldout_capture_ratio`: captures per iteration with a target left, trained over control,
   with one pseudo-capture on each side (claim 3b's old `capture_ratio`, `claims._available`:
   shown, no longer a claim's metric: a null passed it);
@@ -25,6 +30,10 @@ from colornav.reproduce.claims import _available, _rate, _sum, ratio
 from colornav.reproduce.metrics_motion import restricted_mean, seek_speed, sight_pool
 
 HELDOUT = "heldout"  # the test role of the held-out worlds
+WALK = "random"  # a test entry's row of the seed's random walk, beside "trained" and "control"
+WALK_ROLES = frozenset({HELDOUT})
+"""Test roles whose every stage also runs the random walk of the seed (`WALK`): the reference of
+the held-out avoidance claims (docs/model.md D44). Only these: elsewhere nothing reads it."""
 
 
 def heldout_seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
@@ -37,6 +46,10 @@ def heldout_seed_metrics(record: dict[str, Any]) -> dict[str, Any]:
     ct, cc = _sum(t, "trained", "captures"), _sum(t, "control", "captures")
     at, ac = _available(t, "trained"), _available(t, "control")
     out: dict[str, Any] = {}
+    if all(WALK in e for e in t):  # records written before D44 have no random walk
+        rw = _sum(t, WALK, "collisions")
+        out["heldout_walk_collisions_per_1000"] = _rate(rw, _sum(t, WALK, "iterations"))
+        out["heldout_collision_vs_walk"] = ratio(rt, rw)
     if all("sight_durations" in e["trained"] for e in t):
         horizon = float(t[0]["trained"]["seek_horizon"])
         tr, co = sight_pool(t, "trained"), sight_pool(t, "control")

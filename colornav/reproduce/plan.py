@@ -57,6 +57,7 @@ METRIC_NEEDS: dict[str, tuple[str, str]] = {
     "heldout_collision_ratio": ("heldout", "median"),
     "heldout_capture_ratio": ("heldout", "median"),
     "heldout_seek_speed": ("heldout", "median"),
+    "heldout_collision_vs_walk": ("heldout", "median"),  # issue 15, held-out avoidance (D44)
     # issue 15, motion (colornav.reproduce.metrics_motion)
     "last_pass_travel": (TRAINING, "median"),
     "transfer_ratio_covered": ("transfer", "median"),

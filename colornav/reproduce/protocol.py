@@ -35,6 +35,7 @@ from colornav.brain.params import preset_params
 from colornav.reproduce.claims import reactive_capture
 from colornav.reproduce.hueworld import views
 from colornav.reproduce.lifelong import LIFELONG, run_lifelong
+from colornav.reproduce.metrics_heldout import WALK, WALK_ROLES
 from colornav.reproduce.metrics_motion import motion_row
 from colornav.reproduce.null_agents import NullAgent, make_null_agent
 from colornav.run import rundir
@@ -229,9 +230,21 @@ def run_protocol(
                 entry[who] = res["row"]
                 if keep(f"{role}-{who}", st.name, 1, 1):
                     save(f"{role}_{who}_{st.name}", res["traj"])
+            if role in WALK_ROLES:  # the held-out avoidance claims' reference (D44)
+                entry[WALK] = run_walk(st, sc, seed)
             entries.append(entry)
         tests[role] = entries
     return {"train": passes, "tests": tests}
+
+
+def run_walk(stage: StageSpec, scenario: Scenario, seed: int) -> dict[str, Any]:
+    """The row of a pass of the seed's random walk in `stage`, learning off: a fresh walk each
+    stage (its turns `SeedSequence([seed, RANDOM_STREAM])` from the first), so it depends on
+    the seed and the world only, not on the variant, its training or the stages before it."""
+    walk = make_null_agent("random", scenario.robot, seed)
+    world = World(stage, scenario.classes, scenario.robot)
+    row: dict[str, Any] = run_pass(walk, world, stage.iterations, learn=False)["row"]
+    return row
 
 
 def _targets_of(stage: StageSpec, scenario: Scenario) -> dict[str, Any]:

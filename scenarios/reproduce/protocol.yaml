@@ -525,19 +525,22 @@ claims:
       "... evidence the generalization capacity for navigation in distinct environments."
     statement: >-
       Held-out geometry: in the held-out worlds' target stages with the shipped hues, learning
-      off, the brain trained on the shipped curriculum has at most 50% of the control's
-      collisions (claim 2's threshold)
-    metric: heldout_collision_ratio
+      off, the brain trained on the shipped curriculum has at most 50% of the collisions of the
+      random walk of the same seed in the same worlds (claim 2's threshold)
+    metric: heldout_collision_vs_walk
     description: >-
-      median over seeds of (collisions trained + 1) / (collisions control + 1), summed over the
-      target stages of heldout/shipped-hues.yaml (maze, hall, octagon)
+      median over seeds of (collisions trained + 1) / (collisions random walk + 1), summed over
+      the target stages of heldout/shipped-hues.yaml (maze, hall, octagon); the random walk is
+      the seed's, run in each of those stages (docs/model.md D44: the untrained control drives
+      straight into walls, so anything that turns, the random walk too, halved its collisions;
+      the ratio to the control is shown beside)
     variant: main
     test: heldout
     threshold: 0.5
     direction: "<="
     # the hue-blind avoider avoids by construction: it has this claim's ability (avoidance,
     # not its learning, which 1a and the heldout-learning claims test): a reference (D42)
-    nulls: [literal, random]
+    nulls: [control, literal, random]
     references: [avoider]
   - id: "heldout-seeking"
     group: "heldout"
@@ -576,16 +579,23 @@ claims:
     paper: *paperH
     statement: >-
       Learning from scratch in the held-out maze: then, learning off, its target stage has at
-      most 50% of the untrained control's collisions (claim 2's threshold)
-    metric: heldout_collision_ratio
+      most 50% of the collisions of the random walk of the same seed there (claim 2's threshold)
+    metric: heldout_collision_vs_walk
     description: >-
-      median over seeds of (collisions trained + 1) / (collisions control + 1) in
-      heldout/maze-targets.yaml (the control is the same seed's initial brain)
+      median over seeds of (collisions trained + 1) / (collisions random walk + 1) in
+      heldout/maze-targets.yaml (the seed's random walk in that stage, docs/model.md D44; the
+      ratio to the untrained control, the same seed's initial brain, is shown beside)
     variant: scratch-maze
     test: heldout
     threshold: 0.5
     direction: "<="
-    nulls: [scratch-maze-literal]
+    # the untrained control lacks avoidance by construction (innate reflexes only): a null.
+    # The literal preset learning maze is not: it is the paper's own learning rule at the
+    # paper's values, which may learn some avoidance (octagon, tuning seeds 0-9: first-to-last
+    # 0.52), so a pass would be a finding about the paper, not a broken metric: shown beside
+    # as a comparison (a reference: no null warning), docs/model.md D44
+    nulls: [control]
+    references: [scratch-maze-literal]
   - id: "heldout-seeking-maze"
     group: "heldout"
     paper: *paperH
@@ -621,16 +631,23 @@ claims:
     paper: *paperH
     statement: >-
       Learning from scratch in the held-out hall: then, learning off, its target stage has at
-      most 50% of the untrained control's collisions (claim 2's threshold)
-    metric: heldout_collision_ratio
+      most 50% of the collisions of the random walk of the same seed there (claim 2's threshold)
+    metric: heldout_collision_vs_walk
     description: >-
-      median over seeds of (collisions trained + 1) / (collisions control + 1) in
-      heldout/hall-targets.yaml (the control is the same seed's initial brain)
+      median over seeds of (collisions trained + 1) / (collisions random walk + 1) in
+      heldout/hall-targets.yaml (the seed's random walk in that stage, docs/model.md D44; the
+      ratio to the untrained control, the same seed's initial brain, is shown beside)
     variant: scratch-hall
     test: heldout
     threshold: 0.5
     direction: "<="
-    nulls: [scratch-hall-literal]
+    # the untrained control lacks avoidance by construction (innate reflexes only): a null.
+    # The literal preset learning hall is not: it is the paper's own learning rule at the
+    # paper's values, which may learn some avoidance (octagon, tuning seeds 0-9: first-to-last
+    # 0.52), so a pass would be a finding about the paper, not a broken metric: shown beside
+    # as a comparison (a reference: no null warning), docs/model.md D44
+    nulls: [control]
+    references: [scratch-hall-literal]
   - id: "heldout-seeking-hall"
     group: "heldout"
     paper: *paperH
@@ -666,16 +683,23 @@ claims:
     paper: *paperH
     statement: >-
       Learning from scratch in the held-out octagon: then, learning off, its target stage has at
-      most 50% of the untrained control's collisions (claim 2's threshold)
-    metric: heldout_collision_ratio
+      most 50% of the collisions of the random walk of the same seed there (claim 2's threshold)
+    metric: heldout_collision_vs_walk
     description: >-
-      median over seeds of (collisions trained + 1) / (collisions control + 1) in
-      heldout/octagon-targets.yaml (the control is the same seed's initial brain)
+      median over seeds of (collisions trained + 1) / (collisions random walk + 1) in
+      heldout/octagon-targets.yaml (the seed's random walk in that stage, docs/model.md D44; the
+      ratio to the untrained control, the same seed's initial brain, is shown beside)
     variant: scratch-octagon
     test: heldout
     threshold: 0.5
     direction: "<="
-    nulls: [scratch-octagon-literal]
+    # the untrained control lacks avoidance by construction (innate reflexes only): a null.
+    # The literal preset learning octagon is not: it is the paper's own learning rule at the
+    # paper's values, which may learn some avoidance (octagon, tuning seeds 0-9: first-to-last
+    # 0.52), so a pass would be a finding about the paper, not a broken metric: shown beside
+    # as a comparison (a reference: no null warning), docs/model.md D44
+    nulls: [control]
+    references: [scratch-octagon-literal]
   - id: "heldout-seeking-octagon"
     group: "heldout"
     paper: *paperH

@@ -299,14 +299,14 @@ REGISTERED = {
     "L2": ("lifelong_last_vs_random", "lifelong", 0.2, "<="),
     "L3": ("lifelong_captures_vs_random", "lifelong", 1.5, ">="),
     # issue 15, item 5 (tests/reproduce/test_heldout.py)
-    "heldout-avoidance": ("heldout_collision_ratio", "main", 0.5, "<="),
+    "heldout-avoidance": ("heldout_collision_vs_walk", "main", 0.5, "<="),
     "heldout-seeking": ("heldout_seek_speed", "main", 3.0, ">="),
     **{
         f"heldout-{kind}-{w}": (metric, f"scratch-{w}", threshold, direction)
         for w in ("maze", "hall", "octagon")
         for kind, metric, threshold, direction in (
             ("learning", "last_over_first", 0.25, "<="),
-            ("avoidance", "heldout_collision_ratio", 0.5, "<="),
+            ("avoidance", "heldout_collision_vs_walk", 0.5, "<="),
             ("seeking", "heldout_seek_speed", 3.0, ">="),
         )
     },

@@ -18,7 +18,7 @@ import pytest
 
 from colornav.reproduce.claims import FAIL, PASS, Resampling
 from colornav.reproduce.claimset import Sources, claims_of_spec, metrics_of
-from colornav.reproduce.metrics_heldout import HELDOUT, heldout_seed_metrics
+from colornav.reproduce.metrics_heldout import HELDOUT, WALK, heldout_seed_metrics
 from colornav.reproduce.plan import TRAINING, load_protocol
 from colornav.reproduce.protocol import run_protocol
 from colornav.reproduce.study import variant_spec, variants
@@ -213,12 +213,16 @@ def test_held_out_claims_reuse_the_main_claims_thresholds() -> None:
         if cid.endswith(WORLDS):
             world = cid.rsplit("-", 1)[1]
             assert spec.variant == f"scratch-{world}"
-            assert spec.nulls == [f"scratch-{world}-literal"]
+            literal = f"scratch-{world}-literal"
+            if "avoidance" in cid:  # D44: the control a null, the literal preset a comparison
+                assert (spec.nulls, spec.references) == (["control"], [literal])
+            else:
+                assert spec.nulls == [literal]
             assert spec.test == (TRAINING if "learning" in cid else HELDOUT)
         else:
             assert spec.variant == "main" and spec.test == HELDOUT
     assert _claim("heldout-seeking").nulls == _claim("3b").nulls
-    assert _claim("heldout-avoidance").nulls == _claim("2").nulls
+    assert _claim("heldout-avoidance").nulls == ["control", *_claim("2").nulls]
 
 
 def _row(**kw: Any) -> dict[str, Any]:
@@ -251,6 +255,7 @@ def _record(
         "nearest": "t1",
         "trained": trained,
         "control": control,
+        WALK: control,  # the seed's random walk (D44; tests/reproduce/test_heldavoid.py)
     }
     return {"seed": seed, "train": train, "tests": {HELDOUT: [entry]}}
 
