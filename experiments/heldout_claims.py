@@ -49,7 +49,7 @@ def main() -> None:
     plan = load_protocol()
     _, seeds = resolve_seeds(str(args.seeds), plan)  # N: tuning seeds only, never confirmation
     specs = [c for c in plan.spec.claims if c.group == GROUP]
-    needed = {c.variant for c in specs} | {n for c in specs for n in c.nulls}
+    needed = {c.variant for c in specs} | {n for c in specs for n in c.nulls + c.references}
     vs = [v for v in variants(protocol=plan) if v.name in needed]
     jobs = make_jobs(vs, seeds, args.out, quick=False)
     t0 = time.perf_counter()
@@ -69,11 +69,15 @@ def main() -> None:
             f"{c.id}: {c.value:.3g} [{c.ci_low:.3g}, {c.ci_high:.3g}] {c.direction} "
             f"{c.threshold:g}: {c.verdict}\n    per seed: {_fmt(c.per_seed)}"
         )
-        for n in c.nulls:
-            print(
-                f"    null {n.name}: {n.value:.3g} [{n.ci_low:.3g}, {n.ci_high:.3g}] {n.verdict}"
-                f" ({n.test} p = {n.p:.3g}); per seed: {_fmt(n.per_seed)}"
-            )
+        for kind, rows in (("null", c.nulls), ("reference", c.references)):
+            for n in rows:
+                print(
+                    f"    {kind} {n.name}: {n.value:.3g} [{n.ci_low:.3g}, {n.ci_high:.3g}] "
+                    f"{n.verdict} ({n.test} p = {n.p:.3g}); per seed: {_fmt(n.per_seed)}"
+                )
+        for k, v in c.extra.items():  # e.g. the ratio to the control beside D44's metric
+            if isinstance(v, list) and v and isinstance(v[0], float):
+                print(f"    {k} per seed: {_fmt(v)}")
 
 
 if __name__ == "__main__":
