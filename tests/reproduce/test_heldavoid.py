@@ -187,3 +187,15 @@ def test_every_variant_tested_on_held_out_worlds_gets_the_walk() -> None:
         for name in [spec.variant, *spec.nulls, *spec.references]:
             # the control is the claim's own variant's untrained brain, in its records
             assert name == "control" or name in held, (cid, name)
+
+
+def test_the_walk_is_the_same_whichever_variant_runs_it(tmp_path: Path) -> None:
+    # the literal scratch brain and the default one, seed 3: the same walk rows, so the two
+    # are measured against one reference; another seed walks otherwise
+    own = run_protocol(_prot("scratch-octagon"), 3, tmp_path / "a", lambda *_: False)
+    lit = run_protocol(_prot("scratch-octagon-literal"), 3, tmp_path / "b", lambda *_: False)
+    walks = [[e[WALK] for e in r["tests"][HELDOUT]] for r in (own, lit)]
+    assert walks[0] == walks[1]
+    sc = _prot("scratch-octagon")["tests"][HELDOUT]
+    other = [run_walk(st, sc, 4) for st in sc.curriculum]
+    assert other != walks[0]
