@@ -86,6 +86,7 @@ def test_the_four_avoidance_claims_measure_against_the_walk() -> None:
         assert spec.metric == "heldout_collision_vs_walk", cid
         assert (spec.threshold, spec.direction, spec.test) == (0.5, "<=", HELDOUT)
         assert "random walk" in spec.statement and "random walk" in spec.description
+        assert spec.nulls[0] == "control", cid  # the straight driver: a null now, not the base
     assert HELDOUT in WALK_ROLES
 
 
