@@ -238,13 +238,17 @@ def run_protocol(
 
 
 def run_walk(stage: StageSpec, scenario: Scenario, seed: int) -> dict[str, Any]:
-    """The row of a pass of the seed's random walk in `stage`, learning off: a fresh walk each
-    stage (its turns `SeedSequence([seed, RANDOM_STREAM])` from the first), so it depends on
-    the seed and the world only, not on the variant, its training or the stages before it."""
+    """The counts of a pass of the seed's random walk in `stage`: a fresh walk each stage (its
+    turns `SeedSequence([seed, RANDOM_STREAM])` from the first), so it depends on the seed and
+    the world only, not on the variant, its training or the stages before it.
+
+    Only the counts a reference needs (those of `run_pass`'s row, tests/reproduce/
+    test_heldavoid.py): the views, motion and reactive tests of a full row cost 4x the walk."""
     walk = make_null_agent("random", scenario.robot, seed)
     world = World(stage, scenario.classes, scenario.robot)
-    row: dict[str, Any] = run_pass(walk, world, stage.iterations, learn=False)["row"]
-    return row
+    world.reset()
+    tr = agent_trace(walk, world, stage.iterations)
+    return {"iterations": tr.n, "collisions": tr.collisions, "captures": tr.captures}
 
 
 def _targets_of(stage: StageSpec, scenario: Scenario) -> dict[str, Any]:

@@ -17,11 +17,13 @@ import pytest
 from colornav.reproduce.claims import FAIL, PASS, Resampling
 from colornav.reproduce.claimset import Sources, claims_of_spec, metrics_of
 from colornav.reproduce.metrics_heldout import HELDOUT, WALK, WALK_ROLES, heldout_seed_metrics
+from colornav.reproduce.null_agents import make_null_agent
 from colornav.reproduce.plan import load_protocol
-from colornav.reproduce.protocol import run_protocol, run_walk
+from colornav.reproduce.protocol import run_pass, run_protocol, run_walk
 from colornav.reproduce.report import null_passes
 from colornav.reproduce.study import variant_spec, variants
 from colornav.scenario import parse_scenario
+from colornav.world.arena import World
 
 PROTOCOL = load_protocol()
 HOW = Resampling()
@@ -178,6 +180,17 @@ def test_every_scratch_job_runs_the_walk_in_its_target_stage(world: str, tmp_pat
         sum(e[WALK]["collisions"] for e in entries),
     )
     assert m["heldout_collision_vs_walk"] == pytest.approx((t + 1) / (w + 1))
+
+
+def test_the_walk_counts_are_those_of_a_full_pass() -> None:
+    # run_walk keeps only the counts; a full protocol pass of the same walk gives the same
+    sc = _prot("scratch-hall")["tests"][HELDOUT]
+    for st in sc.curriculum:
+        walk = make_null_agent("random", sc.robot, 5)
+        row = run_pass(walk, World(st, sc.classes, sc.robot), st.iterations, learn=False)["row"]
+        got = run_walk(st, sc, 5)
+        assert got == {k: row[k] for k in ("iterations", "collisions", "captures")}
+        assert got["iterations"] == st.iterations and got["collisions"] > 0
 
 
 def test_every_variant_tested_on_held_out_worlds_gets_the_walk() -> None:
