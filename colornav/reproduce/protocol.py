@@ -36,6 +36,7 @@ from colornav.reproduce.claims import reactive_capture
 from colornav.reproduce.counterfactual import Start, sought_caused
 from colornav.reproduce.hueworld import views
 from colornav.reproduce.lifelong import LIFELONG, run_lifelong
+from colornav.reproduce.metrics_heldout import WALK, WALK_ROLES
 from colornav.reproduce.metrics_motion import motion_row
 from colornav.reproduce.null_agents import NullAgent, make_null_agent
 from colornav.run import rundir
@@ -236,9 +237,25 @@ def run_protocol(
                 entry[who] = res["row"]
                 if keep(f"{role}-{who}", st.name, 1, 1):
                     save(f"{role}_{who}_{st.name}", res["traj"])
+            if role in WALK_ROLES:  # the held-out avoidance claims' reference (D44)
+                entry[WALK] = run_walk(st, sc, seed)
             entries.append(entry)
         tests[role] = entries
     return {"train": passes, "tests": tests}
+
+
+def run_walk(stage: StageSpec, scenario: Scenario, seed: int) -> dict[str, Any]:
+    """The counts of a pass of the seed's random walk in `stage`: a fresh walk each stage (its
+    turns `SeedSequence([seed, RANDOM_STREAM])` from the first), so it depends on the seed and
+    the world only, not on the variant, its training or the stages before it.
+
+    Only the counts a reference needs (those of `run_pass`'s row, tests/reproduce/
+    test_heldavoid.py): the views, motion and reactive tests of a full row cost 4x the walk."""
+    walk = make_null_agent("random", scenario.robot, seed)
+    world = World(stage, scenario.classes, scenario.robot)
+    world.reset()
+    tr = agent_trace(walk, world, stage.iterations)
+    return {"iterations": tr.n, "collisions": tr.collisions, "captures": tr.captures}
 
 
 def _targets_of(stage: StageSpec, scenario: Scenario) -> dict[str, Any]:
