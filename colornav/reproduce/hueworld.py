@@ -90,6 +90,24 @@ def in_view(
     return hit & (dist - rho <= world.max_dist) & alive
 
 
+VIEW_BLOCK = 256  # poses per `in_view` call in `first_in_view`
+
+
+def first_in_view(
+    world: World, poses: NDArray[np.float64], k: int, alive: NDArray[np.bool_]
+) -> int:
+    """The first pose at which object k is `in_view` (-1: never), looked for a block of poses
+    at a time: most objects come into view early in a pass, and the test is elementwise per
+    pose, so the blocks give the index of the whole-pass call (a job's tests spent a fifth of
+    their time on poses after the first sight)."""
+    for start in range(0, len(poses), VIEW_BLOCK):
+        stop = start + VIEW_BLOCK
+        hit = np.flatnonzero(in_view(world, poses[start:stop], k, alive[start:stop]))
+        if len(hit):
+            return start + int(hit[0])
+    return -1
+
+
 def views(
     world: World, poses: NDArray[np.float64], contacts: list[tuple[int, int]]
 ) -> dict[str, Any]:
@@ -112,8 +130,7 @@ def views(
         alive = np.ones(n, dtype=bool)
         if t_touch >= 0 and objs.behaviours[k] > 0:
             alive[t_touch + 1 :] = False  # captured: gone after its contact
-        hit = np.flatnonzero(in_view(world, poses[:n], k, alive))
-        seen.append(int(hit[0]) if len(hit) else -1)
+        seen.append(first_in_view(world, poses[:n], k, alive))
         touched.append(t_touch)
     return {
         "ids": [objs.ids[k] for k in keep],

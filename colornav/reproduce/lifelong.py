@@ -33,9 +33,10 @@ import numpy as np
 
 from colornav.baselines.braitenberg import BraitenbergAgent
 from colornav.brain import Brain
+from colornav.reproduce import nullloop
 from colornav.run.driver import Driver
 from colornav.scenario import Scenario
-from colornav.world.arena import World
+from colornav.world.arena import StepResult, World
 
 LIFELONG = "lifelong"
 
@@ -158,8 +159,27 @@ def stepped_pass(turn: Callable[[World, int, int], float]) -> PassFn:
 
 
 def random_pass(rng: np.random.Generator) -> PassFn:
-    """A pass of the uniform random-turn walk."""
-    return stepped_pass(lambda w, _s, _b: float(rng.uniform(-w.max_turn, w.max_turn)))
+    """A pass of the uniform random-turn walk: its turns drawn at once (the doubles of one draw
+    per iteration), its quiet iterations in compiled calls (`colornav.reproduce.nullloop`;
+    `stepped_pass` with one `rng.uniform` per step gives the same pass)."""
+
+    def fn(world: World, n: int) -> Events:
+        world.reset()
+        turns = np.asarray(rng.uniform(-world.max_turn, world.max_turn, size=n), dtype=float)
+        coll: list[int] = []
+        capt: list[int] = []
+
+        def contact(t: int, s: StepResult) -> None:
+            if s.collision:
+                coll.append(t)
+            if s.captured >= 0:
+                capt.append(t)
+
+        poses, moved = np.empty((n + 1, 3)), np.empty(n)
+        nullloop.run_turns(world, turns, poses, moved, np.zeros(n, dtype=np.int8), contact)
+        return coll, capt
+
+    return fn
 
 
 def braitenberg_pass(agent: BraitenbergAgent) -> PassFn:

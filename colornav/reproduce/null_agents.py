@@ -29,8 +29,10 @@ import numpy as np
 
 from colornav.baselines.agents import RandomAgent
 from colornav.baselines.braitenberg import BraitenbergAgent
+from colornav.reproduce import nullloop
+from colornav.run.driver import Trace
 from colornav.scenario import ClassSpec, RobotSpec
-from colornav.world.arena import Observation
+from colornav.world.arena import Observation, StepResult, World
 
 AGENTS = ("brain", "random", "avoider")
 """What a protocol variant's `agent` may say; `brain` (the default) is the paper's brain."""
@@ -67,6 +69,27 @@ class RandomWalk:
 
     def turn(self, obs: Observation | None, innate: int) -> float:
         return self._agent.act(_NOTHING, {})
+
+    def turns(self, n: int) -> np.ndarray:
+        """The next `n` turns at once: the very doubles of `n` calls of `turn` (one vector draw
+        of `Generator.uniform` gives the values of as many scalar draws, in order)."""
+        a = self._agent
+        return np.asarray(a.rng.uniform(-a.max_turn, a.max_turn, size=n), dtype=np.float64)
+
+    def trace(self, world: World, iterations: int) -> Trace:
+        """A pass in `world` (already reset), as `protocol.agent_trace` records it step by step,
+        with the quiet iterations in compiled calls (`colornav.reproduce.nullloop`)."""
+        tr = Trace.empty(iterations)
+        tr.turns[:] = self.turns(iterations)
+
+        def contact(i: int, step: StepResult) -> None:
+            tr.contacts.append((i, step))
+            tr.collisions += int(step.collision)
+            tr.captures += int(step.captured >= 0)
+
+        nullloop.run_turns(world, tr.turns, tr.poses, tr.moved, tr.behaviour, contact)
+        tr.n = iterations
+        return tr
 
 
 class HueBlindAvoider:

@@ -134,7 +134,12 @@ def run_pass(
 
 def agent_trace(agent: NullAgent, world: World, iterations: int) -> Trace:
     """A pass of `agent` in `world` (already reset), recorded as `Driver.run` records a brain's:
-    sense -> turn -> world.step, the next iteration's innate signal the step's behaviour."""
+    sense -> turn -> world.step, the next iteration's innate signal the step's behaviour.
+    An agent with its own `trace` (the random walk: compiled spans, the same bits) runs that."""
+    fast = getattr(agent, "trace", None)
+    if fast is not None:
+        trace: Trace = fast(world, iterations)
+        return trace
     tr = Trace.empty(iterations)
     tr.poses[0] = world.pose
     innate = 0

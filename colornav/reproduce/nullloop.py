@@ -1,0 +1,124 @@
+"""The random walk's quiet iterations in one compiled call: turn -> move, no Python per step.
+
+The random walk (`colornav.reproduce.null_agents.RandomWalk`, the lifelong test's `random`
+reference) senses nothing and its turns do not depend on what happens: a pass's turns can be
+drawn before it starts, in one call (`rng.uniform(-m, m, size=n)` gives the very doubles of n
+scalar calls, tests/reproduce/test_nullloop.py). Between two contacts `World.step` then needs no
+Python: `walk` runs such iterations back to back with the world's own kernel (`kernels.move`),
+the turn clamp and the heading wrap of `World.step`, as `colornav.run.fastloop` does for a brain,
+and hands back to Python after an iteration whose move touched something (the caller finishes
+that step with `World.settle_compiled_move`; the contact iterations that follow go through
+`World.step`). So a pass gives exactly the trajectory and the contacts of the step-by-step loop.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from colornav.jit import jit
+from colornav.world import kernels
+from colornav.world.arena import StepResult, World
+
+JIT_DEPENDS = ("colornav.world.kernels",)
+
+FloatArray = NDArray[np.float64]
+
+# What a span replaces; a subclass or a patched method (instrumentation) must run as written.
+_STEP = World.step
+
+
+def available(world: World) -> bool:
+    """True when `world` runs the numba kernels and colornav's own `World.step`; the span's
+    heading wrap is exact for |heading + turn| <= 360 (World.step wraps anything)."""
+    return type(world).step is _STEP and world.kernel == "numba" and world.max_turn <= 180.0
+
+
+def run_turns(
+    world: World,
+    turns: FloatArray,
+    poses: FloatArray,
+    moved: FloatArray,
+    behaviour: NDArray[np.int8],
+    on_contact: Callable[[int, StepResult], None],
+) -> None:
+    """`len(turns)` iterations of `world` (already reset) with the given turns: row i + 1 of
+    `poses` the pose after iteration i, `moved[i]` the distance moved, `behaviour[i]` the step's
+    behaviour; `on_contact(i, step)` for every iteration that touched or captured something."""
+    n = turns.shape[0]
+    poses[0] = world.pose
+    spans = available(world)
+    i = 0
+    while i < n:
+        heading = float(world._pose[2])
+        if spans and world.quiet and -180.0 < heading <= 180.0:
+            end, mv, x, y, heading, win, count, qx, qy = walk(
+                i,
+                (float(world._pose[0]), float(world._pose[1]), heading),
+                world.max_turn,
+                turns,
+                poses,
+                moved,
+                world._near,
+                world._move_args,
+            )
+            behaviour[i:end] = 0
+            if win >= 0:  # the last iteration touched something
+                step = world.settle_compiled_move(mv, x, y, heading, win, count, qx, qy)
+                behaviour[end - 1] = step.behaviour
+                if step.contact_obj >= 0 or step.captured >= 0:
+                    on_contact(end - 1, step)
+            else:
+                world._pose[0], world._pose[1], world._pose[2] = x, y, heading
+            i = end
+            continue
+        step = world.step(float(turns[i]))
+        poses[i + 1] = world.pose
+        moved[i] = step.moved
+        behaviour[i] = step.behaviour
+        if step.contact_obj >= 0 or step.captured >= 0:
+            on_contact(i, step)
+        i += 1
+
+
+@jit
+def walk(
+    t: int,
+    pose: tuple[float, float, float],
+    max_turn: float,
+    turns: FloatArray,
+    poses: FloatArray,
+    moved: FloatArray,
+    near: NDArray[np.int64],
+    move_args: tuple[Any, ...],
+) -> tuple[int, float, float, float, float, int, int, float, float]:
+    """Iterations t .. len(turns) - 1 from `pose` (x, y, heading) until one touches something:
+    returns (end, its move, x, y, heading, the touched edge (-1: none), touching edges, contact
+    point), the arguments of `World.settle_compiled_move`."""
+    x, y, heading = pose
+    stop = turns.shape[0]
+    while t < stop:
+        # world.step(turn): clamp, wrap_deg (exact: |heading + turn| <= 360), move
+        tc = min(max(turns[t], -max_turn), max_turn)
+        hd = heading + tc
+        if hd > 180.0:
+            hd -= 360.0
+        elif hd <= -180.0:
+            hd += 360.0
+        hr = math.radians(hd)
+        mv, x, y, win, count, qx, qy = kernels.move(
+            x, y, math.cos(hr), math.sin(hr), near, *move_args
+        )
+        heading = hd
+        poses[t + 1, 0] = x
+        poses[t + 1, 1] = y
+        poses[t + 1, 2] = heading
+        moved[t] = mv
+        t += 1
+        if win >= 0:
+            return t, mv, x, y, heading, win, count, qx, qy
+    return t, 0.0, x, y, heading, -1, 0, 0.0, 0.0
