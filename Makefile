@@ -56,7 +56,8 @@ bench-memory: $(STAMP)
 	$(BIN)/python benchmarks/bench.py --memory
 
 # Wall time of the confirmation run (`colornav reproduce`: 40 seeds, every claim and null) into
-# results/bench.json (a fresh output folder); BENCH_SEEDS=20 for the first 20 tuning seeds.
+# results/bench.json (a fresh output folder); BENCH_SEEDS=20 for the first 20 tuning seeds. Also
+# projects the 40-seed wall on 2 workers from the jobs' own CPU times (benchmarks/reproduce_projection.py).
 BENCH_SEEDS ?= confirmation
 bench-reproduce: $(STAMP)
 	$(BIN)/python benchmarks/bench.py --reproduce $(BENCH_SEEDS)

@@ -59,6 +59,7 @@ TARGETS = {
     "peak_rss_mb_1m": 300.0,
     "reproduce_20_s": 60.0,
     "reproduce_confirmation_s": 600.0,  # 40 seeds, every claim and null (issue 15 item 10)
+    "reproduce_projected_40_s": 600.0,  # the same, projected from a smaller run's job CPU
 }
 
 
@@ -421,9 +422,15 @@ def bench_memory() -> dict[str, Any]:
     }
 
 
-def bench_reproduce(seeds: str) -> dict[str, Any]:
+def bench_reproduce(seeds: str, workers: int = 2) -> dict[str, Any]:
+    """`colornav reproduce --seeds SEEDS --workers WORKERS` in a fresh folder: its wall and CPU,
+    and from its jobs' own CPU times the projected wall of the 40-seed run on WORKERS cores
+    (benchmarks/reproduce_projection.py: the jobs' makespan plus this run's fixed costs)."""
+    from benchmarks.reproduce_projection import project
+
     colornav = shutil.which("colornav", path=str(Path(sys.executable).parent))
     cmd = [colornav or "colornav", "reproduce", "--seeds", str(seeds), "--quiet"]
+    cmd += ["--workers", str(workers)]
     probe = subprocess.run([*cmd[:2], "--help"], capture_output=True, text=True, check=False)
     if probe.returncode != 0:
         return {"skipped": "no `colornav reproduce` command"}
@@ -438,11 +445,27 @@ def bench_reproduce(seeds: str) -> dict[str, Any]:
             cwd=ROOT,
         )
         wall = time.perf_counter() - w
-    if proc.returncode != 0:
-        return {"failed": proc.stderr.strip().splitlines()[-3:], "wall_s": wall}
+        if proc.returncode != 0:
+            return {"failed": proc.stderr.strip().splitlines()[-3:], "wall_s": wall}
+        proj = project(Path(tmp) / "r", 40, workers)
     usage = resource.getrusage(resource.RUSAGE_CHILDREN)  # the command and its worker processes
     cpu = usage.ru_utime + usage.ru_stime - before.ru_utime - before.ru_stime
-    return {"seeds": seeds, "wall_s": wall, "cpu_s": cpu, "cpus": os.cpu_count()}
+    # fixed costs: what the run's wall has beyond the deal of its own jobs (cluster start,
+    # imports and numba cache loads in the workers, the report and figures)
+    fixed = max(wall - proj["measured_jobs_makespan_s"], 0.0)
+    return {
+        "seeds": seeds,
+        "workers": workers,
+        "wall_s": wall,
+        "cpu_s": cpu,
+        "cpus": os.cpu_count(),
+        "jobs_cpu_s": proj["measured_cpu_s"],
+        "fixed_s": fixed,
+        "per_variant_cpu_s": {k: v["cpu_mean_s"] for k, v in proj["variants"].items()},
+        "projected_40_cpu_s": proj["projected_cpu_s"],
+        "projected_40_makespan_s": proj["projected_makespan_s"],
+        "projected_40_wall_s": proj["projected_makespan_s"] + fixed,
+    }
 
 
 def summary(res: dict[str, Any]) -> dict[str, Any]:
@@ -485,6 +508,8 @@ def summary(res: dict[str, Any]) -> dict[str, Any]:
         rep.get("wall_s") if rep.get("seeds") == "confirmation" else None,
         True,
     )
+    # any seed count: the 40-seed wall projected from its jobs' CPU (issue 15 item 10)
+    put("reproduce_projected_40_s", rep.get("projected_40_wall_s"), True)
     return out
 
 
@@ -584,6 +609,12 @@ def table(res: dict[str, Any]) -> str:
     rep = res.get("reproduce")
     if rep and "wall_s" in rep:
         rows.append(f"reproduce --seeds {rep.get('seeds')}: {rep['wall_s']:.0f} s wall")
+        if "projected_40_wall_s" in rep:
+            rows.append(
+                f"  jobs {rep['jobs_cpu_s']:.0f} s CPU, fixed {rep['fixed_s']:.0f} s; projected "
+                f"40 seeds on {rep['workers']} workers: {rep['projected_40_makespan_s']:.0f} s "
+                f"jobs + fixed = {rep['projected_40_wall_s']:.0f} s"
+            )
     rows.append("")
     for key, t in res.get("summary", {}).items():
         if isinstance(t, dict):

@@ -223,6 +223,23 @@ def make_jobs(vs: list[Variant], seeds: list[int], out: Path, quick: bool) -> li
     return jobs
 
 
+def spec_cost(spec: dict[str, Any]) -> int:
+    """The iterations a job of `spec` steps: its training passes, each test pass twice (trained
+    and control), the lifelong learner and one walk of its world per reference; an estimate of
+    its CPU time that orders the jobs (`colornav.sweep.engine.priorities`: long ones first)."""
+
+    def walk(text: str) -> int:
+        return sum(st.iterations * st.repeat for st in parse_scenario(text, "cost").curriculum)
+
+    n = sum(walk(t) for t in spec["train"])
+    for role, text in spec["tests"].items():
+        if role == LIFELONG:  # learner, then control, frozen, random (Braitenberg: once a process)
+            n += spec["lifelong"]["iterations"] + 3 * walk(text)
+        else:  # one pass per stage
+            n += 2 * sum(st.iterations for st in parse_scenario(text, "cost").curriculum)
+    return n
+
+
 # --------------------------------------------------------------------------- the job
 
 
@@ -316,14 +333,20 @@ def reproduce(
     out.mkdir(parents=True, exist_ok=True)
     vs = variants(preset, brain, plan)
     jobs = make_jobs(vs, seed_list, out, quick)
+    specs = {v.name: variant_spec(v, quick) for v in vs}
+    cost = {name: spec_cost(spec) for name, spec in specs.items()}
     t0 = time.perf_counter()
     results = run_jobs(
-        jobs, workers=workers, scheduler=scheduler, progress=progress, fn=run_reproduce_job
+        jobs,
+        workers=workers,
+        scheduler=scheduler,
+        progress=progress,
+        fn=run_reproduce_job,
+        costs=[cost[j.scenario_name] for j in jobs],
     )
     wall = time.perf_counter() - t0
     failed = [r for r in results if r.get("status") != "ok"]
     records = read_records(jobs)
-    specs = {v.name: variant_spec(v, quick) for v in vs}
     claims = evaluate_claims(records, plan, {v.name: v.label for v in vs})
     figures = write_figures(out, records, specs, claims)
     computed = sum(1 for r in results if not r.get("reused"))

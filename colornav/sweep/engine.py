@@ -97,13 +97,48 @@ def _fail(job: Job, exc: BaseException, tb: Any = None) -> Record:
     return record_failure(job, one_line(exc), max(read_attempts(job), 1), text)
 
 
+LONG = 2.0
+"""A job whose `costs` entry is at least LONG times the median is started before the others."""
+
+
+def priorities(jobs: Sequence[Job], costs: Sequence[float] | None = None) -> list[int]:
+    """Each job's rank in the start order, higher first (Dask's `priority`).
+
+    Seed-major: a half-finished sweep has every setting at the first seeds. With `costs` (an
+    estimate per job, e.g. the iterations it steps), the long jobs (at least `LONG` times the
+    median cost) go first, longest first: a long job started last would leave the other
+    workers idle while it finishes.
+    """
+    seed_rank = {s: r for r, s in enumerate(dict.fromkeys(j.seed for j in jobs))}
+    base = [-seed_rank[j.seed] for j in jobs]
+    if not costs:
+        return base
+    if len(costs) != len(jobs):
+        raise ValueError("one cost per job")
+    ordered = sorted(costs)
+    median = ordered[len(ordered) // 2]
+    # above every seed-major rank (0 .. -(seeds - 1)), the longest highest; equal costs keep
+    # the submission order (seed-major among themselves)
+    long = sorted({c for c in costs if c >= LONG * median and c > 0})
+    rank = {c: len(seed_rank) + r for r, c in enumerate(long)}
+    return [rank.get(c, b) for b, c in zip(base, costs, strict=True)]
+
+
 def _run_serial(
     pending: Sequence[tuple[int, Job]],
     retries: int,
     fn: Callable[[Job], Record],
     done: Callable[[int, Record], None],
+    order: Sequence[int] | None,
 ) -> None:
-    for i, job in pending:
+    # job order, or with `order` (costs given) the Dask start order (stable: ties keep job order)
+    ks = (
+        range(len(pending))
+        if order is None
+        else sorted(range(len(pending)), key=lambda k: -order[k])
+    )
+    for k in ks:
+        i, job = pending[k]
         for attempt in range(retries + 1):
             try:
                 rec = fn(job)
@@ -123,6 +158,7 @@ def _run_dask(
     done: Callable[[int, Record], None],
     bar: _Bar,
     quiet: bool,
+    order: Sequence[int],
     dashboard: bool = False,
 ) -> None:
     import distributed
@@ -153,7 +189,6 @@ def _run_dask(
         else:
             client = stack.enter_context(distributed.Client(scheduler, timeout="30s"))
         token = os.urandom(4).hex()  # keys unique per invocation on a shared scheduler
-        seed_rank = {s: r for r, s in enumerate(dict.fromkeys(j.seed for _, j in pending))}
         futures = {
             client.submit(
                 fn,
@@ -161,10 +196,9 @@ def _run_dask(
                 key=f"colornav-{job.job_id}-{token}",
                 retries=retries,
                 pure=False,
-                # Seed-major order: a half-finished sweep has every setting at the first seeds.
-                priority=-seed_rank[job.seed],
+                priority=rank,  # `priorities`: long jobs first, then seed-major
             ): (i, job)
-            for i, job in pending
+            for (i, job), rank in zip(pending, order, strict=True)
         }
         left = set(futures)
         while left:
@@ -194,6 +228,7 @@ def run_jobs(
     fn: Callable[[Job], Record] | None = None,
     *,
     dashboard: bool = False,
+    costs: Sequence[float] | None = None,
 ) -> list[Record]:
     """Run every job (skipping finished ones) and return their records, in job order.
 
@@ -202,7 +237,8 @@ def run_jobs(
     (`tcp://host:8786`); `workers` is then ignored. `retries`: extra attempts for a job that
     raises. `fn`: the job function (default `colornav.sweep.job.run_job`; tests pass others).
     `dashboard`: start the LocalCluster's Dask dashboard on a free port and print its link to
-    stderr (default off).
+    stderr (default off). `costs`: an estimate of each job's work (any unit; `priorities`: the
+    long ones start first).
     A record is the job's job.json content plus `"reused"` (true when found finished on disk).
     """
 
@@ -234,15 +270,27 @@ def run_jobs(
             results[i] = rec
             bar.update(rec)
 
+        order = priorities(
+            [j for _, j in pending], None if costs is None else [costs[i] for i, _ in pending]
+        )
         if pending and scheduler is None and workers == 0:
-            _run_serial(pending, retries, fn, done)
+            _run_serial(pending, retries, fn, done, None if costs is None else order)
         elif pending:
             n = default_workers() if workers is None else workers
             if n < 1:
                 raise ValueError("workers must be >= 1 (or 0 for in-process)")
             # More worker processes than jobs would only cost start-up time.
             _run_dask(
-                pending, min(n, len(pending)), scheduler, retries, fn, done, bar, quiet, dashboard
+                pending,
+                min(n, len(pending)),
+                scheduler,
+                retries,
+                fn,
+                done,
+                bar,
+                quiet,
+                order,
+                dashboard,
             )
     for job in jobs[:1]:  # tidy: the temp folder is empty unless another sweep is running
         try:
