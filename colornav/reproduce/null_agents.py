@@ -120,6 +120,22 @@ class HueBlindAvoider:
         turn = a.max_turn * (-g.avoid * float(p @ a._sin) / n + g.front_bias * float(p.sum()) / n)
         return float(min(max(turn, -a.max_turn), a.max_turn)) if math.isfinite(turn) else 0.0
 
+    def trace(self, world: World, iterations: int) -> Trace:
+        """A pass in `world` (already reset), as `protocol.agent_trace` records it step by step,
+        with the quiet iterations in compiled calls (`nullloop.avoid_walk`: this `turn`)."""
+        a, g = self._agent, self._agent.gains
+        gains = (a.max_turn, float(g.avoid), float(g.front_bias), float(g.exponent), a._sin)
+        tr = Trace.empty(iterations)
+
+        def contact(i: int, step: StepResult) -> None:
+            tr.contacts.append((i, step))
+            tr.collisions += int(step.collision)
+            tr.captures += int(step.captured >= 0)
+
+        nullloop.run_avoider(world, self.turn, gains, tr, iterations, contact)
+        tr.n = iterations
+        return tr
+
 
 def make_null_agent(kind: str, robot: RobotSpec, seed: int) -> NullAgent:
     """A fresh agent of `kind` (`random` or `avoider`) for `robot`; `seed` fixes its randomness."""

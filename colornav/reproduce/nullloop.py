@@ -122,3 +122,155 @@ def walk(
         if win >= 0:
             return t, mv, x, y, heading, win, count, qx, qy
     return t, 0.0, x, y, heading, -1, 0, 0.0, 0.0
+
+
+# --------------------------------------------------------------------------- the avoider
+
+# Exponents NumPy's `power` computes by a shortcut (reciprocal, one, sqrt, identity, square)
+# rather than by `pow`: the compiled turn calls `pow`, so it takes the other exponents only.
+_POWER_SHORTCUTS = (-1.0, 0.0, 0.5, 1.0, 2.0)
+MAX_PAIRWISE = 128  # NumPy's pairwise sum is one block of 8 running sums up to this many rays
+
+
+def avoider_available(world: World, exponent: float, n_sensors: int) -> bool:
+    """True when the avoider's quiet iterations may run compiled (`avoid_walk`): the world's
+    spans are (`available`), colornav's own `World.sense` runs, and the turn's sums and power
+    are the ones `HueBlindAvoider.turn` computes (tests/reproduce/test_nullloop.py)."""
+    return (
+        available(world)
+        and type(world).sense is _SENSE
+        and float(exponent) not in _POWER_SHORTCUTS
+        and 8 <= n_sensors <= MAX_PAIRWISE
+    )
+
+
+_SENSE = World.sense
+
+
+def run_avoider(
+    world: World,
+    turn: Callable[[Any, int], float],
+    gains: tuple[float, float, float, float, FloatArray],
+    tr: Any,
+    iterations: int,
+    on_contact: Callable[[int, StepResult], None],
+) -> None:
+    """The avoider's pass (`protocol.agent_trace`'s loop): quiet iterations in `avoid_walk`,
+    the others (a contact pending) with `world.sense`, `turn(obs, innate)` and `world.step`.
+    `gains` = (max_turn, avoid, front_bias, exponent, sin of each sensor's angle)."""
+    tr.poses[0] = world.pose
+    spans = avoider_available(world, gains[3], world.n_sensors)
+    n = world.n_sensors
+    obs = np.empty(n), np.empty(n), np.empty(n)
+    innate = 0
+    i = 0
+    while i < iterations:
+        heading = float(world._pose[2])
+        if spans and innate == 0 and world.quiet and -180.0 < heading <= 180.0:
+            end, mv, x, y, heading, win, count, qx, qy = avoid_walk(
+                (i, iterations),
+                (float(world._pose[0]), float(world._pose[1]), heading),
+                world.max_turn,
+                gains,
+                (tr.poses, tr.turns, tr.moved),
+                obs,
+                world._sense_args,
+                world._near,
+                world._move_args,
+            )
+            tr.behaviour[i:end] = 0
+            if win >= 0:
+                step = world.settle_compiled_move(mv, x, y, heading, win, count, qx, qy)
+                innate = int(step.behaviour)
+                tr.behaviour[end - 1] = innate
+                if step.contact_obj >= 0 or step.captured >= 0:
+                    on_contact(end - 1, step)
+            else:
+                world._pose[0], world._pose[1], world._pose[2] = x, y, heading
+            i = end
+            continue
+        t = turn(world.sense(), innate)
+        step = world.step(t)
+        tr.poses[i + 1] = world.pose
+        tr.turns[i], tr.moved[i] = t, step.moved
+        innate = int(step.behaviour)
+        tr.behaviour[i] = innate
+        if step.contact_obj >= 0 or step.captured >= 0:
+            on_contact(i, step)
+        i += 1
+
+
+@jit
+def _pairwise_sum(a: FloatArray) -> float:
+    """`a.sum()` as NumPy adds up 8 <= len(a) <= 128 doubles: 8 running sums, combined in
+    pairs, then the rest in order."""
+    n = a.shape[0]
+    r0, r1, r2, r3 = a[0], a[1], a[2], a[3]
+    r4, r5, r6, r7 = a[4], a[5], a[6], a[7]
+    i = 8
+    last = n - n % 8
+    while i < last:
+        r0 += a[i]
+        r1 += a[i + 1]
+        r2 += a[i + 2]
+        r3 += a[i + 3]
+        r4 += a[i + 4]
+        r5 += a[i + 5]
+        r6 += a[i + 6]
+        r7 += a[i + 7]
+        i += 8
+    s = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    while i < n:
+        s += a[i]
+        i += 1
+    return s
+
+
+@jit
+def avoid_walk(
+    span: tuple[int, int],
+    pose: tuple[float, float, float],
+    world_turn: float,
+    gains: tuple[float, float, float, float, FloatArray],
+    record: tuple[FloatArray, FloatArray, FloatArray],
+    obs: tuple[FloatArray, FloatArray, FloatArray],
+    sense_args: tuple[Any, ...],
+    near: NDArray[np.int64],
+    move_args: tuple[Any, ...],
+) -> tuple[int, float, float, float, float, int, int, float, float]:
+    """Quiet iterations span[0] .. span[1] - 1 of the avoider from `pose`: `world.sense()` (no
+    contact pending), `HueBlindAvoider.turn` with innate 0, `world.step`; returns as `walk`."""
+    t, stop = span
+    x, y, heading = pose
+    mt, avoid, bias, exponent, sin = gains
+    poses, turns, moved = record
+    distance, hue, contact = obs
+    n = distance.shape[0]
+    p = np.empty(n)
+    while t < stop:
+        hr = math.radians(heading)
+        kernels.sense(x, y, math.cos(hr), math.sin(hr), -1, distance, hue, contact, *sense_args)
+        for k in range(n):
+            p[k] = (1.0 - distance[k]) ** exponent
+        turn = mt * (-avoid * np.dot(p, sin) / n + bias * _pairwise_sum(p) / n)
+        turn = min(max(turn, -mt), mt) if math.isfinite(turn) else 0.0
+        tc = min(max(turn, -world_turn), world_turn)
+        hd = heading + tc
+        if hd > 180.0:
+            hd -= 360.0
+        elif hd <= -180.0:
+            hd += 360.0
+        hr = math.radians(hd)
+        mv, x, y, win, count, qx, qy = kernels.move(
+            x, y, math.cos(hr), math.sin(hr), near, *move_args
+        )
+        heading = hd
+        poses[t + 1, 0] = x
+        poses[t + 1, 1] = y
+        poses[t + 1, 2] = heading
+        turns[t] = turn
+        moved[t] = mv
+        t += 1
+        if win >= 0:
+            return t, mv, x, y, heading, win, count, qx, qy
+    return t, 0.0, x, y, heading, -1, 0, 0.0, 0.0

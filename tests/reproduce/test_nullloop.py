@@ -20,12 +20,11 @@ pytestmark = pytest.mark.skipif(not HAVE_NUMBA, reason="the spans need numba")
 
 
 class _Stepped:
-    """The random walk without its `trace`: `agent_trace` steps it from Python."""
-
-    senses = False
+    """A null agent without its `trace`: `agent_trace` steps it from Python."""
 
     def __init__(self, walk: Any) -> None:
         self.walk = walk
+        self.senses = walk.senses
 
     def turn(self, obs: Any, innate: int) -> float:
         return float(self.walk.turn(obs, innate))
@@ -69,6 +68,49 @@ def test_random_walk_spans_give_the_stepped_pass(name: str, seed: int, iteration
         _same(a, b)
         assert (pa, aa) == (pb, ab)
         assert a.contacts, "a pass without a contact tests nothing of the hand-back"
+
+
+@pytest.mark.parametrize(
+    ("name", "iterations"),
+    [("corridors.yaml", 3000), ("targets.yaml", 3000), ("spatial.yaml", 1500)],
+)
+def test_avoider_spans_give_the_stepped_pass(name: str, iterations: int) -> None:
+    sc = load_scenario(SCENARIOS / name)
+    touched = []
+    for st in sc.curriculum[:3]:
+        fast = null_agents.make_null_agent("avoider", sc.robot, 0)
+        slow = _Stepped(null_agents.make_null_agent("avoider", sc.robot, 0))
+        traces = []
+        for agent in (fast, slow):
+            world = World(st, sc.classes, sc.robot)
+            world.reset()
+            assert nullloop.avoider_available(world, 1.5, world.n_sensors)
+            tr = agent_trace(agent, world, iterations)  # type: ignore[arg-type]
+            traces.append((tr, world.pose.tobytes(), world.alive.tobytes()))
+        (a, pa, aa), (b, pb, ab) = traces
+        _same(a, b)
+        assert (pa, aa) == (pb, ab)
+        touched.append(bool(a.contacts))
+    # the avoider may clear a corridor or the spatial test untouched; in targets.yaml it bumps
+    # into things (so the hand-back to World.step and back is exercised)
+    assert any(touched) or name != "targets.yaml", "no contact: the hand-back is untested"
+
+
+def test_avoider_spans_only_where_numpy_computes_the_same_turn() -> None:
+    sc = load_scenario(SCENARIOS / "corridors.yaml")
+    world = World(sc.curriculum[0], sc.classes, sc.robot)
+    assert nullloop.avoider_available(world, 1.5, 67)
+    for e in (0.5, 2.0, 1.0):  # NumPy's power shortcuts
+        assert not nullloop.avoider_available(world, e, 67)
+    assert not nullloop.avoider_available(world, 1.5, nullloop.MAX_PAIRWISE + 1)
+
+
+def test_pairwise_sum_is_numpys_sum() -> None:
+    rng = np.random.default_rng(3)
+    for n in (8, 9, 15, 16, 67, 127, 128):
+        for _ in range(50):
+            a = rng.normal(size=n) * 10.0 ** rng.integers(-8, 8, n)
+            assert nullloop._pairwise_sum(a) == float(a.sum())
 
 
 def test_lifelong_random_pass_is_the_stepped_walk() -> None:
