@@ -33,6 +33,7 @@ from shapely.geometry import Point, Polygon, box
 from colornav.brain import Brain
 from colornav.brain.params import preset_params
 from colornav.reproduce.claims import reactive_capture
+from colornav.reproduce.controls import ControlStore, control_key
 from colornav.reproduce.hueworld import views
 from colornav.reproduce.lifelong import LIFELONG, run_lifelong
 from colornav.reproduce.metrics_motion import motion_row
@@ -185,13 +186,15 @@ def run_protocol(
     seed: int,
     out_dir: Path,
     keep: Callable[[str, str, int, int], bool],
+    controls: ControlStore | None = None,
 ) -> dict[str, Any]:
     """Train and test one brain; `spec` = {"brain", "train": [Scenario], "tests": {role: Scenario}}
     and optionally "agent" (`random` / `avoider`: that null agent drives instead of the brain;
     the control is still the untrained brain of the seed, built from "brain").
 
     `keep(phase, stage, pass_no, n_passes)` says which passes' trajectories to write under
-    `out_dir/traj/` (phase: "train" or "<role>-trained" / "<role>-control").
+    `out_dir/traj/` (phase: "train" or "<role>-trained" / "<role>-control"). `controls`: the
+    control passes other jobs of the same seed already ran (`colornav.reproduce.controls`).
     """
     train: list[Scenario] = spec["train"]
     brain: Brain | NullAgent = make_brain(train[0], spec["brain"], seed)
@@ -229,14 +232,36 @@ def run_protocol(
         for st in sc.curriculum:
             entry: dict[str, Any] = {"stage": st.name, **_targets_of(st, sc)}
             for who, b in (("trained", brain), ("control", control)):
-                world = World(st, sc.classes, sc.robot)
-                res = run_pass(b, world, st.iterations, learn=False)
-                entry[who] = res["row"]
-                if keep(f"{role}-{who}", st.name, 1, 1):
-                    save(f"{role}_{who}_{st.name}", res["traj"])
+                saved = keep(f"{role}-{who}", st.name, 1, 1)
+                shared = None
+                if who == "control" and controls is not None and isinstance(b, Brain):
+                    shared = controls, control_key(b, train[0].robot, sc, st)
+                entry[who], traj = _test_pass(b, sc, st, shared, read=not saved)
+                if traj is not None and saved:
+                    save(f"{role}_{who}_{st.name}", traj)
             entries.append(entry)
         tests[role] = entries
     return {"train": passes, "tests": tests}
+
+
+def _test_pass(
+    b: Brain | NullAgent,
+    sc: Scenario,
+    st: StageSpec,
+    shared: tuple[ControlStore, str] | None,
+    read: bool,
+) -> tuple[dict[str, Any], dict[str, np.ndarray] | None]:
+    """A test pass's row and trajectory, learning off; with `shared` (store, key) a control
+    pass: read from the store when `read` and another job ran it (no trajectory then), else
+    run and stored."""
+    if shared is not None and read and isinstance(b, Brain):
+        row = shared[0].get(shared[1], b)
+        if row is not None:
+            return row, None
+    res = run_pass(b, World(st, sc.classes, sc.robot), st.iterations, learn=False)
+    if shared is not None and isinstance(b, Brain):
+        shared[0].put(shared[1], res["row"], b)
+    return res["row"], res["traj"]
 
 
 def _targets_of(stage: StageSpec, scenario: Scenario) -> dict[str, Any]:

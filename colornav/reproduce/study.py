@@ -26,6 +26,7 @@ from typing import Any
 
 from colornav.brain.params import preset_params
 from colornav.reproduce.claimset import evaluate_claims
+from colornav.reproduce.controls import CONTROLS, ControlStore
 from colornav.reproduce.figures import write_figures
 from colornav.reproduce.hueworld import recolour
 from colornav.reproduce.lifelong import LIFELONG
@@ -263,7 +264,7 @@ def run_reproduce_job(job: Job) -> dict[str, Any]:
     tmp.mkdir(parents=True)
     try:
         t0, c0 = time.perf_counter(), time.process_time()
-        rec = run_protocol(protocol, job.seed, tmp, lambda *_: keep_traj)
+        rec = run_protocol(protocol, job.seed, tmp, lambda *_: keep_traj, controls(job.out_dir))
         rec["wall_s"] = time.perf_counter() - t0
         rec["cpu_s"] = time.process_time() - c0  # the job's own CPU: sizes runs on a busy host
         rec["variant"] = spec["variant"]
@@ -287,6 +288,11 @@ def run_reproduce_job(job: Job) -> dict[str, Any]:
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return {**record, "reused": False}
+
+
+def controls(out: str | Path) -> ControlStore:
+    """The control passes the jobs of this invocation share (`colornav.reproduce.controls`)."""
+    return ControlStore(Path(out) / RUNS / CONTROLS)
 
 
 def read_records(jobs: list[Job]) -> dict[str, list[dict[str, Any]]]:
@@ -335,6 +341,8 @@ def reproduce(
     jobs = make_jobs(vs, seed_list, out, quick)
     specs = {v.name: variant_spec(v, quick) for v in vs}
     cost = {name: spec_cost(spec) for name, spec in specs.items()}
+    shared = controls(out.resolve())
+    shared.clear()  # a cache of one invocation: nothing of an earlier (maybe older) run
     t0 = time.perf_counter()
     results = run_jobs(
         jobs,
@@ -345,6 +353,7 @@ def reproduce(
         costs=[cost[j.scenario_name] for j in jobs],
     )
     wall = time.perf_counter() - t0
+    shared.clear()
     failed = [r for r in results if r.get("status") != "ok"]
     records = read_records(jobs)
     claims = evaluate_claims(records, plan, {v.name: v.label for v in vs})
