@@ -4,7 +4,9 @@ The work is a grid of variants x seeds. A variant is a brain configuration with 
 curriculum and its tests (`VARIANTS`); each (variant, seed) is one job of the sweep engine
 (`colornav.sweep.run_jobs`, Dask), run by `run_reproduce_job`, which writes its own folder
 `OUT/runs/<job id>/` (record.json, trajectories, job.json) and marks it complete only at the end,
-so a rerun skips finished jobs. The claims are then computed from the records
+so a rerun skips finished jobs. The long jobs (the lifelong test) start first (`spec_cost`), and
+the jobs of one invocation share the control passes they would run identically
+(`colornav.reproduce.controls`). The claims are then computed from the records
 (`colornav.reproduce.claims`), and `report.md`, `claims.json` and the figures are written into OUT.
 
 The variants, their worlds, the stage repeats, the seed sets and the claims come from the
