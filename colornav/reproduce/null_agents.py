@@ -29,8 +29,10 @@ import numpy as np
 
 from colornav.baselines.agents import RandomAgent
 from colornav.baselines.braitenberg import BraitenbergAgent
+from colornav.reproduce import nullloop
+from colornav.run.driver import Trace
 from colornav.scenario import ClassSpec, RobotSpec
-from colornav.world.arena import Observation
+from colornav.world.arena import Observation, StepResult, World
 
 AGENTS = ("brain", "random", "avoider")
 """What a protocol variant's `agent` may say; `brain` (the default) is the paper's brain."""
@@ -68,6 +70,27 @@ class RandomWalk:
     def turn(self, obs: Observation | None, innate: int) -> float:
         return self._agent.act(_NOTHING, {})
 
+    def turns(self, n: int) -> np.ndarray:
+        """The next `n` turns at once: the very doubles of `n` calls of `turn` (one vector draw
+        of `Generator.uniform` gives the values of as many scalar draws, in order)."""
+        a = self._agent
+        return np.asarray(a.rng.uniform(-a.max_turn, a.max_turn, size=n), dtype=np.float64)
+
+    def trace(self, world: World, iterations: int) -> Trace:
+        """A pass in `world` (already reset), as `protocol.agent_trace` records it step by step,
+        with the quiet iterations in compiled calls (`colornav.reproduce.nullloop`)."""
+        tr = Trace.empty(iterations)
+        tr.turns[:] = self.turns(iterations)
+
+        def contact(i: int, step: StepResult) -> None:
+            tr.contacts.append((i, step))
+            tr.collisions += int(step.collision)
+            tr.captures += int(step.captured >= 0)
+
+        nullloop.run_turns(world, tr.turns, tr.poses, tr.moved, tr.behaviour, contact)
+        tr.n = iterations
+        return tr
+
 
 class HueBlindAvoider:
     """Braitenberg's avoider with every object read as repulsive (see the module docstring)."""
@@ -96,6 +119,22 @@ class HueBlindAvoider:
         n = p.size
         turn = a.max_turn * (-g.avoid * float(p @ a._sin) / n + g.front_bias * float(p.sum()) / n)
         return float(min(max(turn, -a.max_turn), a.max_turn)) if math.isfinite(turn) else 0.0
+
+    def trace(self, world: World, iterations: int) -> Trace:
+        """A pass in `world` (already reset), as `protocol.agent_trace` records it step by step,
+        with the quiet iterations in compiled calls (`nullloop.avoid_walk`: this `turn`)."""
+        a, g = self._agent, self._agent.gains
+        gains = (a.max_turn, float(g.avoid), float(g.front_bias), float(g.exponent), a._sin)
+        tr = Trace.empty(iterations)
+
+        def contact(i: int, step: StepResult) -> None:
+            tr.contacts.append((i, step))
+            tr.collisions += int(step.collision)
+            tr.captures += int(step.captured >= 0)
+
+        nullloop.run_avoider(world, self.turn, gains, tr, iterations, contact)
+        tr.n = iterations
+        return tr
 
 
 def make_null_agent(kind: str, robot: RobotSpec, seed: int) -> NullAgent:

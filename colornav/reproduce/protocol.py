@@ -33,6 +33,7 @@ from shapely.geometry import Point, Polygon, box
 from colornav.brain import Brain
 from colornav.brain.params import preset_params
 from colornav.reproduce.claims import reactive_capture
+from colornav.reproduce.controls import ControlStore, control_key
 from colornav.reproduce.counterfactual import Start, sought_caused
 from colornav.reproduce.hueworld import views
 from colornav.reproduce.lifelong import LIFELONG, run_lifelong
@@ -142,7 +143,12 @@ def run_pass(
 
 def agent_trace(agent: NullAgent, world: World, iterations: int) -> Trace:
     """A pass of `agent` in `world` (already reset), recorded as `Driver.run` records a brain's:
-    sense -> turn -> world.step, the next iteration's innate signal the step's behaviour."""
+    sense -> turn -> world.step, the next iteration's innate signal the step's behaviour.
+    An agent with its own `trace` (the random walk: compiled spans, the same bits) runs that."""
+    fast = getattr(agent, "trace", None)
+    if fast is not None:
+        trace: Trace = fast(world, iterations)
+        return trace
     tr = Trace.empty(iterations)
     tr.poses[0] = world.pose
     innate = 0
@@ -188,13 +194,15 @@ def run_protocol(
     seed: int,
     out_dir: Path,
     keep: Callable[[str, str, int, int], bool],
+    controls: ControlStore | None = None,
 ) -> dict[str, Any]:
     """Train and test one brain; `spec` = {"brain", "train": [Scenario], "tests": {role: Scenario}}
     and optionally "agent" (`random` / `avoider`: that null agent drives instead of the brain;
     the control is still the untrained brain of the seed, built from "brain").
 
     `keep(phase, stage, pass_no, n_passes)` says which passes' trajectories to write under
-    `out_dir/traj/` (phase: "train" or "<role>-trained" / "<role>-control").
+    `out_dir/traj/` (phase: "train" or "<role>-trained" / "<role>-control"). `controls`: the
+    control passes other jobs of the same seed already ran (`colornav.reproduce.controls`).
     """
     train: list[Scenario] = spec["train"]
     brain: Brain | NullAgent = make_brain(train[0], spec["brain"], seed)
@@ -232,11 +240,13 @@ def run_protocol(
         for st in sc.curriculum:
             entry: dict[str, Any] = {"stage": st.name, **_targets_of(st, sc)}
             for who, b in (("trained", brain), ("control", control)):
-                world = World(st, sc.classes, sc.robot)
-                res = run_pass(b, world, st.iterations, learn=False)
-                entry[who] = res["row"]
-                if keep(f"{role}-{who}", st.name, 1, 1):
-                    save(f"{role}_{who}_{st.name}", res["traj"])
+                saved = keep(f"{role}-{who}", st.name, 1, 1)
+                shared = None
+                if who == "control" and controls is not None and isinstance(b, Brain):
+                    shared = controls, control_key(b, train[0].robot, sc, st)
+                entry[who], traj = _test_pass(b, sc, st, shared, read=not saved)
+                if traj is not None and saved:
+                    save(f"{role}_{who}_{st.name}", traj)
             if role in WALK_ROLES:  # the held-out avoidance claims' reference (D44)
                 entry[WALK] = run_walk(st, sc, seed)
             entries.append(entry)
@@ -256,6 +266,26 @@ def run_walk(stage: StageSpec, scenario: Scenario, seed: int) -> dict[str, Any]:
     world.reset()
     tr = agent_trace(walk, world, stage.iterations)
     return {"iterations": tr.n, "collisions": tr.collisions, "captures": tr.captures}
+
+
+def _test_pass(
+    b: Brain | NullAgent,
+    sc: Scenario,
+    st: StageSpec,
+    shared: tuple[ControlStore, str] | None,
+    read: bool,
+) -> tuple[dict[str, Any], dict[str, np.ndarray] | None]:
+    """A test pass's row and trajectory, learning off; with `shared` (store, key) a control
+    pass: read from the store when `read` and another job ran it (no trajectory then), else
+    run and stored."""
+    if shared is not None and read and isinstance(b, Brain):
+        row = shared[0].get(shared[1], b)
+        if row is not None:
+            return row, None
+    res = run_pass(b, World(st, sc.classes, sc.robot), st.iterations, learn=False)
+    if shared is not None and isinstance(b, Brain):
+        shared[0].put(shared[1], res["row"], b)
+    return res["row"], res["traj"]
 
 
 def _targets_of(stage: StageSpec, scenario: Scenario) -> dict[str, Any]:

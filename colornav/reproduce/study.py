@@ -4,7 +4,9 @@ The work is a grid of variants x seeds. A variant is a brain configuration with 
 curriculum and its tests (`VARIANTS`); each (variant, seed) is one job of the sweep engine
 (`colornav.sweep.run_jobs`, Dask), run by `run_reproduce_job`, which writes its own folder
 `OUT/runs/<job id>/` (record.json, trajectories, job.json) and marks it complete only at the end,
-so a rerun skips finished jobs. The claims are then computed from the records
+so a rerun skips finished jobs. The long jobs (the lifelong test) start first (`spec_cost`), and
+the jobs of one invocation share the control passes they would run identically
+(`colornav.reproduce.controls`). The claims are then computed from the records
 (`colornav.reproduce.claims`), and `report.md`, `claims.json` and the figures are written into OUT.
 
 The variants, their worlds, the stage repeats, the seed sets and the claims come from the
@@ -27,6 +29,7 @@ from typing import Any
 
 from colornav.brain.params import preset_params
 from colornav.reproduce.claimset import evaluate_claims
+from colornav.reproduce.controls import CONTROLS, ControlStore
 from colornav.reproduce.figures import write_figures
 from colornav.reproduce.hueworld import recolour
 from colornav.reproduce.lifelong import LIFELONG
@@ -240,6 +243,23 @@ def make_jobs(
     return jobs
 
 
+def spec_cost(spec: dict[str, Any]) -> int:
+    """The iterations a job of `spec` steps: its training passes, each test pass twice (trained
+    and control), the lifelong learner and one walk of its world per reference; an estimate of
+    its CPU time that orders the jobs (`colornav.sweep.engine.priorities`: long ones first)."""
+
+    def walk(text: str) -> int:
+        return sum(st.iterations * st.repeat for st in parse_scenario(text, "cost").curriculum)
+
+    n = sum(walk(t) for t in spec["train"])
+    for role, text in spec["tests"].items():
+        if role == LIFELONG:  # learner, then control, frozen, random (Braitenberg: once a process)
+            n += spec["lifelong"]["iterations"] + 3 * walk(text)
+        else:  # one pass per stage
+            n += 2 * sum(st.iterations for st in parse_scenario(text, "cost").curriculum)
+    return n
+
+
 # --------------------------------------------------------------------------- the job
 
 
@@ -263,7 +283,7 @@ def run_reproduce_job(job: Job) -> dict[str, Any]:
     tmp.mkdir(parents=True)
     try:
         t0, c0 = time.perf_counter(), time.process_time()
-        rec = run_protocol(protocol, job.seed, tmp, lambda *_: keep_traj)
+        rec = run_protocol(protocol, job.seed, tmp, lambda *_: keep_traj, controls(job.out_dir))
         rec["wall_s"] = time.perf_counter() - t0
         rec["cpu_s"] = time.process_time() - c0  # the job's own CPU: sizes runs on a busy host
         rec["variant"] = spec["variant"]
@@ -287,6 +307,11 @@ def run_reproduce_job(job: Job) -> dict[str, Any]:
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return {**record, "reused": False}
+
+
+def controls(out: str | Path) -> ControlStore:
+    """The control passes the jobs of this invocation share (`colornav.reproduce.controls`)."""
+    return ControlStore(Path(out) / RUNS / CONTROLS)
 
 
 def read_records(jobs: list[Job]) -> dict[str, list[dict[str, Any]]]:
@@ -338,14 +363,23 @@ def reproduce(
     out.mkdir(parents=True, exist_ok=True)
     vs = variants(preset, brain, plan)
     jobs = make_jobs(vs, seed_list, out, quick, iterations_scale)
+    specs = {v.name: variant_spec(v, quick, iterations_scale=iterations_scale) for v in vs}
+    cost = {name: spec_cost(spec) for name, spec in specs.items()}
+    shared = controls(out.resolve())
+    shared.clear()  # a cache of one invocation: nothing of an earlier (maybe older) run
     t0 = time.perf_counter()
     results = run_jobs(
-        jobs, workers=workers, scheduler=scheduler, progress=progress, fn=run_reproduce_job
+        jobs,
+        workers=workers,
+        scheduler=scheduler,
+        progress=progress,
+        fn=run_reproduce_job,
+        costs=[cost[j.scenario_name] for j in jobs],
     )
     wall = time.perf_counter() - t0
+    shared.clear()
     failed = [r for r in results if r.get("status") != "ok"]
     records = read_records(jobs)
-    specs = {v.name: variant_spec(v, quick, iterations_scale=iterations_scale) for v in vs}
     claims = evaluate_claims(records, plan, {v.name: v.label for v in vs})
     figures = write_figures(out, records, specs, claims)
     computed = sum(1 for r in results if not r.get("reused"))
