@@ -41,7 +41,6 @@ from benchmarks.worlds import CLASSES, ROBOT, random_stage  # noqa: E402
 from colornav.brain import Brain  # noqa: E402
 from colornav.brain.params import BrainParams  # noqa: E402
 from colornav.jit import ENV_VAR  # noqa: E402
-from colornav.run import fastloop  # noqa: E402
 from colornav.run.driver import Driver  # noqa: E402
 from colornav.scenario import load_scenario  # noqa: E402
 from colornav.world.arena import World  # noqa: E402
@@ -95,27 +94,15 @@ class Runner:
 
 
 class SpanRunner(Runner):
-    """The same loop with quiet iterations in compiled spans (`colornav.run.fastloop`), contact
-    iterations step by step: what `colornav reproduce` runs (identical results)."""
+    """The same loop through the pass driver (`colornav.run.driver`): quiet iterations in
+    compiled spans, contact iterations step by step (learning on): what `colornav reproduce`
+    runs (identical results)."""
 
     def run(self, n: int) -> None:
-        w, b = self.world, self.brain
-        buf = (np.zeros((n + 1, 3)), np.zeros(n), np.zeros(n), np.zeros(n, dtype=np.int64))
-        bits = np.zeros(b.params.columns, dtype=np.int64)
-        innate, t = self.innate, 0
-        while t < n:
-            if innate == 0 and w.quiet:
-                span = fastloop.run_quiet(b, w, True, t, n, *buf, bits)
-                t = span.t
-                if span.step is not None:
-                    innate = span.step.behaviour
-                if span.status != fastloop.BRAIN or t >= n:
-                    continue
-            obs = w.sense()
-            turn = b.step(obs.distance, obs.hue, obs.contact, innate, learn=True)
-            innate = w.step(turn).behaviour
-            t += 1
-        self.innate = innate
+        driver = Driver(self.brain, self.world, True, n)
+        driver.begin(self.innate)
+        driver.run(n)
+        self.innate = driver.innate
 
 
 def loop_split(runner: Runner, n: int) -> dict[str, float]:

@@ -17,11 +17,12 @@ tests (`compiled`, `compiled_quiet`, `compiled_learn`'s rules, `equations`' `_ji
 
 Whatever the kernels cannot decide exactly makes them return FALLBACK *before any state
 changes*, and the Brain runs the NumPy step for that iteration: a non-finite input, a contact
-flag missing, a near-tie of (8), a NaN of (11), a head-on repulsive contact that needs
-`innate.clearance_side` (a NumPy mean). Options: `contact_supported` (every quiet option, and
-CONTACT_OPTIONS for the fields that act only on contacts, including surprise_turn and
-u_depression); teacher "bump", actuator_budget > 0 and ci_acceptance_distance "after" keep
-the NumPy step (np.exp, np.sum: CPU-dependent rounding).
+flag missing, a near-tie of (8), a NaN of (11), a head-on repulsive contact of a robot with
+more than 2 * PAIRWISE_BLOCK + 1 sensors (`innate.clearance_side`'s NumPy means, which
+`clearance_side_jit` repeats in NumPy's summation order up to that size). Options:
+`contact_supported` (every quiet option, and CONTACT_OPTIONS for the fields that act only on
+contacts, including surprise_turn and u_depression); teacher "bump", actuator_budget > 0 and
+ci_acceptance_distance "after" keep the NumPy step (np.exp, np.sum: CPU-dependent rounding).
 """
 
 from __future__ import annotations
@@ -296,10 +297,58 @@ def _learning_columns(
     return n_colour, n_near, n_pi
 
 
+PAIRWISE_BLOCK = 128
+"""NumPy's PW_BLOCKSIZE: up to this many terms its float sum (`np.add.reduce`, hence `mean`)
+adds 8 interleaved partial sums, then the rest in order; longer ones it splits in halves."""
+
+
+@jit_inline
+def _pairwise_mean(a: FloatArray, lo: int, hi: int) -> float:
+    """`a[lo:hi].mean()` for 1 <= hi - lo <= PAIRWISE_BLOCK in NumPy's own order (numpy's
+    loops_utils pairwise_sum: 8 accumulators, combined ((0+1)+(2+3))+((4+5)+(6+7)), then the
+    tail), so the same bits (tests/brain/test_compiled_contact.py)."""
+    n = hi - lo
+    if n < 8:
+        res = 0.0
+        for i in range(lo, hi):
+            res += a[i]
+        return res / n
+    r = np.empty(8)
+    for j in range(8):
+        r[j] = a[lo + j]
+    i = 8
+    while i < n - n % 8:
+        for j in range(8):
+            r[j] += a[lo + i + j]
+        i += 8
+    res = float(((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7])))
+    while i < n:
+        res += a[lo + i]
+        i += 1
+    return res / n
+
+
+@jit_inline
+def clearance_side_jit(distance: FloatArray) -> float:
+    """`innate.clearance_side` compiled: +1 (left) if the left half of the sensors sees at
+    least as much free space, else -1; 0.0 (undecided: the NumPy step decides) for halves
+    longer than PAIRWISE_BLOCK, whose NumPy sums split recursively."""
+    n = distance.size
+    if n <= 1:
+        return 1.0
+    half = n // 2
+    if half > PAIRWISE_BLOCK:
+        return 0.0
+    right = _pairwise_mean(distance, 0, half)
+    left = _pairwise_mean(distance, (n + 1) // 2, n)
+    return 1.0 if left >= right else -1.0
+
+
 @jit_inline
 def _reflex(
     innate: int,
     angle: float,
+    distance: FloatArray,
     held: float,
     since: int,
     run: int,
@@ -308,7 +357,8 @@ def _reflex(
     ci: IntArray,
 ) -> tuple[int, float, float, int, int, float, bool]:
     """`Brain._contact`'s reflex: (status, turn, reflex direction, since, run length, the
-    lesson's eta, whether the run is past its lessons); FALLBACK for a head-on repulsion."""
+    lesson's eta, whether the run is past its lessons); FALLBACK for a head-on repulsion
+    `clearance_side_jit` cannot decide."""
     since = min(since + 1, SINCE_MAX)
     mag, eta = cf[F_MAG], cf[F_ETA]
     if innate > 0:
@@ -321,7 +371,10 @@ def _reflex(
         elif angle < 0.0:
             held = 1.0
         else:
-            return FALLBACK, 0.0, held, since, run, eta, past  # clearance_side: NumPy means
+            side = clearance_side_jit(distance)  # head-on: towards the clearer side
+            if side == 0.0:
+                return FALLBACK, 0.0, held, since, run, eta, past
+            held = side
     if cf[F_SURPRISE] > 0.0:  # the surprise gate
         away = learned_turn * held / cf[F_MAX_TURN]
         eta *= min(max(1.0 - away / cf[F_SURPRISE], 0.0), 1.0)
@@ -376,7 +429,7 @@ def decide(
     ccol = cw.sensor_column[sensor]
     angle = cw.sensor_angles[sensor]
     status, turn, held, since, run, eta, past = _reflex(
-        innate, angle, held, since, run, learned_turn, cf, ci
+        innate, angle, distance, held, since, run, learned_turn, cf, ci
     )
     if status != OK:
         return status

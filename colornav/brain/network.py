@@ -665,6 +665,33 @@ class Brain:
         self._last_contact_col = -1
         self._last_learning_cols = np.zeros(0, dtype=np.int64)
 
+    @property
+    def contact_kernel(self) -> bool:
+        """True when contact iterations run in the compiled kernels (`compiled_contact`)."""
+        return self._contact_fast
+
+    def contact_args(self) -> tuple[tuple[float, int, int, int, float], tuple[Any, ...], Any]:
+        """What a compiled span needs for contact iterations (`colornav.run.fastloop`): the
+        scalars `compiled_contact.decide` takes (reflex direction, since, run, steps, learned
+        turn), `ContactWiring` and `ContactBuffers` as plain tuples, and (11)'s empty rows."""
+        scalars = (self._reflex_dir, self._since, self._run, self._steps, self._learned_turn)
+        return scalars, (self._cwiring, self._cbuf_args), self._no_rows
+
+    def span_done(self, count: int, scalars: tuple[float, int, int, float, float, int]) -> None:
+        """Book `count` iterations a compiled span ran, quiet and contact ones (neither
+        learning colour through NumPy: no learning columns kept); `scalars` = (reflex
+        direction, since, run, last turn, its learned turn, contact column or -1 when the last
+        iteration was quiet), as `step` would have left them."""
+        held, since, run, turn, learned, column = scalars
+        self._reflex_dir, self._since, self._run = float(held), int(since), int(run)
+        self._steps += count
+        self._last = _IN_BUFFERS
+        self._last_turn = float(turn)
+        self._learned_turn = float(learned)
+        self._last_reflex = column >= 0
+        self._last_contact_col = int(column)
+        self._last_learning_cols = np.zeros(0, dtype=np.int64)
+
     def _last_reasoning(self) -> _Reasoning | None:
         if not isinstance(self._last, _Buffered):
             return self._last

@@ -9,10 +9,11 @@ One iteration (architecture.md; equations (1)-(14) run inside `brain.step`):
 
 `Driver.run(n)` runs the next `n` iterations of a pass and leaves what they did in its `Trace`:
 poses, turns, distances moved, behaviours, the AR bits, and the StepResult of every iteration that
-touched something. Between two contacts those three calls need no Python: when the brain and the
-world have the compiled path (`fastloop.available`), quiet stretches run back to back in one
-compiled call (`fastloop.run_quiet`) with the same bits as step by step (tests/run/test_fastloop.py,
-tests/run/test_spans.py).
+touched something. Those three calls need no Python when the brain and the world have the
+compiled path (`fastloop.available`): iterations run back to back in one compiled call
+(`fastloop.run_span`) with the same bits as step by step (tests/run/test_fastloop.py,
+tests/run/test_spans.py, tests/run/test_contact_spans.py): quiet stretches always, and contact
+iterations too when learning is off (`fastloop.contacts_inside`; a lesson's eq. (11) needs NumPy).
 
 Who drives what:
 - `train` (colornav.run.training) runs up to its next boundary (a metrics window row, a progress
@@ -42,6 +43,11 @@ FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 
+def _events(size: int) -> IntArray:
+    """Room for `size` rows of `fastloop.Record.events`."""
+    return np.empty((size, len(fastloop.EVENT_FIELDS)), dtype=np.int64)
+
+
 def decide(brain: Brain, obs: Observation, innate: int, learn: bool) -> float:
     """The brain half of one iteration: the turn (degrees) for `obs` and the innate signal."""
     return brain.step(obs.distance, obs.hue, obs.contact, innate, learn=learn)
@@ -67,6 +73,7 @@ class Trace:
     contacts: list[tuple[int, StepResult]] = field(default_factory=list)
     collisions: int = 0
     captures: int = 0
+    events: IntArray = field(default_factory=lambda: _events(0))  # the spans' scratch
 
     @classmethod
     def empty(cls, size: int) -> Trace:
@@ -76,6 +83,7 @@ class Trace:
             moved=np.empty(size, dtype=np.float64),
             behaviour=np.zeros(size, dtype=np.int8),
             attract=np.zeros(size, dtype=np.int64),
+            events=_events(size),
         )
 
     @property
@@ -105,6 +113,16 @@ class Driver:
         self.with_ar = bits is not None
         self.bits = bits if bits is not None else np.zeros(brain.params.columns, dtype=np.int64)
         self.spans = fastloop.available(brain, world)
+        self.contacts = fastloop.contacts_inside(brain, learn)
+        self.record = fastloop.Record(
+            self.bits,
+            self.trace.poses,
+            self.trace.turns,
+            self.trace.moved,
+            self.trace.attract,
+            self.trace.behaviour,
+            self.trace.events,
+        )
         self.innate = 0
         self.brain_next = False  # the next iteration needs `brain.step` (a span handed it back)
 
@@ -121,28 +139,23 @@ class Driver:
         tr.poses[0] = world.pose
         i = 0
         while i < n:
-            if self.spans and not self.brain_next and self.innate == 0 and world.quiet:
-                # --- quiet iterations in one compiled call -----------------------------------
-                span = fastloop.run_quiet(
-                    brain,
-                    world,
-                    self.learn,
-                    i,
-                    n,
-                    tr.poses,
-                    tr.turns,
-                    tr.moved,
-                    tr.attract,
-                    self.bits,
+            if self.spans and not self.brain_next and (self.innate == 0 or self.contacts):
+                # --- iterations in one compiled call -----------------------------------------
+                span = fastloop.run_span(
+                    brain, world, self.learn, i, n, self.record, self.innate, self.contacts
                 )
-                quiet_end = span.t - (span.step is not None)
-                tr.behaviour[i:quiet_end] = 0
-                if span.step is not None:  # the last iteration touched something
-                    self._settled(span.t - 1, span.step)
+                for row in tr.events[: span.events].tolist():
+                    it, obj, sensor, code, collision, captured = row
+                    moved = float(tr.moved[it])
+                    step = StepResult(obj, sensor, code, collision != 0, captured, moved)
+                    tr.contacts.append((it, step))
+                    tr.collisions += collision
+                    tr.captures += captured >= 0
+                self.innate = span.innate
                 self.brain_next = span.status == fastloop.BRAIN
                 ran, i = span.t > i, span.t
                 if not ran:
-                    continue  # the brain asked for its step-by-step path at once
+                    continue  # the next iteration runs step by step
             else:
                 # --- one iteration step by step ------------------------------------------------
                 obs = world.sense()

@@ -1,46 +1,72 @@
-"""Quiet iterations back to back in one compiled call: sense -> brain -> turn -> move.
+"""Iterations back to back in one compiled call: sense -> brain -> turn -> move -> contacts.
 
-Between two contacts the paper's loop (`world.sense()`, `brain.step(...)`, `world.step(turn)`)
-needs no Python: no learning, no capture, no contact to resolve. `run_quiet` runs such
-iterations in one numba call, made of the very kernels the step-by-step path calls
-(`kernels.sense`, `compiled_quiet.quiet_core`, `kernels.move`) plus the turn clamp and the
-heading wrap of `World.step`, and records what a loop needs (poses, turns, moved distances, the
-AR-active bits) into the caller's arrays. It hands back to Python:
+The paper's loop (`world.sense()`, `brain.step(...)`, `world.step(turn)`) needs no Python when
+the brain and the world have compiled kernels: `run_span` runs iterations in one numba call,
+made of the very kernels the step-by-step path calls (`kernels.sense`, `compiled_quiet.quiet_core`
+for a quiet iteration, `compiled_contact.decide` / `apply` for a contact iteration, `kernels.move`,
+`arena.settle_jit` for the contact resolution and capture) plus the turn clamp and the heading
+wrap of `World.step`, and records what a loop needs (poses, turns, moved distances, behaviours,
+the AR-active bits, every contact) into the caller's arrays. It hands back to Python:
 
-- after an iteration whose move touched something: the caller finishes that step with
-  `World.settle_compiled_move` (contact resolution, capture) and runs the contact iterations
-  that follow step by step;
-- before an iteration the brain kernel cannot decide alone (a near-tie): the caller runs that
-  iteration with `brain.step` (which falls back to NumPy) and the world's own calls;
-- at the end of the span asked for.
+- before a contact iteration when the span runs quiet iterations only (`contacts` false: a
+  learning pass, whose contact iterations compute eq. (11)'s distances with NumPy's einsum):
+  status CONTACT, the caller runs it step by step;
+- before an iteration the kernels cannot decide alone (a near-tie, an input the reference step
+  rejects, a lesson needing NumPy): status BRAIN, the caller runs it with `brain.step` (which
+  falls back to NumPy) and the world's own calls; nothing of that iteration has changed;
+- at the end of the span asked for (END).
 
 So a pass gives exactly the trajectory, weights and counts of the step-by-step loop
-(tests/run/test_fastloop.py compares them on shipped scenarios, with learning on and off).
+(tests/run/test_fastloop.py compares them on shipped scenarios, with learning on and off;
+tests/run/test_contact_spans.py a contact-heavy evaluation, trace for trace).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
 from colornav.brain import Brain
+from colornav.brain import compiled_contact as cc
 from colornav.brain import compiled_quiet as cq
 from colornav.jit import jit
-from colornav.world import kernels
-from colornav.world.arena import StepResult, World
+from colornav.world import arena, kernels
+from colornav.world.arena import World
 
-JIT_DEPENDS = ("colornav.world.kernels", "colornav.brain.compiled_quiet")
+JIT_DEPENDS = (
+    "colornav.world.kernels",
+    "colornav.world.arena",
+    "colornav.brain.compiled_quiet",
+    "colornav.brain.compiled_contact",
+)
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
-END, TOUCH, BRAIN = 0, 1, 2
-"""`run_quiet`'s status: span done; the last iteration's move touched something; the next
-iteration needs the step-by-step brain."""
+END, BRAIN, CONTACT = 0, 2, 3
+"""`run_span`'s status: span done; the next iteration needs the step-by-step brain; the next
+iteration is a contact iteration the span does not run."""
+EVENT_FIELDS = ("iteration", "object", "sensor", "behaviour", "collision", "captured")
+"""The columns of `Record.events`: one row per iteration that ended touching something."""
+
+
+class Record(NamedTuple):
+    """The caller's arrays a span writes: row t + 1 of `poses` the pose after iteration t,
+    `turns[t]` the brain's turn, `moved[t]` the distance moved, `behaviour[t]` the step's
+    behaviour (the next innate signal), `attract[t]` the sum of `bits[k]` over the AR neurons
+    k active, and rows of `events` (EVENT_FIELDS) from row 0 for the contacts."""
+
+    bits: IntArray
+    poses: FloatArray
+    turns: FloatArray
+    moved: FloatArray
+    attract: IntArray
+    behaviour: NDArray[np.int8]
+    events: IntArray
 
 
 # What a span replaces; a subclass or a patched method (instrumentation) must run as written.
@@ -62,56 +88,59 @@ def available(brain: Brain, world: World) -> bool:
     return brain.quiet_kernel and world.kernel == "numba" and world.max_turn <= 180.0
 
 
+def contacts_inside(brain: Brain, learn: bool) -> bool:
+    """True when a span runs contact iterations too: the brain's contact kernels, learning off
+    (a lesson's eq. (11) distances come from NumPy's einsum, between two compiled calls)."""
+    return brain.contact_kernel and not learn
+
+
 @dataclass
 class Span:
-    """What `run_quiet` did: iterations up to `t` (exclusive) are done; `step` is the StepResult
-    of iteration t - 1 when it touched something (status TOUCH), else None."""
+    """What `run_span` did: iterations up to `t` (exclusive) are done, `events` rows of
+    `Record.events` written; `innate` is the next iteration's reflex signal."""
 
     t: int
     status: int
-    step: StepResult | None
+    innate: int
+    events: int
 
 
-def run_quiet(
+def run_span(
     brain: Brain,
     world: World,
     learn: bool,
     t: int,
     stop: int,
-    poses: FloatArray,
-    turns: FloatArray,
-    moved: FloatArray,
-    attract: IntArray,
-    bits: IntArray,
+    record: Record,
+    innate: int,
+    contacts: bool,
 ) -> Span:
-    """Run iterations t.. stop - 1 of a pass while they are quiet (call only when `world.quiet`,
-    the innate signal is 0 and `available`). Row t + 1 of `poses` gets the pose after iteration
-    t; `turns[t]` the brain's turn, `moved[t]` the distance moved, `attract[t]` the sum of
-    `bits[k]` over the AR neurons k active in the iteration (as run_pass records them)."""
+    """Run iterations t .. stop - 1 of a pass from reflex signal `innate` (call only when
+    `available`; with `contacts` false only while quiet: innate 0, see `contacts_inside`)."""
     x, y, heading = (float(v) for v in world._pose)
     if not -180.0 < heading <= 180.0:
-        return Span(t, BRAIN, None)  # a hand-set pose: let World.step wrap it
+        return Span(t, BRAIN, innate, 0)  # a hand-set pose: let World.step wrap it
     n = world.n_sensors
     obs = np.empty(n), np.empty(n), np.empty(n)
-    record = bits, poses, turns, moved, attract
-    end, status, mv, x, y, heading, win, count, qx, qy, turn = _run(
+    scalars, cargs, no_rows = brain.contact_args()
+    sensor, dirty = world.contact_state
+    got = _run(
         (t, stop),
         (x, y, heading),
+        (innate, sensor, dirty, contacts, learn),
         world.max_turn,
-        record,
+        tuple(record),
         obs,
         world._near,
-        _sense_args(brain, world),
-        world._move_args,
-        *brain.quiet_args(learn),
+        (_sense_args(brain, world), world._move_args, world._settle_args),
+        brain.quiet_args(learn),
+        (scalars, *cargs, no_rows),
     )
+    end, status, x, y, heading, innate, sensor, dirty, events, *rest = got
     if end > t:
-        brain.quiet_done(end - t, turn)
-    if status == TOUCH:
-        return Span(end, status, world.settle_compiled_move(mv, x, y, heading, win, count, qx, qy))
-    if end > t:
-        world._pose[0], world._pose[1], world._pose[2] = x, y, heading
-    return Span(end, status, None)
+        brain.span_done(end - t, tuple(rest))
+        world.set_contact_state((x, y, heading), sensor, dirty)
+    return Span(end, status, innate, events)
 
 
 def _sense_args(brain: Brain, world: World) -> tuple[Any, ...]:
@@ -128,41 +157,70 @@ def _sense_args(brain: Brain, world: World) -> tuple[Any, ...]:
 def _run(
     span: tuple[int, int],
     pose: tuple[float, float, float],
+    flags: tuple[int, int, bool, bool, bool],
     max_turn: float,
-    record: tuple[IntArray, FloatArray, FloatArray, FloatArray, IntArray],
+    record: tuple[Any, ...],
     obs: tuple[FloatArray, FloatArray, FloatArray],
     near: IntArray,
-    sense_args: tuple[Any, ...],
-    move_args: tuple[Any, ...],
-    wiring: tuple[Any, ...],
-    state: tuple[Any, ...],
-    buf: tuple[Any, ...],
-) -> tuple[int, int, float, float, float, float, int, int, float, float, float]:
-    """Iterations span[0] .. span[1] - 1 from `pose` (x, y, heading); `record` = (bits, poses,
-    turns, moved, attract) of `run_quiet`, `obs` = (distance, hue, contact) scratch; the world's
-    fixed kernel arguments `World._sense_args` / `_move_args` and the brain's
-    `Brain.quiet_args`, each as the tuple its owner prepared."""
+    world_args: tuple[Any, ...],
+    quiet: tuple[Any, ...],
+    contact_args: tuple[Any, ...],
+) -> tuple[Any, ...]:
+    """Iterations span[0] .. span[1] - 1 from `pose` (x, y, heading) and `flags` = (innate,
+    contact sensor, touching flag, contacts inside, learn); `record` = `Record`, `obs` =
+    (distance, hue, contact) scratch; `world_args` the world's fixed kernel arguments
+    (`World._sense_args`, `_move_args`, `_settle_args`), `quiet` = `Brain.quiet_args(learn)`,
+    `contact_args` = `Brain.contact_args()` flattened. Returns (t, status, x, y, heading,
+    innate, contact sensor, touching flag, events, then `Brain.span_done`'s scalars)."""
     t, stop = span
     x, y, heading = pose
-    bits, poses, turns, moved_out, attract = record
+    innate, sensor, dirty, inside, learn = flags
+    bits, poses, turns, moved_out, attract, behaviour, events = record
     distance, hue, contact = obs
-    wr, st, b = cq.quiet_groups(wiring, state, buf)
+    sense_args, move_args, settle_args = world_args
+    scalars, cwiring, cbuf, no_rows = contact_args
+    held, since, run, steps, learned = scalars
+    wr, st, b = cq.quiet_groups(quiet[0], quiet[1], quiet[2])
+    cw, cb = cc.contact_groups(cwiring, cbuf)
     q = st.pi_w.shape[0]
-    turn = 0.0
+    turn, column, n_events, status = learned, -1, 0, END
     while t < stop:
-        # world.sense(): no contact is pending, so the contact sensor is -1
+        if innate != 0 and not inside:
+            status = CONTACT
+            break
+        # world.sense(): the contact sensor of the last step, if any
         hr = math.radians(heading)
-        kernels.sense(x, y, math.cos(hr), math.sin(hr), -1, distance, hue, contact, *sense_args)
-        # brain.step(..., innate=0)
-        turn = cq.quiet_core(distance, hue, contact, wr, st, b)
-        if turn != turn:
-            return t, BRAIN, 0.0, x, y, heading, -1, 0, 0.0, 0.0, turn
+        kernels.sense(x, y, math.cos(hr), math.sin(hr), sensor, distance, hue, contact, *sense_args)
+        if innate == 0:
+            # brain.step(..., innate=0)
+            tq = cq.quiet_core(distance, hue, contact, wr, st, b)
+            if tq != tq:
+                status = BRAIN
+                break
+            turn, learned, column = tq, tq, -1
+            since = min(since + 1, cc.SINCE_MAX)
+        else:
+            # brain.step(..., innate=+-1): Brain._contact_step's two compiled calls
+            got = (held, since, run, steps, learned)
+            if cc.decide((distance, hue, contact), innate, learn, got, quiet, cwiring, cbuf):
+                status = BRAIN
+                break
+            io, fo = cb.iout, cb.fout
+            if io[cc.O_MODE] != 0 and io[cc.O_N_COLOUR] > 0 and cw.cipar[cc.I_ABLATION] != 4:
+                status = BRAIN  # (11)'s distances come from NumPy's einsum
+                break
+            if cc.apply((distance, hue), innate, learn, no_rows, quiet, cwiring, cbuf):
+                status = BRAIN
+                break
+            since, run, column = io[cc.O_SINCE], io[cc.O_RUN], io[cc.O_COLUMN]
+            held, turn, learned = fo[cc.O_REFLEX_DIR], fo[cc.O_TURN], fo[cc.O_LEARNED_TURN]
+        steps += 1
         a = np.int64(0)
         for c in range(q):
             if b.out[c] > 0.0:
                 a += bits[c]
         attract[t] = a
-        # world.step(turn): clamp, wrap_deg (exact: |heading + turn| <= 360), move
+        # world.step(turn): clamp, wrap_deg (exact: |heading + turn| <= 360), move, contacts
         tc = min(max(turn, -max_turn), max_turn)
         hd = heading + tc
         if hd > 180.0:
@@ -174,12 +232,22 @@ def _run(
             x, y, math.cos(hr), math.sin(hr), near, *move_args
         )
         heading = hd
+        obj, sensor, innate, collision, captured, dirty = arena.settle_jit(
+            x, y, heading, win, count, qx, qy, near, dirty, settle_args
+        )
+        if obj >= 0:
+            row = events[n_events]
+            row[0], row[1], row[2], row[3] = t, obj, sensor, innate
+            row[4], row[5] = 1 if collision else 0, captured
+            n_events += 1
         poses[t + 1, 0] = x
         poses[t + 1, 1] = y
         poses[t + 1, 2] = heading
         turns[t] = turn
         moved_out[t] = mv
+        behaviour[t] = innate
         t += 1
-        if win >= 0:
-            return t, TOUCH, mv, x, y, heading, win, count, qx, qy, turn
-    return t, END, 0.0, x, y, heading, -1, 0, 0.0, 0.0, turn
+    return (
+        t, status, x, y, heading, innate, sensor, dirty, n_events,
+        held, since, run, turn, learned, column,
+    )  # fmt: skip

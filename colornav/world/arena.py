@@ -11,13 +11,14 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from colornav.conventions import CONTACT_EPS, CONTACT_TOL, NO_HUE
-from colornav.world import kernels
+from colornav.jit import jit_inline
+from colornav.world import kernels, sensors
 from colornav.world.contact import barrier_time, closest_points, swept_disc_hits
 from colornav.world.geometry import ObjectTable, build_objects, extract_edges, reference_cast
 from colornav.world.sensors import (
@@ -34,6 +35,8 @@ if TYPE_CHECKING:
     from colornav.scenario import ClassSpec, RobotSpec, StageSpec
 
 FloatArray = NDArray[np.float64]
+
+JIT_DEPENDS = ("colornav.world.sensors",)
 
 MAX_GRID_CELLS = 1 << 16
 """Upper bound on grid cells, so a huge arena with a short sensor range stays small in memory."""
@@ -147,6 +150,17 @@ class World:
             GRID_PAD,
             grid,
             self._barrier_box,
+        )
+        # `settle_jit`'s arrays (updated in place) and the sensor layout, for compiled spans.
+        self._settle_args = (
+            self._touching,
+            self._alive,
+            self._edge_active,
+            self.objects.behaviours,
+            self.edge_obj,
+            self._obj_edges,
+            self.n_sensors,
+            self.fov,
         )
         self.reset()
 
@@ -359,24 +373,19 @@ class World:
     @property
     def quiet(self) -> bool:
         """True when the compiled kernels run this world and no contact is pending (no touched
-        object, contact sensor -1): the state in which `colornav.run.fastloop` may take over."""
+        object, contact sensor -1)."""
         return self.kernel == "numba" and self._contact_sensor < 0 and not self._touch_dirty
 
-    def settle_compiled_move(
-        self,
-        moved: float,
-        x: float,
-        y: float,
-        heading: float,
-        win: int,
-        count: int,
-        qx: float,
-        qy: float,
-    ) -> StepResult:
-        """Finish a step whose turn and `kernels.move` ran in compiled code (`fastloop`): the
-        pose and the contact resolution, exactly as `step` does after its move."""
-        found = self._touch_found(x, y, math.radians(heading), win, count, qx, qy)
-        return self._settle(moved, x, y, heading, found)
+    @property
+    def contact_state(self) -> tuple[int, bool]:
+        """(contact sensor, touching mask maybe set): the scalars `settle_jit` carries."""
+        return self._contact_sensor, self._touch_dirty
+
+    def set_contact_state(self, pose: tuple[float, float, float], sensor: int, dirty: bool) -> None:
+        """Take back what a compiled span (`colornav.run.fastloop`) ran the world to: the pose,
+        the contact sensor and the touching flag (its arrays it changed in place)."""
+        self._pose[0], self._pose[1], self._pose[2] = pose
+        self._contact_sensor, self._touch_dirty = int(sensor), bool(dirty)
 
     def step(self, turn_deg: float) -> StepResult:
         """Turn by `turn_deg` (clamped to +-max_turn), then move `speed` forward or, if that would
@@ -427,3 +436,43 @@ class World:
             self._touching[obj] = False
             self._edge_active[self._obj_edges[obj] : self._obj_edges[obj + 1]] = False
         return StepResult(obj, sensor, code, collision, captured, moved)
+
+
+@jit_inline
+def settle_jit(
+    x: float,
+    y: float,
+    heading: float,
+    win: int,
+    count: int,
+    qx: float,
+    qy: float,
+    near: NDArray[np.int64],
+    dirty: bool,
+    args: tuple[Any, ...],
+) -> tuple[int, int, int, bool, int, bool]:
+    """`World._touch_found` then `World._settle`'s contact resolution, compiled, after
+    `kernels.move` returned (x, y, win, count, qx, qy) at `heading` (degrees): the same tie
+    rules and writes to the touching, alive and active-edge arrays (`World._settle_args`).
+    Returns (object touched or -1, its sensor or -1, behaviour code, collision, object
+    captured or -1, touching flag); the caller keeps the pose and the contact sensor."""
+    touching, alive, edge_active, behaviours, edge_obj, obj_edges, n_sensors, fov = args
+    if win < 0:
+        if dirty:
+            touching[:] = False
+        return -1, -1, 0, False, -1, False
+    rel = math.atan2(qy - y, qx - x) - math.radians(heading)
+    sensor = sensors.nearest_sensor_jit(rel, n_sensors, fov)  # the module's: numba's after load
+    obj = edge_obj[win]
+    code = behaviours[obj]
+    collision = code < 0 and not touching[obj]
+    touching[:] = False
+    for j in range(count):
+        touching[edge_obj[near[j]]] = True
+    captured = -1
+    if code > 0:
+        captured = obj
+        alive[obj] = False
+        touching[obj] = False
+        edge_active[obj_edges[obj] : obj_edges[obj + 1]] = False
+    return obj, sensor, code, collision, captured, True

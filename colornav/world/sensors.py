@@ -17,6 +17,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from colornav.jit import jit_inline
 from colornav.world import kernels
 from colornav.world.kernels import resolve_kernel
 
@@ -61,6 +62,40 @@ def nearest_sensor(rel_angle_rad: float, count: int, fov_deg: float) -> int:
     if count <= 1:
         return 0
     a = math.remainder(rel_angle_rad, 2.0 * math.pi)  # in [-pi, pi]
+    if a == -math.pi:
+        a = math.pi
+    step = math.radians(fov_deg) / (count - 1)
+    i = math.floor((a + math.radians(fov_deg) / 2.0) / step + 0.5)
+    return min(max(i, 0), count - 1)
+
+
+def ieee_remainder(x: float, y: float) -> float:
+    """`math.remainder(x, y)` for finite x and y != 0, by CPython's own algorithm (m_remainder:
+    exact, the half-way case to the even multiple), in operations numba compiles (it has neither
+    math.remainder nor math.fmod; fmod is exact, so np.fmod's bits are C's): the same bits
+    (tests/world/test_settle.py)."""
+    absx, absy = abs(x), abs(y)
+    m = float(np.fmod(absx, absy))
+    c = absy - m
+    if m < c:
+        r = m
+    elif m > c:
+        r = -c
+    else:
+        r = m - 2.0 * float(np.fmod(0.5 * (absx - m), absy))
+    return math.copysign(1.0, x) * r
+
+
+_remainder_jit = jit_inline(ieee_remainder)
+
+
+@jit_inline
+def nearest_sensor_jit(rel_angle_rad: float, count: int, fov_deg: float) -> int:
+    """`nearest_sensor` for the compiled contact step (`arena.settle_jit`): the same formula,
+    with `ieee_remainder` for math.remainder (finite angles only, as every contact's is)."""
+    if count <= 1:
+        return 0
+    a = _remainder_jit(rel_angle_rad, 2.0 * math.pi)
     if a == -math.pi:
         a = math.pi
     step = math.radians(fov_deg) / (count - 1)

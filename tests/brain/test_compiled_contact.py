@@ -148,25 +148,60 @@ def test_every_contact_field_is_classified() -> None:
     assert set(cc.CONTACT_OPTIONS) == set(cq.LEARNING_ONLY)
 
 
-def test_an_unsupported_case_changes_nothing_and_numpy_decides() -> None:
-    """A head-on repulsive contact (innate.clearance_side) and a contact flag missing: the
-    kernels hand back before any change; the NumPy step decides (or raises as before)."""
+def test_a_missing_contact_flag_changes_nothing_and_numpy_raises() -> None:
+    """A contact flag missing: the kernels hand back before any change; the NumPy step raises
+    as before."""
     params = BrainParams()
     fast, ref = _brains(params, 1)
     distance, hue = np.linspace(0.2, 0.9, N_SENSORS), np.full(N_SENSORS, 0.35)
-    contact = np.zeros(N_SENSORS)
-    contact[N_SENSORS // 2] = 1.0
     before = {k: v.copy() for k, v in fast.state_dict().items()}
     quiet = fast.quiet_args(True)
     scalars = (0.0, 10, 0, 5, 0.0)
-    obs = (distance, hue, contact)
+    obs = (distance, hue, np.zeros(N_SENSORS))
     assert cc.decide(obs, -1, True, scalars, quiet, fast._cwiring, fast._cbuf_args) == cc.FALLBACK
     for key, value in fast.state_dict().items():
         assert np.array_equal(value, before[key]), key
-    assert fast.step(distance, hue, contact, -1) == ref.step(distance, hue, contact, -1)
-    _same_brains(fast, ref)
     with pytest.raises(ValueError, match="no contact sensor"):
         fast.step(distance, hue, np.zeros(N_SENSORS), -1)
+
+
+@pytest.mark.parametrize("left", [True, False])
+def test_a_head_on_contact_is_compiled_as_numpy_decides_it(left: bool) -> None:
+    """A head-on repulsive contact (centre sensor): `clearance_side_jit` picks NumPy's side."""
+    params = BrainParams()
+    fast, ref = _brains(params, 1)
+    distance, hue = np.linspace(0.2, 0.9, N_SENSORS), np.full(N_SENSORS, 0.35)
+    if not left:
+        distance = distance[::-1].copy()
+    contact = np.zeros(N_SENSORS)
+    contact[N_SENSORS // 2] = 1.0
+    quiet = fast.quiet_args(True)
+    scalars = (0.0, 10, 0, 5, 0.0)
+    obs = (distance, hue, contact)
+    assert cc.decide(obs, -1, True, scalars, quiet, fast._cwiring, fast._cbuf_args) == cc.OK
+    turn = fast.step(distance, hue, contact, -1)
+    assert turn == ref.step(distance, hue, contact, -1)
+    assert (turn > 0.0) is left  # towards the clearer (left: higher indices) side
+    _same_brains(fast, ref)
+
+
+def test_clearance_side_jit_is_numpys() -> None:
+    """NumPy's pairwise summation repeated: the same means to the bit, so the same side, on
+    arrays built to tie or nearly tie, every length up to the block limit."""
+    from colornav.brain import innate
+
+    rng = np.random.default_rng(3)
+    mean_jit = cc._pairwise_mean
+    for n in range(1, 2 * cc.PAIRWISE_BLOCK + 2):
+        for _ in range(20):
+            d = rng.uniform(0.0, 1.0, n) ** rng.uniform(0.2, 4.0)
+            if rng.random() < 0.3:
+                d[(n + 1) // 2 :] = d[: n // 2][::-1]  # mirrored: the halves' sums in other orders
+            assert cc.clearance_side_jit(d) == innate.clearance_side(d), n
+            for lo, hi in ((0, n // 2), ((n + 1) // 2, n)):
+                if 0 < hi - lo <= cc.PAIRWISE_BLOCK:
+                    assert mean_jit(d, lo, hi) == float(d[lo:hi].mean()), (n, lo, hi)
+    assert cc.clearance_side_jit(np.ones(2 * cc.PAIRWISE_BLOCK + 2)) == 0.0  # NumPy decides
 
 
 def test_every_ablation_has_a_contact_kernel_code() -> None:

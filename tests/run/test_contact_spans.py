@@ -1,9 +1,10 @@
 """Contact-heavy passes with the compiled contact step (colornav/brain/compiled_contact.py).
 
 Each pass is run three ways: the default (quiet spans, contact iterations in the compiled
-contact kernels), the same with the contact iterations in the Python `Brain.step` (the kernels
-switched off), and the NumPy reference (COLORNAV_KERNEL=numpy): trajectories, collision and
-capture iterations, the brain's whole state identical. Two shapes: `eval --untrained` (the
+contact kernels; with learning off inside the compiled spans themselves), the same with the
+contact iterations in the Python `Brain.step` (the kernels switched off), and the NumPy
+reference (COLORNAV_KERNEL=numpy): trajectories, collision and capture iterations, the brain's
+whole state identical. Two shapes: `eval --untrained` (the
 untrained brain, learning off: a contact every few iterations) and a short lifelong run (one
 brain learning across the whole curriculum, walked twice).
 """
@@ -18,6 +19,7 @@ import pytest
 from colornav.brain import compiled_contact as cc
 from colornav.jit import ENV_VAR, HAVE_NUMBA
 from colornav.reproduce.protocol import make_brain, run_pass
+from colornav.run import fastloop
 from colornav.scenario import load_scenario
 from colornav.world.arena import World
 from tests.helpers import SCENARIOS
@@ -45,6 +47,18 @@ def _run(
             return status
 
         mp.setattr(cc, "apply", counting)
+        real_span = fastloop.run_span
+
+        def spanning(*args: Any) -> fastloop.Span:
+            # contact iterations run inside the span: those after a step that touched
+            t0, record, innate = args[3], args[5], args[6]
+            span = real_span(*args)
+            if span.t > t0:
+                before = np.concatenate(([innate], record.behaviour[t0 : span.t - 1]))
+                ran.extend([True] * int(np.count_nonzero(before)))
+            return span
+
+        mp.setattr(fastloop, "run_span", spanning)
         brain = make_brain(sc, block, seed)
         if mode == "python":
             brain._contact_fast = False

@@ -1,6 +1,6 @@
 """The compiled quiet spans of colornav.run.fastloop against the step-by-step loop and NumPy.
 
-`run_pass` (colornav reproduce's loop) runs quiet iterations through `fastloop.run_quiet`; every
+`run_pass` (colornav reproduce's loop) runs its iterations through `fastloop.run_span`; every
 pass here is run three ways: with the spans, step by step with the compiled kernels, and step by
 step with the NumPy reference (COLORNAV_KERNEL=numpy) -- rows, trajectories, weights identical.
 """
@@ -17,6 +17,7 @@ import pytest
 from colornav.jit import ENV_VAR, HAVE_NUMBA
 from colornav.reproduce.protocol import make_brain, run_pass
 from colornav.run import fastloop
+from colornav.run.driver import Driver
 from colornav.run.state import Tally, cell_of
 from colornav.scenario import Scenario, StageSpec, load_scenario
 from colornav.world.arena import World
@@ -41,14 +42,14 @@ def _passes(
         mp.setenv(ENV_VAR, kernel)
         if mode == "steps":
             mp.setattr(fastloop, "available", lambda brain, world: False)
-        real = fastloop.run_quiet
+        real = fastloop.run_span
 
         def counting(*args: Any) -> fastloop.Span:
             span = real(*args)
             spans.append((args[3], span.t, span.status))
             return span
 
-        mp.setattr(fastloop, "run_quiet", counting)
+        mp.setattr(fastloop, "run_span", counting)
         brain = make_brain(sc, brain_block, seed)
         world = World(stage, sc.classes, sc.robot, kernel=kernel)
         out = [run_pass(brain, world, stage.iterations, learn) for learn in (True, False)]
@@ -89,7 +90,7 @@ def test_spans_give_the_step_by_step_and_numpy_passes(
     _same(fast, _passes(sc, stage, block, "numpy", seed, []))
     covered = sum(end - start for start, end, _ in spans)
     assert covered > stage.iterations  # most iterations of both passes ran in spans
-    assert any(status == fastloop.TOUCH for *_, status in spans)
+    assert any(status == fastloop.CONTACT for *_, status in spans)
     if name == "targets" and not block:
         assert fast[0][0]["row"]["captures"] > 0  # a capture ended a span
 
@@ -142,10 +143,9 @@ def test_a_hand_set_heading_is_left_to_world_step() -> None:
     state["pose"][2] = 350.0
     world.set_state(state)
     n = 10
-    buf = np.zeros((n + 1, 3)), np.zeros(n), np.zeros(n), np.zeros(n, dtype=np.int64)
-    bits = np.ones(brain.params.columns, dtype=np.int64)
-    span = fastloop.run_quiet(brain, world, True, 0, n, *buf, bits)
-    assert (span.t, span.status, span.step) == (0, fastloop.BRAIN, None)
+    driver = Driver(brain, world, False, n, np.ones(brain.params.columns, dtype=np.int64))
+    span = fastloop.run_span(brain, world, False, 0, n, driver.record, 0, True)
+    assert (span.t, span.status, span.innate, span.events) == (0, fastloop.BRAIN, 0, 0)
     assert world.pose[2] == 350.0 and brain.steps == 0
 
 

@@ -45,7 +45,7 @@ def _train(
 ) -> tuple[list[tuple[int, int, int]], list[tuple[Any, ...]]]:
     """Train `name` into `out`, with or without spans; (the spans run, the progress calls)."""
     taken: list[tuple[int, int, int]] = []
-    real = fastloop.run_quiet
+    real = fastloop.run_span
 
     def counting(*args: Any) -> fastloop.Span:
         span = real(*args)
@@ -59,7 +59,7 @@ def _train(
         yield bar
 
     with mp.context() as m:
-        m.setattr(fastloop, "run_quiet", counting)
+        m.setattr(fastloop, "run_span", counting)
         m.setattr(training, "progress_bar", progress_bar)
         if not spans:
             m.setattr(fastloop, "available", lambda brain, world: False)
@@ -84,7 +84,7 @@ def test_spans_give_the_step_by_step_run_folder(
     ).total_iterations
     covered = sum(end for _, end, _ in fast)
     assert covered > total / 2  # most iterations ran in spans
-    assert any(status == fastloop.TOUCH for *_, status in fast)
+    assert any(status == fastloop.CONTACT for *_, status in fast)
     assert max(end for _, end, _ in fast) <= training.PROGRESS_TICK
     run = tmp_path / "spans"
     rows = rundir.read_csv(run / rundir.METRICS)
@@ -104,7 +104,7 @@ def test_a_stop_during_a_span_checkpoints_its_end_and_resumes_exactly(
     sc = training.scale_iterations(load_scenario(ROOT / "scenarios" / f"{name}.yaml"), scale)
     ref = tmp_path / "ref"
     training.train(sc, seed, ref, handle_signals=False, **OPTS)
-    real = fastloop.run_quiet
+    real = fastloop.run_span
     ends: list[int] = []
 
     def interrupting(*args: Any) -> fastloop.Span:
@@ -116,7 +116,7 @@ def test_a_stop_during_a_span_checkpoints_its_end_and_resumes_exactly(
 
     out = tmp_path / "run"
     with monkeypatch.context() as m:
-        m.setattr(fastloop, "run_quiet", interrupting)
+        m.setattr(fastloop, "run_span", interrupting)
         with pytest.raises(training.Interrupted) as info:
             training.train(sc, seed, out, handle_signals=True, **OPTS)
     stopped = info.value.global_iteration
