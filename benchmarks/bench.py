@@ -211,9 +211,10 @@ def _eval_pass(driver: Driver, steps: int) -> None:
 
 def eval_untrained(stage: Any, steps: int) -> dict[str, Any]:
     """`eval --untrained`'s loop on `stage`: the untrained brain, learning off, through the pass
-    driver (quiet spans, contacts in the compiled contact step), passes of `steps` from the
-    start; and the same with the contact iterations in Python (the compiled contact step off,
-    as before it existed). CPU seconds per iteration, median of 5, and the contact share."""
+    driver (compiled spans with the contact iterations inside), passes of `steps` from the
+    start; and the same with the contact iterations step by step in Python (the compiled
+    contact step off, as before it existed). CPU seconds per iteration, median of 5, and the
+    contact share."""
     out: dict[str, Any] = {}
     for label, fast in (("eval", True), ("eval_python_contacts", False)):
         world = World(stage, CLASSES, ROBOT)
