@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 from colornav.brain import Brain
 from colornav.brain import compiled_contact as cc
 from colornav.brain import compiled_quiet as cq
-from colornav.jit import jit
+from colornav.jit import jit, jit_inline
 from colornav.world import arena, kernels
 from colornav.world.arena import World
 
@@ -124,7 +124,7 @@ def run_span(
     obs = np.empty(n), np.empty(n), np.empty(n)
     scalars, cargs, no_rows = brain.contact_args()
     sensor, dirty = world.contact_state
-    got = _run(
+    args = (
         (t, stop),
         (x, y, heading),
         (innate, sensor, dirty, contacts, learn),
@@ -134,8 +134,8 @@ def run_span(
         world._near,
         (_sense_args(brain, world), world._move_args, world._settle_args),
         brain.quiet_args(learn),
-        (scalars, *cargs, no_rows),
     )
+    got = _run(*args, (scalars, *cargs, no_rows)) if contacts else _run_quiet(*args, scalars)
     end, status, x, y, heading, innate, sensor, dirty, events, *rest = got
     if end > t:
         brain.span_done(end - t, tuple(rest))
@@ -155,6 +155,55 @@ def _sense_args(brain: Brain, world: World) -> tuple[Any, ...]:
 
 @jit
 def _run(
+    span: tuple[int, int],
+    pose: tuple[float, float, float],
+    flags: tuple[int, int, bool, bool, bool],
+    max_turn: float,
+    record: tuple[Any, ...],
+    obs: tuple[FloatArray, FloatArray, FloatArray],
+    near: IntArray,
+    world_args: tuple[Any, ...],
+    quiet: tuple[Any, ...],
+    contact_args: tuple[Any, ...],
+) -> tuple[Any, ...]:
+    """`_loop` with contact iterations inside (see there)."""
+    return _loop(span, pose, flags, max_turn, record, obs, near, world_args, quiet, contact_args)
+
+
+@jit
+def _run_quiet(
+    span: tuple[int, int],
+    pose: tuple[float, float, float],
+    flags: tuple[int, int, bool, bool, bool],
+    max_turn: float,
+    record: tuple[Any, ...],
+    obs: tuple[FloatArray, FloatArray, FloatArray],
+    near: IntArray,
+    world_args: tuple[Any, ...],
+    quiet: tuple[Any, ...],
+    scalars: tuple[float, int, int, int, float],
+) -> tuple[Any, ...]:
+    """`_loop` handing every contact iteration back (flags[3] false: a learning pass). The
+    contact kernels' arrays are never read then, so empty arrays of their types stand in:
+    unboxing their 27 arrays on every call cost more than a short span runs."""
+    f8, i8, b1 = np.float64, np.int64, np.bool_
+    wiring = (
+        np.empty(0, i8), np.empty(0, f8), np.empty(0, f8), np.empty(0, i8),
+        np.empty(0, f8), np.empty(0, i8),
+    )  # fmt: skip
+    buffers = (
+        np.empty((0, 0), f8), np.empty((0, 0), f8), np.empty(0, b1), np.empty(0, i8),
+        np.empty(0, i8), np.empty(0, f8), np.empty(0, f8), np.empty((0, 0), f8),
+        np.empty((0, 0), f8), np.empty(0, i8), np.empty(0, i8), np.empty(0, i8),
+        np.empty(0, i8), np.empty(0, i8), np.empty(0, i8), np.empty(0, b1), np.empty(0, f8),
+        np.empty(0, i8), np.empty(0, f8), np.empty(0, i8), np.empty(0, f8),
+    )  # fmt: skip
+    stand_in = (scalars, wiring, buffers, np.empty((0, 0), f8))
+    return _loop(span, pose, flags, max_turn, record, obs, near, world_args, quiet, stand_in)
+
+
+@jit_inline
+def _loop(
     span: tuple[int, int],
     pose: tuple[float, float, float],
     flags: tuple[int, int, bool, bool, bool],
