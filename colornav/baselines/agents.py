@@ -1,6 +1,7 @@
 """The step-by-step baseline agents: `paper` (colornav's brain, learning online as in `colornav
 train`), `random` and `braitenberg`. Each turns one observation (and the step's info) into a turn
-in degrees; `ppo` is trained by Stable-Baselines3 instead (`colornav.baselines.ppo`).
+in degrees; `ppo` and `ppo-tuned` are trained by Stable-Baselines3 instead
+(`colornav.baselines.ppo`).
 """
 
 from __future__ import annotations
@@ -16,8 +17,9 @@ from colornav.envs.colornav_env import ColorNavEnv
 from colornav.run.driver import decide
 from colornav.run.training import new_brain, seed_streams
 
-AGENTS = ("paper", "random", "braitenberg", "ppo")
-STEPPED = ("paper", "random", "braitenberg")  # driven by `run_online`; ppo drives itself
+AGENTS = ("paper", "random", "braitenberg", "ppo", "ppo-tuned")
+STEPPED = ("paper", "random", "braitenberg")  # driven by `run_online`; PPO drives itself
+PPO_AGENTS = ("ppo", "ppo-tuned")  # the keys of colornav.baselines.ppo.PPO_SETTINGS
 
 
 class Agent(Protocol):

@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from colornav.baselines.agents import AGENTS, Agent, PaperAgent, make_agent
+from colornav.baselines.agents import AGENTS, PPO_AGENTS, Agent, PaperAgent, make_agent
 from colornav.baselines.curves import CURVE_COLUMNS, CurveRecorder, Targets
 from colornav.baselines.summary import CURVES, summarise, targets_dict, write_csv
 from colornav.brain import Brain
@@ -153,11 +153,13 @@ def run_baselines(
     targets = targets or Targets()
     if stage is not None:
         scenario.stage(stage)  # UnknownStageError before any work
-    if "ppo" in agents:
+    ppo_settings: dict[str, Any] = {}
+    if any(a in PPO_AGENTS for a in agents):
         # lazy: torch (the optional rl extra): seconds of start-up
-        from colornav.baselines.ppo import check_ppo_kwargs
+        from colornav.baselines.ppo import check_ppo_kwargs, ppo_setting
 
         check_ppo_kwargs(ppo_kwargs or {})  # also MissingExtra without Stable-Baselines3
+        ppo_settings = {a: ppo_setting(a) for a in agents if a in PPO_AGENTS}
 
     base = Path(out_dir)
     base.mkdir(parents=True, exist_ok=True)
@@ -178,7 +180,7 @@ def run_baselines(
         for agent in agents:
             for seed in seeds:
                 t0 = time.perf_counter()
-                if agent == "ppo":
+                if agent in PPO_AGENTS:
                     # lazy: torch (the optional rl extra): seconds of start-up
                     from colornav.baselines.ppo import run_ppo
 
@@ -190,6 +192,7 @@ def run_baselines(
                         stage=stage,
                         reward=weights,
                         ppo_kwargs=ppo_kwargs,
+                        agent=agent,
                     )
                 elif agent == TRAINED and trained is not None:
                     env = ColorNavEnv(scenario, stage=stage, reward=weights)
@@ -220,6 +223,7 @@ def run_baselines(
                 "targets": targets_dict(targets),
                 "has_targets": has_targets(scenario, stage),
                 "ppo_kwargs": dict(ppo_kwargs or {}),
+                "ppo_settings": ppo_settings,  # each PPO agent's own setting, before ppo_kwargs
                 "trained": None if trained is None else trained_meta(trained),
                 "seconds": seconds,
                 "environment": {**rundir.environment(), **_rl_versions()},

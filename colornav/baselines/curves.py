@@ -115,11 +115,30 @@ def final_rate(rows: Sequence[Mapping[str, Any]], what: str) -> float:
     return 1000.0 * sum(int(r[what]) for r in tail) / its if its else math.nan
 
 
+def rate_after(rows: Sequence[Mapping[str, Any]], what: str, step: int | None) -> float | None:
+    """Count of `what` per 1000 iterations over the experience after `step` (the level held
+    once a target was reached); None when `step` is None or no experience follows it."""
+    if step is None:
+        return None
+    tail = [r for r in rows if int(r["step"]) > step]
+    its = sum(int(r["iterations"]) for r in tail)
+    return 1000.0 * sum(int(r[what]) for r in tail) / its if its else None
+
+
 def seed_summary(
     rows: Sequence[Mapping[str, Any]], targets: Targets, has_targets: bool
 ) -> dict[str, Any]:
     """One agent x seed: totals, final rates and the experience to reach each target rate."""
     steps = int(rows[-1]["step"]) if rows else 0
+    to_collision = first_reaching(
+        rows, "collisions", lambda v: v <= targets.collisions, targets.windows
+    )
+    # Without attractive objects there is nothing to reach; None, never 0.
+    to_capture = (
+        first_reaching(rows, "captures", lambda v: v >= targets.captures, targets.windows)
+        if has_targets
+        else None
+    )
     return {
         "steps": steps,
         "collisions": sum(int(r["collisions"]) for r in rows),
@@ -127,13 +146,9 @@ def seed_summary(
         "episodes": sum(int(r["episodes"]) for r in rows),
         "final_collisions_per_1000": final_rate(rows, "collisions"),
         "final_captures_per_1000": final_rate(rows, "captures"),
-        "steps_to_collision_target": first_reaching(
-            rows, "collisions", lambda v: v <= targets.collisions, targets.windows
-        ),
-        # Without attractive objects there is nothing to reach; None, never 0.
-        "steps_to_capture_target": first_reaching(
-            rows, "captures", lambda v: v >= targets.captures, targets.windows
-        )
-        if has_targets
-        else None,
+        "steps_to_collision_target": to_collision,
+        "steps_to_capture_target": to_capture,
+        # The level held afterwards: the same rate over all experience after reaching it.
+        "collisions_after_collision_target": rate_after(rows, "collisions", to_collision),
+        "captures_after_capture_target": rate_after(rows, "captures", to_capture),
     }

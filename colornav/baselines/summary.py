@@ -33,6 +33,8 @@ SUMMARY_COLUMNS = (
     "final_captures_per_1000",
     "steps_to_collision_target",
     "steps_to_capture_target",
+    "collisions_after_collision_target",
+    "captures_after_capture_target",
     "seconds",
 )
 _INT_COLUMNS = ("seed", "window", "step", "iterations", "collisions", "captures", "episodes")
@@ -100,8 +102,9 @@ def summarise(run_dir: Path, targets: Targets | None = None) -> dict[str, Any]:
         by_run.setdefault((r["agent"], row["seed"]), []).append(row)
     seconds = meta.get("seconds", {})
     rows = []
+    agent_seeds = meta.get("agent_seeds") or {}  # a merged folder's agents may differ in seeds
     for agent in meta["agents"]:
-        for seed in meta["seeds"]:
+        for seed in agent_seeds.get(agent, meta["seeds"]):
             curve = by_run.get((agent, int(seed)))
             if not curve:
                 raise rundir.RunDirError(f"{run_dir / CURVES}: no rows for {agent} seed {seed}")

@@ -14,7 +14,7 @@ import typer
 
 from colornav.baselines.curves import Targets
 from colornav.baselines.summary import SUMMARY_JSON, summarise
-from colornav.baselines.table import format_table
+from colornav.baselines.table import format_blocks, format_table
 from colornav.run import board
 from colornav.run.rundir import RunDirError, is_complete, read_csv, read_json
 from colornav.run.training import command_line
@@ -94,7 +94,7 @@ def baseline(
         [],
         "--agent",
         "-a",
-        help="paper, random, braitenberg or ppo (repeatable) "
+        help="paper, random, braitenberg, ppo (SB3 defaults) or ppo-tuned (repeatable) "
         "\\[default: paper random braitenberg].",
     ),
     seeds: str = typer.Option(
@@ -123,7 +123,10 @@ def baseline(
         5, "--target-windows", help="Consecutive windows the target rates are measured over."
     ),
     ppo: list[str] = typer.Option(
-        [], "--ppo", help="A Stable-Baselines3 PPO argument, e.g. --ppo ent_coef=0.01 (repeatable)."
+        [],
+        "--ppo",
+        help="A Stable-Baselines3 PPO argument for every PPO agent, over its own setting, "
+        "e.g. --ppo ent_coef=0.01 (repeatable).",
     ),
     checkpoint: Path | None = typer.Option(
         None,
@@ -146,7 +149,7 @@ def baseline(
     Prints the table, then the run folder's path as the last line.
     """
     # lazy: gymnasium (and torch for ppo): ~0.2 s of start-up
-    from colornav.baselines.agents import AGENTS
+    from colornav.baselines.agents import AGENTS, PPO_AGENTS
 
     chosen = list(agents) or list(DEFAULT_AGENTS)
     bad = [a for a in chosen if a not in AGENTS and not (a == "trained" and checkpoint)]
@@ -155,7 +158,7 @@ def baseline(
     seed_list = _seed_list(seeds)
     if steps < 1 or window < 1 or target_windows < 1:
         _fail("--steps, --window and --target-windows must be >= 1")
-    if "ppo" in chosen:
+    if any(a in PPO_AGENTS for a in chosen):
         # lazy: torch (the optional rl extra): seconds of start-up
         from colornav.baselines.ppo import (
             MissingExtra,
@@ -234,6 +237,11 @@ def baseline_summary(
     target_windows: int | None = typer.Option(
         None, "--target-windows", help="Consecutive windows \\[default: the run's]."
     ),
+    blocks: int | None = typer.Option(
+        None,
+        "--blocks",
+        help="Also print the rates per block of this many steps of experience, e.g. 30000.",
+    ),
 ) -> None:
     """Recompute summary.csv / summary.json of a baseline folder (e.g. other target rates) and
     print the table; nothing is run again."""
@@ -249,9 +257,39 @@ def baseline_summary(
         )
         if targets.windows < 1:
             _fail("--target-windows must be >= 1")
-        typer.echo(format_table(summarise(run_dir, targets)))
+        if blocks is not None and blocks < 1:
+            _fail("--blocks must be >= 1")
+        summary = summarise(run_dir, targets)
+        typer.echo(format_table(summary))
+        if blocks is not None:
+            typer.echo("")
+            typer.echo(format_blocks(summary, read_csv(run_dir / "curves.csv"), blocks))
     except (RunDirError, KeyError) as exc:
         _fail(f"{run_dir}: {exc}")
+
+
+def baseline_merge(
+    folders: list[Path] = typer.Argument(..., help="Folders written by `colornav baseline`."),
+    out: Path = typer.Option(
+        Path("results/baselines"), "--out", help="The parent folder of the merged folder."
+    ),
+    plot: bool = typer.Option(True, "--plot/--no-plot", help="Also draw RUN/plots/baselines.png."),
+) -> None:
+    """Join baseline folders of one comparison (same scenario, steps, window, reward, targets;
+    other agents or seeds) into one folder; print its table, then its path."""
+    from colornav.baselines.merge import merge_baselines
+
+    try:
+        path = merge_baselines(folders, out, command=command_line())
+    except RunDirError as exc:
+        _fail(str(exc))
+    typer.echo(format_table(read_json(path / SUMMARY_JSON)))
+    if plot:
+        # lazy: matplotlib: ~0.7 s of start-up
+        from colornav.plotting.baselines import plot_baselines
+
+        typer.echo(str(plot_baselines(path)))
+    typer.echo(str(path))
 
 
 def plot_baselines_cmd(
@@ -272,7 +310,8 @@ def plot_baselines_cmd(
 
 
 def register(app: typer.Typer) -> None:
-    """Add `baseline`, `baseline-summary` and `plot-baselines` to the `colornav` app."""
+    """Add `baseline`, `baseline-summary`, `baseline-merge` and `plot-baselines` to the app."""
     app.command("baseline")(baseline)
     app.command("baseline-summary")(baseline_summary)
+    app.command("baseline-merge")(baseline_merge)
     app.command("plot-baselines")(plot_baselines_cmd)

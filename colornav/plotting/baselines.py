@@ -27,6 +27,7 @@ COLOURS = {
     "random": "0.45",
     "braitenberg": "tab:orange",
     "ppo": "tab:green",
+    "ppo-tuned": "tab:red",
     "trained": "tab:purple",
 }
 # Agents often sit on the same line (0 collisions): distinct dashes keep each one visible.
@@ -35,6 +36,7 @@ STYLES = {
     "random": "-",
     "braitenberg": (0, (5, 2)),
     "ppo": (0, (1, 1.5)),
+    "ppo-tuned": (0, (4, 1.5)),
     "trained": (0, (3, 1, 1, 1)),
 }
 DPI = 150
