@@ -71,7 +71,7 @@ def format_blocks(summary: Mapping[str, Any], rows: Sequence[Mapping[str, Any]],
     has_targets = bool(summary.get("has_targets"))
     total = max(int(r["step"]) for r in rows)
     edges = list(range(0, total, size))
-    head = ["agent"] + [f"{a // 1000:g}-{min(a + size, total) / 1000:g}k" for a in edges]
+    head = ["agent"] + [f"{a / 1000:g}-{min(a + size, total) / 1000:g}k" for a in edges]
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
     for agent in summary["agents"]:
         by_seed: dict[str, list[Mapping[str, Any]]] = {}
