@@ -1,9 +1,10 @@
 """Baselines for the paper's brain on the same scenarios: `paper` (the brain, learning online as
-in `colornav train`), `random`, `braitenberg` (hand-wired, told the hue meanings) and `ppo`
-(Stable-Baselines3 through `colornav.envs.ColorNavEnv`, the optional `rl` extra).
+in `colornav train`), `random`, `braitenberg` (hand-wired, told the hue meanings), `ppo` and
+`ppo-tuned` (Stable-Baselines3 through `colornav.envs.ColorNavEnv`, the optional `rl` extra).
 
 `run_baselines(...)` (colornav.baselines.compare) writes one comparison folder; `colornav
-baseline` is its command. Submodules are imported on first use, so `colornav --help` stays fast.
+baseline` is its command; `merge_baselines(...)` (`colornav baseline-merge`) joins several.
+Submodules are imported on first use, so `colornav --help` stays fast.
 """
 
 from __future__ import annotations
@@ -20,7 +21,10 @@ _EXPORTS = {
     "run_online": "colornav.baselines.compare",
     "run_baselines": "colornav.baselines.compare",
     "run_ppo": "colornav.baselines.ppo",
+    "PPO_SETTINGS": "colornav.baselines.ppo",
+    "merge_baselines": "colornav.baselines.merge",
     "format_table": "colornav.baselines.table",
+    "format_blocks": "colornav.baselines.table",
     "summarise": "colornav.baselines.summary",
 }
 
