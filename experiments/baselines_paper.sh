@@ -5,7 +5,8 @@
 # nice -n 19, torch on one thread; then one merged folder, its tables and its figure.
 #
 #   experiments/baselines_paper.sh OUT [SEEDS] [AGENTS...]
-#   experiments/baselines_paper.sh results/b16            # everything (about 135 CPU-min)
+#   experiments/baselines_paper.sh results/b16            # everything (PPO dominates: 56-83
+#                                                         # CPU-s per 30,000 steps measured)
 #   experiments/baselines_paper.sh results/b16 "0 1" ppo  # some of it
 #
 # Needs `colornav` with the rl extra on PATH (pip install torch==2.13.0 && pip install -e ".[rl]").
