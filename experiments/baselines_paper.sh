@@ -2,7 +2,7 @@
 # The comparison of docs/baselines.md (issue 16 item 4): scenarios/paper.yaml, 300,000 steps,
 # seeds 0-4 (tuning seeds), agents paper, random, braitenberg, ppo and ppo-tuned; one
 # `colornav baseline` process per agent and seed, at most JOBS (default 2) at a time under
-# nice -n 19, torch on one thread; then one merged folder, its tables and its figure.
+# nice -n 19, torch on one thread; then one merged folder, its tables (per tenth of the experience) and its figure.
 #
 #   experiments/baselines_paper.sh OUT [SEEDS] [AGENTS...]
 #   experiments/baselines_paper.sh results/b16            # everything (PPO dominates: 56-83
@@ -40,5 +40,5 @@ for agent in "${agents[@]}"; do for seed in $seeds; do
 done; done
 colornav baseline-merge "${folders[@]}" --out "$out" --no-plot | tail -n 1 >"$out/merged.txt"
 run=$(cat "$out/merged.txt")
-colornav baseline-summary "$run" --blocks 30000
+colornav baseline-summary "$run" --blocks $((steps / 10)) # tenths of the experience
 colornav plot-baselines "$run"
