@@ -14,7 +14,7 @@ import typer
 
 from colornav.baselines.curves import Targets
 from colornav.baselines.summary import SUMMARY_JSON, summarise
-from colornav.baselines.table import format_table
+from colornav.baselines.table import format_blocks, format_table
 from colornav.cli.options import SEEDS_HELP, check_scale, grouped
 from colornav.cli.options import seed_list as seed_list_of
 from colornav.run import board
@@ -110,7 +110,7 @@ def baseline(
         [],
         "--agent",
         "-a",
-        help="paper, random, braitenberg or ppo (repeatable) "
+        help="paper, random, braitenberg, ppo (SB3 defaults) or ppo-tuned (repeatable) "
         "\\[default: paper random braitenberg].",
     ),
     seeds: str = typer.Option("3", "--seeds", help=f"{SEEDS_HELP} The same for every agent."),
@@ -133,7 +133,10 @@ def baseline(
         [], "--reward", help="Reward weight, e.g. --reward collision=-2 (capture, collision, step)."
     ),
     ppo: list[str] = typer.Option(
-        [], "--ppo", help="A Stable-Baselines3 PPO argument, e.g. --ppo ent_coef=0.01 (repeatable)."
+        [],
+        "--ppo",
+        help="A Stable-Baselines3 PPO argument for every PPO agent, over its own setting, "
+        "e.g. --ppo ent_coef=0.01 (repeatable).",
     ),
     checkpoint: Path | None = typer.Option(
         None,
@@ -157,7 +160,7 @@ def baseline(
     Prints the table, then the run folder's path as the last line.
     """
     # lazy: gymnasium (and torch for ppo): ~0.2 s of start-up
-    from colornav.baselines.agents import AGENTS
+    from colornav.baselines.agents import AGENTS, PPO_AGENTS
 
     chosen = list(agents) or list(DEFAULT_AGENTS)
     bad = [a for a in chosen if a not in AGENTS and not (a == "trained" and checkpoint)]
@@ -167,7 +170,7 @@ def baseline(
     check_scale(iterations_scale)
     if steps < 1 or window < 1 or targets.windows < 1:
         _fail("--steps, --window and --target-windows must be >= 1")
-    if "ppo" in chosen:
+    if any(a in PPO_AGENTS for a in chosen):
         # lazy: torch (the optional rl extra): seconds of start-up
         from colornav.baselines.ppo import (
             MissingExtra,
@@ -247,6 +250,11 @@ def baseline_summary(
     target_windows: int | None = typer.Option(
         None, "--target-windows", help="Consecutive windows \\[default: the run's]."
     ),
+    blocks: int | None = typer.Option(
+        None,
+        "--blocks",
+        help="Also print the rates per block of this many steps of experience, e.g. 30000.",
+    ),
 ) -> None:
     """Recompute summary.csv / summary.json of a baseline folder (e.g. other target rates) and
     print the table; nothing is run again."""
@@ -262,9 +270,39 @@ def baseline_summary(
         )
         if targets.windows < 1:
             _fail("--target-windows must be >= 1")
-        typer.echo(format_table(summarise(run_dir, targets)))
+        if blocks is not None and blocks < 1:
+            _fail("--blocks must be >= 1")
+        summary = summarise(run_dir, targets)
+        typer.echo(format_table(summary))
+        if blocks is not None:
+            typer.echo("")
+            typer.echo(format_blocks(summary, read_csv(run_dir / "curves.csv"), blocks))
     except (RunDirError, KeyError) as exc:
         _fail(f"{run_dir}: {exc}")
+
+
+def baseline_merge(
+    folders: list[Path] = typer.Argument(..., help="Folders written by `colornav baseline`."),
+    out: Path = typer.Option(
+        Path("results/baselines"), "--out", help="The parent folder of the merged folder."
+    ),
+    plot: bool = typer.Option(True, "--plot/--no-plot", help="Also draw RUN/plots/baselines.png."),
+) -> None:
+    """Join baseline folders of one comparison (same scenario, steps, window, reward, targets;
+    other agents or seeds) into one folder; print its table, then its path."""
+    from colornav.baselines.merge import merge_baselines
+
+    try:
+        path = merge_baselines(folders, out, command=command_line())
+    except RunDirError as exc:
+        _fail(str(exc))
+    typer.echo(format_table(read_json(path / SUMMARY_JSON)))
+    if plot:
+        # lazy: matplotlib: ~0.7 s of start-up
+        from colornav.plotting.baselines import plot_baselines
+
+        typer.echo(str(plot_baselines(path)))
+    typer.echo(str(path))
 
 
 def plot_baselines_cmd(
@@ -287,7 +325,8 @@ def plot_baselines_cmd(
 
 
 def register(app: typer.Typer) -> None:
-    """Add `baseline`, `baseline-summary` and `plot-baselines` to the `colornav` app."""
+    """Add `baseline`, `baseline-summary`, `baseline-merge` and `plot-baselines` to the app."""
     app.command("baseline")(baseline)
     app.command("baseline-summary")(baseline_summary)
+    app.command("baseline-merge")(baseline_merge)
     app.command("plot-baselines")(plot_baselines_cmd)
