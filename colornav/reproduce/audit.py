@@ -285,7 +285,9 @@ def audit_markdown(data: dict[str, Any]) -> str:
         + ("; **quick mode** (stages at a tenth of their length)" if data["quick"] else "")
         + f". {data['computed_jobs']} of {data['jobs']} jobs computed now, "
         f"{data['wall_s']:.0f} s wall; median CPU per job "
-        f"{fmt(data.get('cpu_s_per_job_median', float('nan')))} s.",
+        f"{fmt(data.get('cpu_s_per_job_median', float('nan')))} s, "
+        f"{data.get('cpu_s_total', float('nan')):.0f} CPU s over the "
+        f"{data.get('cpu_s_measured_jobs', 0)} jobs that record it.",
         "",
         "Each cell: the median over seeds of the per-seed difference (toggled brain minus its "
         "baseline) with its 95% percentile bootstrap interval and the Wilcoxon signed-rank p; "

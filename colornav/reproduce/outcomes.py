@@ -200,6 +200,8 @@ def run_variants(
         "failed": failed,
         "cpu_s_measured_jobs": len(cpu),
         "cpu_s_per_job_median": float(np.median(cpu)) if cpu else math.nan,
+        # every job's CPU, reused ones included: the cost of the whole folder from scratch
+        "cpu_s_total": float(sum(cpu)),
     }
     return table, info
 

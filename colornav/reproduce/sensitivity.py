@@ -238,6 +238,10 @@ def sensitivity(
             "oat": info_oat.get("cpu_s_per_job_median", math.nan),
             "lhs": info_lhs.get("cpu_s_per_job_median", math.nan),
         },
+        "cpu_s_total": {
+            "oat": info_oat.get("cpu_s_total", 0.0),
+            "lhs": info_lhs.get("cpu_s_total", 0.0),
+        },
     }
     atomic.atomic_write_json(out / "sensitivity.json", json_safe(data))
     atomic.atomic_write_text(out / "oat.csv", _csv(oat_rows))
@@ -301,6 +305,16 @@ def _csv(rows: list[dict[str, Any]]) -> str:
     return buf.getvalue()
 
 
+def _cpu_line(data: dict[str, Any]) -> str:
+    """The jobs' own CPU (median per job, total): what sizes the run on another machine."""
+    med, tot = data["cpu_s_per_job_median"], data.get("cpu_s_total", {})
+    return "; ".join(
+        f"{part} median CPU per job {fmt(med.get(part, math.nan))} s, "
+        f"{tot.get(part, math.nan):.0f} CPU s in all"
+        for part in ("oat", "lhs")
+    )
+
+
 def sensitivity_markdown(data: dict[str, Any]) -> str:
     outs = data["outcomes"]
     seeds = data["oat_seeds"]
@@ -312,7 +326,9 @@ def sensitivity_markdown(data: dict[str, Any]) -> str:
         f"seeds {data['lhs_seed_set']} ({len(data['lhs_seeds'])}), LHS seed {data['lhs_seed']}"
         + ("; **quick mode**" if data["quick"] else "")
         + f". {data['computed_jobs']} of {data['jobs']} jobs computed now, "
-        f"{data['wall_s']['oat']:.0f} s (OAT) + {data['wall_s']['lhs']:.0f} s (LHS) wall.",
+        f"{data['wall_s']['oat']:.0f} s (OAT) + {data['wall_s']['lhs']:.0f} s (LHS) wall; "
+        + _cpu_line(data)
+        + ".",
         "",
         "![tornado](tornado.png)",
         "",

@@ -212,6 +212,11 @@ def test_tiny_audit_writes_its_files_and_resumes(protocol: Path, tmp_path: Path)
     assert _invoke(args) == str(out / "audit.md")
     data = json.loads((out / "audit.json").read_text())
     assert data["seeds"] == [0, 1] and data["jobs"] == 12 and data["computed_jobs"] == 12
+    # the folder's CPU: every job's own cpu_s, summed (what sizes the run elsewhere)
+    cpu = [json.loads(f.read_text())["cpu_s"] for f in (out / "runs").glob("*/record.json")]
+    assert data["cpu_s_measured_jobs"] == len(cpu) == 12
+    assert data["cpu_s_total"] == pytest.approx(sum(cpu))
+    assert f"{sum(cpu):.0f} CPU s over the 12 jobs" in (out / "audit.md").read_text()
     rows = {r["id"]: r for r in data["decisions"]}
     assert set(rows["D17"]["comparisons"]) == {"left_out", "added"}
     assert rows["D23"]["verdict"] == "not auditable"
@@ -243,6 +248,9 @@ def test_tiny_sensitivity_writes_its_files_and_resumes(protocol: Path, tmp_path:
     data = json.loads((out / "sensitivity.json").read_text())
     # OAT: main + 2 factors x 2 levels, 2 seeds; LHS: 3 points x 1 seed
     assert data["jobs"] == 10 + 3 and data["computed_jobs"] == 13 and not data["failed"]
+    cpu = [json.loads(f.read_text())["cpu_s"] for f in (out / "runs").glob("*/record.json")]
+    assert len(cpu) == 13
+    assert sum(data["cpu_s_total"].values()) == pytest.approx(sum(cpu))
     assert {r["factor"] for r in data["oat"]} == {"eta", "radius"}
     radius = [r for r in data["oat"] if r["factor"] == "radius" and r["level"] == "high"]
     assert radius[0]["value"] == 0.75 and radius[0]["n"] == 2
