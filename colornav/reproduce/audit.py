@@ -33,6 +33,7 @@ import numpy as np
 
 from colornav.brain.params import PRESETS, BrainParams, preset_params
 from colornav.reproduce.outcomes import (
+    MIN_SEEDS,
     NAMES,
     OUTCOMES,
     Paired,
@@ -178,7 +179,13 @@ def _verdict(cmp: dict[str, dict[str, Paired]], same: dict[str, bool]) -> str:
     if all(p.identical for per in cmp.values() for p in per.values()):
         return "identical outcomes"
     hits = sorted({o for per in cmp.values() for o, p in per.items() if detected(p)})
-    return "effect: " + ", ".join(hits) if hits else "none detected"
+    if hits:
+        return "effect: " + ", ".join(hits)
+    # below MIN_SEEDS pairs `detected` is False whatever the differences: "none detected"
+    # would list every decision as a candidate to drop
+    if any(p.n < MIN_SEEDS for per in cmp.values() for p in per.values() if not p.identical):
+        return f"too few seeds (< {MIN_SEEDS})"
+    return "none detected"
 
 
 def audit(
@@ -281,7 +288,8 @@ def audit_markdown(data: dict[str, Any]) -> str:
     lines = [
         "# Decision audit",
         "",
-        f"Seeds: {data['seed_set']} ({len(seeds)} seeds: {', '.join(map(str, seeds))})"
+        f"Seeds: {data['seed_set']} ({len(seeds)} seed{'s' * (len(seeds) != 1)}: "
+        f"{', '.join(map(str, seeds))})"
         + ("; **quick mode** (stages at a tenth of their length)" if data["quick"] else "")
         + f". {data['computed_jobs']} of {data['jobs']} jobs computed now, "
         f"{data['wall_s']:.0f} s wall; median CPU per job "
@@ -322,12 +330,23 @@ def audit_markdown(data: dict[str, Any]) -> str:
             )
     none = [r for r in data["decisions"] if r["verdict"] in QUIET]
     na = [r for r in data["decisions"] if r["verdict"] == "not auditable"]
+    few = [r for r in data["decisions"] if r["verdict"].startswith("too few seeds")]
     lines += [
         "",
         "**Candidates to drop** (no interval excludes 0, on these four outcomes, in either "
         "direction, on these seeds; check the claims they were adopted for first): "
         + (", ".join(f"{r['id']} ({r['verdict']})" for r in none) or "none"),
         "",
+        *(
+            [
+                f"**Too few seeds** (fewer than {MIN_SEEDS} paired seeds: no interval can call "
+                "an effect, so none is a candidate to drop): "
+                + ", ".join(r["id"] for r in few),
+                "",
+            ]
+            if few
+            else []
+        ),
         "**Not auditable** (no field of their own, or the same value in both presets): "
         + ", ".join(r["id"] for r in na),
         "",

@@ -272,3 +272,17 @@ def test_bad_input_is_one_line(protocol: Path, tmp_path: Path) -> None:
     assert res.exit_code == 2 and "unknown decision D99" in res.output
     res = CliRunner().invoke(app, ["sensitivity", "--factors", "zeta", "--out", str(tmp_path)])
     assert res.exit_code == 2 and "unknown factor zeta" in res.output
+
+
+def test_too_few_seeds_is_no_candidate_to_drop() -> None:
+    """Below MIN_SEEDS pairs no interval can call an effect: such a decision is not "none
+    detected" (a candidate to drop) but "too few seeds"; identical behaviour still stands."""
+    two = paired([0.0, 1.0], [5.0, 9.0])  # a large difference, on 2 seeds
+    same = paired([1.0, 2.0], [1.0, 2.0])
+    assert two.n == 2 and not detected(two)
+    verdict = audit_mod._verdict
+    assert verdict({"left_out": {"o": two}}, {"left_out": False}) == "too few seeds (< 3)"
+    assert verdict({"left_out": {"o": same}}, {"left_out": True}) == "identical behaviour"
+    three = paired([0.0, 1.0, 2.0], [0.5, 1.0, 1.5])  # differences +0.5, 0, -0.5
+    assert verdict({"added": {"o": three}}, {"added": False}) == "none detected"
+    assert "too few seeds (< 3)" not in audit_mod.QUIET
