@@ -340,8 +340,7 @@ def audit_markdown(data: dict[str, Any]) -> str:
         *(
             [
                 f"**Too few seeds** (fewer than {MIN_SEEDS} paired seeds: no interval can call "
-                "an effect, so none is a candidate to drop): "
-                + ", ".join(r["id"] for r in few),
+                "an effect, so none is a candidate to drop): " + ", ".join(r["id"] for r in few),
                 "",
             ]
             if few
