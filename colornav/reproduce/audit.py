@@ -347,7 +347,7 @@ def audit_markdown(data: dict[str, Any]) -> str:
             else []
         ),
         "**Not auditable** (no field of their own, or the same value in both presets): "
-        + ", ".join(r["id"] for r in na),
+        + (", ".join(r["id"] for r in na) or "none among the decisions run"),
         "",
     ]
     if data["failed"]:
