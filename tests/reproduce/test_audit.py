@@ -212,6 +212,11 @@ def test_tiny_audit_writes_its_files_and_resumes(protocol: Path, tmp_path: Path)
     assert _invoke(args) == str(out / "audit.md")
     data = json.loads((out / "audit.json").read_text())
     assert data["seeds"] == [0, 1] and data["jobs"] == 12 and data["computed_jobs"] == 12
+    # the folder's CPU: every job's own cpu_s, summed (what sizes the run elsewhere)
+    cpu = [json.loads(f.read_text())["cpu_s"] for f in (out / "runs").glob("*/record.json")]
+    assert data["cpu_s_measured_jobs"] == len(cpu) == 12
+    assert data["cpu_s_total"] == pytest.approx(sum(cpu))
+    assert f"{sum(cpu):.0f} CPU s over the 12 jobs" in (out / "audit.md").read_text()
     rows = {r["id"]: r for r in data["decisions"]}
     assert set(rows["D17"]["comparisons"]) == {"left_out", "added"}
     assert rows["D23"]["verdict"] == "not auditable"
@@ -243,6 +248,9 @@ def test_tiny_sensitivity_writes_its_files_and_resumes(protocol: Path, tmp_path:
     data = json.loads((out / "sensitivity.json").read_text())
     # OAT: main + 2 factors x 2 levels, 2 seeds; LHS: 3 points x 1 seed
     assert data["jobs"] == 10 + 3 and data["computed_jobs"] == 13 and not data["failed"]
+    cpu = [json.loads(f.read_text())["cpu_s"] for f in (out / "runs").glob("*/record.json")]
+    assert len(cpu) == 13
+    assert sum(data["cpu_s_total"].values()) == pytest.approx(sum(cpu))
     assert {r["factor"] for r in data["oat"]} == {"eta", "radius"}
     radius = [r for r in data["oat"] if r["factor"] == "radius" and r["level"] == "high"]
     assert radius[0]["value"] == 0.75 and radius[0]["n"] == 2
@@ -264,3 +272,17 @@ def test_bad_input_is_one_line(protocol: Path, tmp_path: Path) -> None:
     assert res.exit_code == 2 and "unknown decision D99" in res.output
     res = CliRunner().invoke(app, ["sensitivity", "--factors", "zeta", "--out", str(tmp_path)])
     assert res.exit_code == 2 and "unknown factor zeta" in res.output
+
+
+def test_too_few_seeds_is_no_candidate_to_drop() -> None:
+    """Below MIN_SEEDS pairs no interval can call an effect: such a decision is not "none
+    detected" (a candidate to drop) but "too few seeds"; identical behaviour still stands."""
+    two = paired([0.0, 1.0], [5.0, 9.0])  # a large difference, on 2 seeds
+    same = paired([1.0, 2.0], [1.0, 2.0])
+    assert two.n == 2 and not detected(two)
+    verdict = audit_mod._verdict
+    assert verdict({"left_out": {"o": two}}, {"left_out": False}) == "too few seeds (< 3)"
+    assert verdict({"left_out": {"o": same}}, {"left_out": True}) == "identical behaviour"
+    three = paired([0.0, 1.0, 2.0], [0.5, 1.0, 1.5])  # differences +0.5, 0, -0.5
+    assert verdict({"added": {"o": three}}, {"added": False}) == "none detected"
+    assert "too few seeds (< 3)" not in audit_mod.QUIET
