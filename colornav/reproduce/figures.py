@@ -321,6 +321,21 @@ def claim_figure(out: Path, claim: Claim, colour: tuple[float, float, float]) ->
             v = np.asarray(vals, dtype=float)
             finite = np.where(np.isfinite(v), v, np.nan)
             ax.scatter(i + rng.uniform(-0.15, 0.15, v.size), finite, s=12, color=col, alpha=0.7)
+            off = int(
+                (~np.isfinite(v)).sum()
+            )  # inf / nan seeds have no place on the axis: count them
+            if off:
+                ax.annotate(
+                    f"{off}/{v.size} off\nscale (inf)" if off < v.size else f"all {off}\ninf / n/a",
+                    (i, 1.0),
+                    xycoords=("data", "axes fraction"),
+                    xytext=(0, 2),
+                    textcoords="offset points",
+                    ha="center",
+                    va="bottom",
+                    fontsize=6,
+                    color="0.3",
+                )
             if ax is axes[0] and i == 0:
                 med, lo, hi = claim.value, claim.ci_low, claim.ci_high
             elif ax is axes[0]:
@@ -350,8 +365,9 @@ def claim_figure(out: Path, claim: Claim, colour: tuple[float, float, float]) ->
         ax.set_xlim(-0.6, len(group) - 0.4)
         if ax is axes[0]:
             ax.axhline(claim.threshold, ls="--", color="k", lw=0.8)
-            ax.set_ylabel(textwrap.fill(claim.metric, 45), fontsize=6)
-            ax.set_title(f"{claim.id}: {claim.verdict.upper()}", fontsize=9)
+            # the metric's description can run to a paragraph: its first clause names it
+            ax.set_ylabel(textwrap.fill(textwrap.shorten(claim.metric, 110), 40), fontsize=6)
+            ax.set_title(f"{claim.id}: {claim.verdict.upper()}", fontsize=9, pad=18)
         else:
             ax.set_title("per seed (median, 95% CI)", fontsize=8)
     path = save_figure(fig, out / FIGURES / f"claim_{safe_name(claim.id)}.png")

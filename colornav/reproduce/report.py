@@ -168,13 +168,17 @@ def _section(c: Claim, figs: dict[str, Any], seeds: int) -> list[str]:
         "on the other side; otherwise inconclusive).",
         "",
     ]
+    ablation = any(r.name == "main" for r in c.references)  # null_passes' reading
     for kind, rows in (("Null", c.nulls), ("Reference", c.references)):
         for n in rows:
-            warn = (
-                " — **a null passes: this metric cannot tell the ability apart**"
-                if kind == "Null" and n.verdict == "pass"
-                else ""
-            )
+            warn = ""
+            if kind == "Null" and n.verdict == "pass":
+                warn = (
+                    " (an ablation claim passes when the ability is gone: a null at chance "
+                    "passes it)"
+                    if ablation
+                    else " — **a null passes: this metric cannot tell the ability apart**"
+                )
             lines.append(
                 f"- {kind} `{n.name}` ({n.label}): {_ci(n)}, {n.verdict}; paired "
                 f"{n.test} p = {_fmt(n.p)}{warn}"

@@ -596,3 +596,15 @@ def test_a_null_passing_flags_the_metric_except_in_an_ablation_claim() -> None:
     assert null_passes(c)
     c.references = [intact]  # an ablation claim (the intact brain beside it): chance expected
     assert not null_passes(c)
+
+
+def test_the_report_warns_of_a_passing_null_except_in_an_ablation_claim() -> None:
+    from colornav.reproduce.report import _section
+
+    passing = Null("random", "r", 0.4, 0.3, 0.5, PASS, [0.4])
+    c = Claim("6a", "s", "m", 0.3, 0.2, 0.4, 0.65, PASS, "<=", [0.3], nulls=[passing])
+    text = "\n".join(_section(c, {}, 1))
+    assert "cannot tell the ability apart" in text
+    c.references = [Null("main", "m", 0.9, 0.8, 1.0, FAIL, [0.9])]
+    text = "\n".join(_section(c, {}, 1))
+    assert "cannot tell the ability apart" not in text and "ablation claim" in text
