@@ -270,9 +270,11 @@ def run_jobs(
             results[i] = rec
             bar.update(rec)
 
-        order = priorities(
-            [j for _, j in pending], None if costs is None else [costs[i] for i, _ in pending]
-        )
+        # Ranked over every job, then read for the pending ones: on a resumed run a partly
+        # finished seed keeps its place (ranked over the pending jobs alone, its first pending
+        # job could come after later seeds', e.g. in an audit listed decision-major).
+        ranks = priorities(jobs, costs)
+        order = [ranks[i] for i, _ in pending]
         if pending and scheduler is None and workers == 0:
             _run_serial(pending, retries, fn, done, None if costs is None else order)
         elif pending:

@@ -63,3 +63,31 @@ def test_the_in_process_engine_runs_the_long_jobs_first(tmp_path: Path) -> None:
     ran.clear()
     run_jobs(jobs, workers=0, progress=False, fn=fn)  # no costs: job order, as before
     assert ran == [(j.scenario_name, j.seed) for j in jobs]
+
+
+def test_a_resumed_run_keeps_a_partly_finished_seed_in_its_place(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # decision-major jobs (d1 s0, d1 s1, d2 s0, d2 s1); d1 s0 finished: seed 0's remaining job
+    # (d2 s0) still ranks before seed 1's jobs
+    import colornav.sweep.engine as engine
+
+    jobs = _jobs(tmp_path, ["d1", "d2"], [0, 1])
+    seen: list[tuple[list[str], list[int]]] = []
+    monkeypatch.setattr(
+        engine,
+        "completed_record",
+        lambda j: {"job_id": j.job_id, "status": "ok"} if j is jobs[0] else None,
+    )
+    monkeypatch.setattr(engine, "reset_attempts", lambda j: None)
+
+    def serial(pending, retries, fn, done, order) -> None:  # type: ignore[no-untyped-def]
+        seen.append(([j.scenario_name + str(j.seed) for _, j in pending], list(order)))
+        for i, j in pending:
+            done(i, {"job_id": j.job_id, "status": "ok"})
+
+    monkeypatch.setattr(engine, "_run_serial", serial)
+    run_jobs(jobs, workers=0, costs=[1.0] * 4, quiet=True)
+    names, order = seen[0]
+    assert names == ["d1" + "1", "d2" + "0", "d2" + "1"]
+    assert order == [-1, 0, -1]  # d2 s0 (seed 0) ranks above seed 1's jobs
