@@ -102,18 +102,9 @@ def walk(
     x, y, heading = pose
     stop = turns.shape[0]
     while t < stop:
-        # world.step(turn): clamp, wrap_deg (exact: |heading + turn| <= 360), move
-        tc = min(max(turns[t], -max_turn), max_turn)
-        hd = heading + tc
-        if hd > 180.0:
-            hd -= 360.0
-        elif hd <= -180.0:
-            hd += 360.0
-        hr = math.radians(hd)
-        mv, x, y, win, count, qx, qy = kernels.move(
-            x, y, math.cos(hr), math.sin(hr), near, *move_args
+        mv, x, y, heading, win, count, qx, qy = kernels.turn_and_move(
+            x, y, heading, turns[t], max_turn, near, move_args
         )
-        heading = hd
         poses[t + 1, 0] = x
         poses[t + 1, 1] = y
         poses[t + 1, 2] = heading
@@ -254,17 +245,9 @@ def avoid_walk(
             p[k] = (1.0 - distance[k]) ** exponent
         turn = mt * (-avoid * np.dot(p, sin) / n + bias * _pairwise_sum(p) / n)
         turn = min(max(turn, -mt), mt) if math.isfinite(turn) else 0.0
-        tc = min(max(turn, -world_turn), world_turn)
-        hd = heading + tc
-        if hd > 180.0:
-            hd -= 360.0
-        elif hd <= -180.0:
-            hd += 360.0
-        hr = math.radians(hd)
-        mv, x, y, win, count, qx, qy = kernels.move(
-            x, y, math.cos(hr), math.sin(hr), near, *move_args
+        mv, x, y, heading, win, count, qx, qy = kernels.turn_and_move(
+            x, y, heading, turn, world_turn, near, move_args
         )
-        heading = hd
         poses[t + 1, 0] = x
         poses[t + 1, 1] = y
         poses[t + 1, 2] = heading

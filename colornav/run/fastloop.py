@@ -269,18 +269,10 @@ def _loop(
             if b.out[c] > 0.0:
                 a += bits[c]
         attract[t] = a
-        # world.step(turn): clamp, wrap_deg (exact: |heading + turn| <= 360), move, contacts
-        tc = min(max(turn, -max_turn), max_turn)
-        hd = heading + tc
-        if hd > 180.0:
-            hd -= 360.0
-        elif hd <= -180.0:
-            hd += 360.0
-        hr = math.radians(hd)
-        mv, x, y, win, count, qx, qy = kernels.move(
-            x, y, math.cos(hr), math.sin(hr), near, *move_args
+        # world.step(turn): clamp, wrap, move (kernels.turn_and_move), then its contacts
+        mv, x, y, heading, win, count, qx, qy = kernels.turn_and_move(
+            x, y, heading, turn, max_turn, near, move_args
         )
-        heading = hd
         obj, sensor, innate, collision, captured, dirty = arena.settle_jit(
             x, y, heading, win, count, qx, qy, near, dirty, settle_args
         )

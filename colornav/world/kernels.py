@@ -17,7 +17,7 @@ Kernel selection and the jit decorator: `colornav.jit`.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -368,3 +368,28 @@ def move(
     if count == 0:
         best_k = -1
     return moved, x, y, best_k, count, qx, qy
+
+
+@jit_inline
+def turn_and_move(
+    x: float,
+    y: float,
+    heading: float,
+    turn: float,
+    max_turn: float,
+    near: np.ndarray,
+    move_args: tuple[Any, ...],
+) -> tuple[float, float, float, float, int, int, float, float]:
+    """`World.step` up to its contacts, for compiled loops: the turn clamped to +-max_turn, the
+    heading wrapped to (-180, 180] (exact as `arena.wrap_deg` here: |heading + turn| <= 360),
+    then `move` (`move_args`: its arguments after `near`). Returns (moved, x, y, heading,
+    winner edge or -1, touching edges count, qx, qy)."""
+    tc = min(max(turn, -max_turn), max_turn)
+    hd = heading + tc
+    if hd > 180.0:
+        hd -= 360.0
+    elif hd <= -180.0:
+        hd += 360.0
+    hr = math.radians(hd)
+    mv, x1, y1, win, count, qx, qy = move(x, y, math.cos(hr), math.sin(hr), near, *move_args)
+    return mv, x1, y1, hd, win, count, qx, qy
