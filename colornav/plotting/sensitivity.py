@@ -74,6 +74,10 @@ def draw_tornado(data: dict[str, Any], stem: Path) -> list[Path]:
                         elinewidth=0.7,
                         capsize=2,
                     )
+        # bars stick to their base, so an effect that ends at the data limit would touch the
+        # frame: let the margins apply on both sides
+        ax.use_sticky_edges = False
+        ax.margins(x=0.06)
         ax.axvline(0.0, color="black", linewidth=0.8)
         ax.set_yticks(range(len(order)), [factors[n]["label"] for n in order], fontsize=7)
         better = outs[k]["better"]
