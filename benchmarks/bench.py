@@ -18,7 +18,6 @@ file and os.replace); a short table is printed. No timing is asserted anywhere: 
 from __future__ import annotations
 
 import argparse
-import functools
 import json
 import os
 import platform
@@ -204,32 +203,43 @@ def bench_calibration() -> dict[str, Any]:
     }
 
 
-def _eval_pass(driver: Driver, steps: int) -> None:
-    driver.world.reset()
-    driver.begin()
-    driver.run(steps)
-
-
-def eval_untrained(stage: Any, steps: int) -> dict[str, Any]:
+class EvalPass:
     """`eval --untrained`'s loop on `stage`: the untrained brain, learning off, through the pass
-    driver (compiled spans with the contact iterations inside), passes of `steps` from the
-    start; and the same with the contact iterations step by step in Python (the compiled
-    contact step off, as before it existed). CPU seconds per iteration, median of 5, and the
-    contact share."""
-    out: dict[str, Any] = {}
-    for label, fast in (("eval", True), ("eval_python_contacts", False)):
+    driver (compiled spans with the contact iterations inside), a pass of `steps` iterations
+    from `World.reset()`; `fast` False runs the contact iterations step by step in Python (the
+    compiled contact step off, as before it existed). Call `timed()` for one pass's (CPU, wall)
+    seconds, the reset not timed (as IR-SIM's passes in irsim_bench.py)."""
+
+    def __init__(self, stage: Any, steps: int, fast: bool = True) -> None:
         world = World(stage, CLASSES, ROBOT)
         brain = new_brain()
         brain._contact_fast = brain._contact_fast and fast
-        driver = Driver(brain, world, False, steps)
-        one = functools.partial(_eval_pass, driver, steps)
-        one()
-        contact = float(np.count_nonzero(driver.trace.behaviour[: driver.trace.n])) / steps
-        cpu, wall = median_time(one, 5)
+        self.driver, self.steps = Driver(brain, world, False, steps), steps
+        self.timed()  # compile / load every kernel
+        tr = self.driver.trace
+        self.contact_fraction = float(np.count_nonzero(tr.behaviour[: tr.n])) / steps
+
+    def timed(self) -> tuple[float, float]:
+        d = self.driver
+        d.world.reset()
+        d.begin()
+        c, w = time.process_time(), time.perf_counter()
+        d.run(self.steps)
+        return time.process_time() - c, time.perf_counter() - w
+
+
+def eval_untrained(stage: Any, steps: int) -> dict[str, Any]:
+    """CPU seconds per iteration of `EvalPass` with and without the compiled contact step,
+    median of 5 passes, and the contact share (the figures when IR-SIM cannot run)."""
+    out: dict[str, Any] = {}
+    for label, fast in (("eval", True), ("eval_python_contacts", False)):
+        ev = EvalPass(stage, steps, fast)
+        got = [ev.timed() for _ in range(5)]
+        cpu, wall = float(np.median([g[0] for g in got])), float(np.median([g[1] for g in got]))
         out[f"{label}_step_s"] = cpu / steps
         out[f"{label}_steps_per_s"] = steps / cpu
         out[f"{label}_steps_per_s_wall"] = steps / wall
-        out["eval_contact_fraction"] = contact
+        out["eval_contact_fraction"] = ev.contact_fraction
     return out
 
 
@@ -282,11 +292,73 @@ def bench_lifelong(quick: bool, seeds: int = 1) -> dict[str, Any]:
     return out
 
 
+IRSIM_RULE = (
+    "median of {n} interleaved passes per side (IR-SIM pass, colornav pass, repeated), each pass "
+    "{steps} steps from its reset on the same world, CPU seconds of each side's own process "
+    "(the other side blocked on a pipe meanwhile); best-of-{n} kept beside it"
+)
+"""How `bench_irsim` summarises both sides of `eval --untrained` against IR-SIM (one rule)."""
+
+
+class IrsimServer:
+    """benchmarks/irsim_bench.py --serve in a subprocess: `timed()` runs one IR-SIM pass there
+    and returns its (CPU, wall) seconds; `head` is its first line (version, steps, beams)."""
+
+    def __init__(self, python: str, world_json: Path) -> None:
+        script = str(ROOT / "benchmarks" / "irsim_bench.py")
+        # stderr to a file: a pipe nobody reads could fill and block the child
+        self.err = world_json.with_suffix(".err")
+        with self.err.open("w", encoding="utf-8") as err:
+            self.proc = subprocess.Popen(
+                [python, script, str(world_json), "--serve"],
+                stdin=subprocess.PIPE,
+                stdout=subprocess.PIPE,
+                stderr=err,
+                text=True,
+            )
+        self.head = self._line()
+
+    def _line(self) -> dict[str, Any]:
+        """The child's next JSON line (IR-SIM prints its own notices on stdout too)."""
+        assert self.proc.stdout is not None
+        for line in self.proc.stdout:
+            if line.startswith("{"):
+                got: dict[str, Any] = json.loads(line)
+                return got
+        err = self.err.read_text(encoding="utf-8").strip().splitlines()[-1:]
+        raise RuntimeError(f"ir-sim run failed: {err}")
+
+    def timed(self) -> tuple[float, float]:
+        assert self.proc.stdin is not None
+        self.proc.stdin.write("run\n")
+        self.proc.stdin.flush()
+        got = self._line()
+        return float(got["cpu_s"]), float(got["wall_s"])
+
+    def close(self) -> None:
+        if self.proc.stdin is not None:
+            self.proc.stdin.close()
+        self.proc.wait(timeout=60)
+
+
+def _side(times: list[tuple[float, float]], steps: int, name: str) -> dict[str, Any]:
+    """One side's passes under IRSIM_RULE: steps/s of the median and of the best pass."""
+    cpu = [c for c, _ in times]
+    return {
+        f"{name}_pass_cpu_s": cpu,
+        f"{name}_steps_per_s": steps / float(np.median(cpu)),
+        f"{name}_steps_per_s_best": steps / min(cpu),
+        f"{name}_steps_per_s_wall": steps / float(np.median([w for _, w in times])),
+    }
+
+
 def bench_irsim(quick: bool) -> dict[str, Any]:
     """IR-SIM side by side with colornav on the 400-edge world (20 polygons), or why not; the
-    simulator alone, the learning loop, and `eval --untrained`'s contact-heavy loop."""
+    simulator alone, the learning loop, and `eval --untrained`'s contact-heavy loop, whose
+    passes alternate with IR-SIM's (IRSIM_RULE: the same summary for both sides)."""
     stage = random_stage(400, "constant")
     steps = 300 if quick else 2000
+    repeats = 3 if quick else 9
     python = os.environ.get("COLORNAV_IRSIM_PYTHON")
     if python is None:
         try:
@@ -308,21 +380,28 @@ def bench_irsim(quick: bool) -> dict[str, Any]:
         "polygons": [[list(p) for p in o.polygon or []] for o in stage.world.objects],
         "steps": steps,
     }
+    ev = EvalPass(stage, steps)
+    ir_times: list[tuple[float, float]] = []
+    ev_times: list[tuple[float, float]] = []
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "world.json"
         path.write_text(json.dumps(desc), encoding="utf-8")
-        proc = subprocess.run(
-            [python, str(ROOT / "benchmarks" / "irsim_bench.py"), str(path)],
-            capture_output=True,
-            text=True,
-            check=False,
-        )
-    if proc.returncode != 0:
-        why = f"ir-sim run failed: {proc.stderr.strip().splitlines()[-1:]}"
-        return {"skipped": why, **eval_untrained(stage, steps)}
-    got = json.loads(proc.stdout.strip().splitlines()[-1])
+        try:
+            server = IrsimServer(python, path)
+        except RuntimeError as e:
+            return {"skipped": str(e), **eval_untrained(stage, steps)}
+        try:
+            for _ in range(repeats):
+                ir_times.append(server.timed())
+                ev_times.append(ev.timed())
+        finally:
+            server.close()
+    head = server.head
+    ir = _side(ir_times, steps, "irsim")
+    cn = _side(ev_times, steps, "eval")
+    pairs = [c_ir / c_ev for (c_ir, _), (c_ev, _) in zip(ir_times, ev_times, strict=True)]
     # colornav on the same world, same run: the simulator alone (sense + move, random turns)
-    # and the whole training step with the brain.
+    # and the whole training step with the brain; eval with its contacts in Python.
     world = World(stage, CLASSES, ROBOT)
     rng = np.random.default_rng(0)
     turns = rng.uniform(-ROBOT.max_turn, ROBOT.max_turn, steps)
@@ -337,20 +416,27 @@ def bench_irsim(quick: bool) -> dict[str, Any]:
     runner = Runner(World(stage, CLASSES, ROBOT), new_brain())
     runner.run(300)
     full_cpu, full_wall = median_time(lambda: runner.run(steps), 5)
-    irsim_step = got["cpu_s"] / got["steps"]
-    ev = eval_untrained(stage, steps)
+    slow = eval_untrained(stage, steps)
+    irsim_step = 1.0 / ir["irsim_steps_per_s"]
     return {
-        **ev,
-        "ratio_eval": irsim_step / ev["eval_step_s"],
-        "ratio_eval_python_contacts": irsim_step / ev["eval_python_contacts_step_s"],
-        "irsim_version": got["version"],
-        "irsim_steps_per_s": 1.0 / irsim_step,
-        "irsim_steps_per_s_wall": got["steps"] / got["wall_s"],
+        **slow,
+        **cn,
+        **ir,
+        "rule": IRSIM_RULE.format(n=repeats, steps=steps),
+        "steps": steps,
+        "repeats": repeats,
+        "eval_step_s": 1.0 / cn["eval_steps_per_s"],
+        "eval_contact_fraction": ev.contact_fraction,
+        "ratio_eval": cn["eval_steps_per_s"] / ir["irsim_steps_per_s"],
+        "ratio_eval_best": cn["eval_steps_per_s_best"] / ir["irsim_steps_per_s_best"],
+        "ratio_eval_pairs": pairs,
+        "ratio_eval_python_contacts": irsim_step / slow["eval_python_contacts_step_s"],
+        "irsim_version": head["version"],
         "colornav_sim_steps_per_s": steps / sim_cpu,
         "colornav_full_steps_per_s": steps / full_cpu,
         "ratio_sim": irsim_step / (sim_cpu / steps),
         "ratio_full": irsim_step / (full_cpu / steps),
-        "ratio_sim_wall": (got["wall_s"] / got["steps"]) / (sim_wall / steps),
+        "ratio_sim_wall": (1.0 / ir["irsim_steps_per_s_wall"]) / (sim_wall / steps),
     }
 
 
@@ -538,6 +624,38 @@ def write_json(path: Path, data: dict[str, Any]) -> None:
         raise
 
 
+def _irsim_rows(ir: dict[str, Any]) -> list[str]:
+    """The table's IR-SIM and eval --untrained lines."""
+    rows: list[str] = []
+    if "skipped" in ir:
+        rows.append(f"IR-SIM: skipped ({ir['skipped']})")
+    if "eval_steps_per_s" in ir:
+        rows.append(
+            f"eval --untrained (learning off, {ir['eval_contact_fraction']:.1%} contact "
+            f"iterations): {ir['eval_steps_per_s']:.0f} steps/s; contacts in Python "
+            f"{ir['eval_python_contacts_steps_per_s']:.0f}"
+        )
+    if "skipped" not in ir:
+        rows.append(
+            f"IR-SIM {ir['irsim_version']}: {ir['irsim_steps_per_s']:.0f} steps/s; colornav "
+            f"{ir['colornav_sim_steps_per_s']:.0f} (simulator), "
+            f"{ir['colornav_full_steps_per_s']:.0f} (with brain): "
+            f"{ir['ratio_sim']:.0f}x / {ir['ratio_full']:.0f}x; eval --untrained "
+            f"{ir['ratio_eval']:.0f}x (contacts in Python "
+            f"{ir['ratio_eval_python_contacts']:.0f}x)"
+        )
+        if "ratio_eval_best" in ir:
+            pairs = ", ".join(f"{r:.0f}" for r in ir["ratio_eval_pairs"])
+            rows.append(
+                f"  eval --untrained vs IR-SIM, {ir['rule']}: IR-SIM "
+                f"{ir['irsim_steps_per_s']:.0f} (best {ir['irsim_steps_per_s_best']:.0f}), "
+                f"colornav {ir['eval_steps_per_s']:.0f} (best "
+                f"{ir['eval_steps_per_s_best']:.0f}) steps/s: {ir['ratio_eval']:.0f}x "
+                f"(best-of {ir['ratio_eval_best']:.0f}x; pass by pass {pairs})"
+            )
+    return rows
+
+
 def table(res: dict[str, Any]) -> str:
     rows = [
         "world      edges  cell   full us  spans us  sense us  brain us  contact us  move us"
@@ -560,24 +678,7 @@ def table(res: dict[str, Any]) -> str:
         )
     ir = res.get("irsim")
     if ir:
-        rows.append("")
-        if "skipped" in ir:
-            rows.append(f"IR-SIM: skipped ({ir['skipped']})")
-        if "eval_steps_per_s" in ir:
-            rows.append(
-                f"eval --untrained (learning off, {ir['eval_contact_fraction']:.1%} contact "
-                f"iterations): {ir['eval_steps_per_s']:.0f} steps/s; contacts in Python "
-                f"{ir['eval_python_contacts_steps_per_s']:.0f}"
-            )
-        if "skipped" not in ir:
-            rows.append(
-                f"IR-SIM {ir['irsim_version']}: {ir['irsim_steps_per_s']:.0f} steps/s; colornav "
-                f"{ir['colornav_sim_steps_per_s']:.0f} (simulator), "
-                f"{ir['colornav_full_steps_per_s']:.0f} (with brain): "
-                f"{ir['ratio_sim']:.0f}x / {ir['ratio_full']:.0f}x; eval --untrained "
-                f"{ir['ratio_eval']:.0f}x (contacts in Python "
-                f"{ir['ratio_eval_python_contacts']:.0f}x)"
-            )
+        rows += ["", *_irsim_rows(ir)]
     life = res.get("lifelong")
     if life:
         rows.append(
@@ -624,6 +725,9 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="only the lifelong 300k run and IR-SIM / eval --untrained (issue 16 item 5)",
     )
+    ap.add_argument(
+        "--irsim", action="store_true", help="only IR-SIM and eval --untrained, side by side"
+    )
     args = ap.parse_args(argv)
     res: dict[str, Any] = {}
     if args.out.exists():
@@ -633,6 +737,8 @@ def main(argv: list[str] | None = None) -> int:
         res["memory"] = bench_memory()
     elif args.reproduce is not None:
         res["reproduce"] = bench_reproduce(args.reproduce)
+    elif args.irsim:
+        res["irsim"] = bench_irsim(args.quick)
     elif args.speed:
         res["irsim"] = bench_irsim(args.quick)
         res["lifelong"] = bench_lifelong(args.quick)

@@ -2,8 +2,16 @@
 
 Run by benchmarks/bench.py, in its own process and possibly with another interpreter (the one
 that has `ir-sim` installed: `pip install 'colornav[bench]'` or a separate venv named by
-$COLORNAV_IRSIM_PYTHON). It reads a JSON world description from argv[1] and prints one JSON line:
-{"version", "steps", "cpu_s", "wall_s", "beams"}. It imports nothing from colornav.
+$COLORNAV_IRSIM_PYTHON). It reads a JSON world description from argv[1] and imports nothing from
+colornav. A pass is `steps` env.step calls from env.reset() (the reset not timed), the same turns
+every pass, as bench.py times colornav's passes from World.reset().
+
+- `irsim_bench.py WORLD.json`: one untimed pass (warm-up), one timed pass; prints one JSON line
+  {"version", "steps", "cpu_s", "wall_s", "beams"}.
+- `irsim_bench.py WORLD.json --serve`: the warm-up pass, then one line {"version", "steps",
+  "beams", "ready": true}; then one timed pass per line "run" read from stdin, each answered by a
+  line {"cpu_s", "wall_s"}, until EOF. bench.py interleaves these passes with colornav's, so
+  both sides are timed in the same minutes of a shared machine.
 
 The equivalent world: the same arena and polygons, one disc robot of the same radius with
 differential-drive kinematics, a 2-D lidar of the same beam count, field of view and reach
@@ -60,8 +68,18 @@ def world_yaml(desc: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+def timed_pass(env: object, actions: list[np.ndarray]) -> tuple[float, float]:
+    """(CPU, wall) seconds of one pass of `actions` from the reset start."""
+    env.reset()  # type: ignore[attr-defined]
+    c0, w0 = time.process_time(), time.perf_counter()
+    for a in actions:
+        env.step(a)  # type: ignore[attr-defined]
+    return time.process_time() - c0, time.perf_counter() - w0
+
+
 def main() -> None:
     desc = json.loads(open(sys.argv[1], encoding="utf-8").read())
+    serve = "--serve" in sys.argv[2:]
     steps = int(desc.get("steps", 2000))
     import irsim
 
@@ -73,25 +91,21 @@ def main() -> None:
     rng = np.random.default_rng(0)
     dt = 0.1
     speed = desc["speed"] / dt
-    turns = np.radians(rng.uniform(-desc["max_turn"], desc["max_turn"], steps + 50)) / dt
-    for i in range(50):  # warm-up
-        env.step(np.array([[speed], [turns[i]]]))
-    c0, w0 = time.process_time(), time.perf_counter()
-    for i in range(steps):
-        env.step(np.array([[speed], [turns[50 + i]]]))
-    cpu, wall = time.process_time() - c0, time.perf_counter() - w0
-    scan = env.get_lidar_scan()
-    print(
-        json.dumps(
-            {
-                "version": irsim.__version__,
-                "steps": steps,
-                "cpu_s": cpu,
-                "wall_s": wall,
-                "beams": len(scan["ranges"]),
-            }
-        )
-    )
+    turns = np.radians(rng.uniform(-desc["max_turn"], desc["max_turn"], steps)) / dt
+    actions = [np.array([[speed], [w]]) for w in turns]
+    timed_pass(env, actions)  # warm-up: imports, caches, first-call costs
+    head = {"version": irsim.__version__, "steps": steps}
+    head["beams"] = len(env.get_lidar_scan()["ranges"])
+    if not serve:
+        cpu, wall = timed_pass(env, actions)
+        print(json.dumps({**head, "cpu_s": cpu, "wall_s": wall}))
+        return
+    print(json.dumps({**head, "ready": True}), flush=True)
+    for line in sys.stdin:
+        if line.strip() != "run":
+            break
+        cpu, wall = timed_pass(env, actions)
+        print(json.dumps({"cpu_s": cpu, "wall_s": wall}), flush=True)
 
 
 if __name__ == "__main__":
