@@ -201,11 +201,13 @@ def reason_into(st: QuietState, fpar: FloatArray, use_accept: bool, b: QuietBuff
     alpha, phi_ar, phi_rr = fpar[F_ALPHA], fpar[F_PHI_AR], fpar[F_PHI_RR]
     for c in range(q):
         pw = eq.eq2_eq4_winner_jit(st.pi_w, b.x_d, c, b.thresh, False)  # (2)
-        cw = eq.eq2_eq4_winner_jit(st.ci_w, b.x_h, c, b.thresh, use_accept)  # (4)
+        # A silent column has no CI winner whatever its distances, NaN included (the reference's
+        # eq4_ci_winners overwrites them with -1): its CI search is skipped, the same bits.
+        cw = -1
+        if not b.silent[c]:
+            cw = eq.eq2_eq4_winner_jit(st.ci_w, b.x_h, c, b.thresh, use_accept)  # (4)
         if pw == -2 or cw == -2:
             return False
-        if b.silent[c]:
-            cw = -1
         b.pi_win[c] = pw
         b.ci_win[c] = cw
         u = st.pi_u[c, pw]  # (1): the winner's output

@@ -119,6 +119,33 @@ def test_a_nan_distance_returns_nan_and_changes_nothing() -> None:
         assert np.array_equal(value, before[key], equal_nan=True), key
 
 
+def test_a_silent_column_skips_its_ci_search_with_the_reference_bits() -> None:
+    """A silent column's CI winner is -1 whatever its CI distances (the reference's
+    eq4_ci_winners overwrites them): the kernel skips that search, so a NaN CI prototype of a
+    silent column no longer hands the iteration to NumPy, and the outcome is NumPy's."""
+    fast, ref = _brains(BrainParams(), 3)
+    distance, hue, contact = _observation(3)
+    window = fast.column_windows[5]
+    distance[window], hue[window] = 1.0, -1.0  # column 5 sees nothing: silent (window_empty)
+    nonsilent = next(c for c in range(25) if (hue[fast.column_windows[c]] >= 0.0).any())
+    probe = copy.deepcopy(fast)  # quiet_step changes the state it is given
+    probe._ci_w[nonsilent, 4, 0] = np.nan  # a column with colour input still falls back
+    assert np.isnan(cq.quiet_step(distance, hue, contact, *probe.quiet_args(False)))
+    for b in (fast, ref):
+        b._ci_w[5, 4, 0] = np.nan
+    probe = copy.deepcopy(fast)
+    assert np.isfinite(cq.quiet_step(distance, hue, contact, *probe.quiet_args(False)))
+    for _ in range(3):
+        assert fast.step(distance, hue, contact, 0) == ref.step(distance, hue, contact, 0)
+        ta, tb = fast.last, ref.last
+        assert ta is not None and tb is not None
+        assert ta.ci_winner[5] == tb.ci_winner[5] == -1
+        assert np.array_equal(ta.pi_winner, tb.pi_winner)
+        assert np.array_equal(ta.ci_winner, tb.ci_winner)
+        for key, value in fast.state_dict().items():
+            assert np.array_equal(value, ref.state_dict()[key], equal_nan=True), key
+
+
 def test_a_non_finite_input_is_refused_as_before() -> None:
     fast, _ = _brains(BrainParams(), 2)
     distance, hue, contact = _observation(2)
