@@ -28,6 +28,7 @@ import os
 import sys
 import tempfile
 import time
+from typing import Any
 
 import numpy as np
 
@@ -68,12 +69,12 @@ def world_yaml(desc: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def timed_pass(env: object, actions: list[np.ndarray]) -> tuple[float, float]:
+def timed_pass(env: Any, actions: list[np.ndarray]) -> tuple[float, float]:
     """(CPU, wall) seconds of one pass of `actions` from the reset start."""
-    env.reset()  # type: ignore[attr-defined]
+    env.reset()
     c0, w0 = time.process_time(), time.perf_counter()
     for a in actions:
-        env.step(a)  # type: ignore[attr-defined]
+        env.step(a)
     return time.process_time() - c0, time.perf_counter() - w0
 
 
