@@ -6,6 +6,8 @@ worlds (the main brain and the nulls beside it: corridors-only, random walk, avo
 its nulls) have the very same control passes: same initial weights, same world, no learning, so
 the same deterministic pass. The first job to run one writes its row here
 (`OUT/runs/.controls/<key>.json`); the others of that invocation read it instead of running it.
+The held-out stages' random-walk reference (`protocol.run_walk`, a function of the seed and the
+world only) is shared the same way (`walk_key`, `get_row` / `put_row`).
 
 The key hashes everything the pass depends on: the resolved brain parameters, the robot the
 brain was built for, the control's whole state before the pass (`Brain.state_dict`, what a
@@ -56,6 +58,19 @@ def control_key(brain: Brain, robot: RobotSpec, test: Scenario, stage: StageSpec
     return h.hexdigest()
 
 
+def walk_key(test: Scenario, stage: StageSpec, seed: int) -> str:
+    """The hash of what a stage's random-walk reference (`protocol.run_walk`) depends on: the
+    seed, the test world (classes, robot, the stage); not the variant, which walks the same."""
+    ident = {
+        "walk": seed,
+        "classes": {k: c.model_dump(mode="json") for k, c in test.classes.items()},
+        "robot": test.robot.model_dump(mode="json"),
+        "stage": stage.model_dump(mode="json"),
+    }
+    text = json.dumps(ident, sort_keys=True, allow_nan=False)
+    return "walk-" + hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
 class ControlStore:
     """Rows of control passes by key, one JSON file each under `folder`."""
 
@@ -85,6 +100,21 @@ class ControlStore:
         with open(tmp, "wb") as f:
             np.savez(f, **state)
         os.replace(tmp, self.folder / f"{key}.npz")
+        tmp.write_text(json.dumps(row, sort_keys=True, allow_nan=False), encoding="utf-8")
+        os.replace(tmp, self.folder / f"{key}.json")
+
+    def get_row(self, key: str) -> dict[str, Any] | None:
+        """A plain row stored by `put_row` (None when there is none or it cannot be read)."""
+        try:
+            row = json.loads((self.folder / f"{key}.json").read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            return None
+        return row if isinstance(row, dict) else None
+
+    def put_row(self, key: str, row: dict[str, Any]) -> None:
+        """Store a plain row (no brain state): temp file and `os.replace`, as `put`."""
+        self.folder.mkdir(parents=True, exist_ok=True)
+        tmp = self.folder / f".{key}.{uuid.uuid4().hex[:8]}.tmp"
         tmp.write_text(json.dumps(row, sort_keys=True, allow_nan=False), encoding="utf-8")
         os.replace(tmp, self.folder / f"{key}.json")
 

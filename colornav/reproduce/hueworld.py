@@ -84,10 +84,15 @@ def in_view(
     dist = np.hypot(dx, dy)
     half = np.arcsin(np.clip(rho / np.maximum(dist, 1e-12), 0.0, 1.0))
     bearing = np.arctan2(dy, dx)
-    rays = np.radians(poses[:, 2])[:, None] + world.offsets[None, :]
-    off = np.abs((rays - bearing[:, None] + math.pi) % (2.0 * math.pi) - math.pi)
-    hit = np.any(off <= half[:, None], axis=1)
-    return hit & (dist - rho <= world.max_dist) & alive
+    # the rays (poses x sensors, the costly part) only at the poses in reach and alive: the
+    # test is elementwise per pose, so the same booleans as testing them at every pose
+    out = (dist - rho <= world.max_dist) & alive
+    near = np.flatnonzero(out)
+    if near.size:
+        rays = np.radians(poses[near, 2])[:, None] + world.offsets[None, :]
+        off = np.abs((rays - bearing[near, None] + math.pi) % (2.0 * math.pi) - math.pi)
+        out[near] = np.any(off <= half[near, None], axis=1)
+    return np.asarray(out)
 
 
 VIEW_BLOCK = 256  # poses per `in_view` call in `first_in_view`

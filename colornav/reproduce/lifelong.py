@@ -91,9 +91,12 @@ def _worlds(scenario: Scenario) -> list[World]:
     return [World(st, scenario.classes, scenario.robot) for st in scenario.curriculum]
 
 
-def learning_curve(fn: PassFn, scenario: Scenario, total: int, bins: int) -> dict[str, Any]:
-    """Every scheduled pass run in order (`fn` may carry what it learnt from pass to pass)."""
-    worlds = _worlds(scenario)
+def learning_curve(
+    fn: PassFn, scenario: Scenario, total: int, bins: int, worlds: list[World] | None = None
+) -> dict[str, Any]:
+    """Every scheduled pass run in order (`fn` may carry what it learnt from pass to pass).
+    `worlds`: the curriculum's worlds already built (every pass resets its world first)."""
+    worlds = worlds or _worlds(scenario)
     coll: list[int] = []
     capt: list[int] = []
     for p in schedule(scenario, total):
@@ -103,13 +106,16 @@ def learning_curve(fn: PassFn, scenario: Scenario, total: int, bins: int) -> dic
     return _curve(coll, capt, total, bins)
 
 
-def stationary_curve(fn: PassFn, scenario: Scenario, total: int, bins: int) -> dict[str, Any]:
+def stationary_curve(
+    fn: PassFn, scenario: Scenario, total: int, bins: int, worlds: list[World] | None = None
+) -> dict[str, Any]:
     """The curve of an agent that does not learn, from one walk of the curriculum.
 
     Each (stage, repeat) pass is run once at full length; a later round's pass reuses it, cut to
     its scheduled length. Exact for a deterministic agent (its pass depends on the stage only).
+    `worlds` as in `learning_curve`.
     """
-    worlds = _worlds(scenario)
+    worlds = worlds or _worlds(scenario)
     once: dict[tuple[int, int], Events] = {}
     coll: list[int] = []
     capt: list[int] = []
@@ -216,13 +222,14 @@ def run_lifelong(
     learner = copy.deepcopy(fresh)
     rng = np.random.default_rng(np.random.SeedSequence([seed, 16]))  # apart from other streams
     args = (scenario, iterations, bins)
+    worlds = _worlds(scenario)  # built once for the four curves (each pass resets its world)
     return {
         "stage": LIFELONG,
         "targets": 0,
         "nearest": None,
-        "trained": learning_curve(brain_pass(learner, learn=True), *args),
-        "control": stationary_curve(brain_pass(fresh, learn=False), *args),
-        "frozen": stationary_curve(brain_pass(trained, learn=False), *args),
-        "random": stationary_curve(random_pass(rng), *args),
+        "trained": learning_curve(brain_pass(learner, learn=True), *args, worlds),
+        "control": stationary_curve(brain_pass(fresh, learn=False), *args, worlds),
+        "frozen": stationary_curve(brain_pass(trained, learn=False), *args, worlds),
+        "random": stationary_curve(random_pass(rng), *args, worlds),
         "braitenberg": _braitenberg_curve(*args),
     }

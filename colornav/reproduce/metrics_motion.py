@@ -127,12 +127,34 @@ def travel(
 
 
 def in_view(poses: FloatArray, target: BaseGeometry, body: Body) -> NDArray[np.bool_]:
-    """(n + 1,) whether the target was within range of the rim and within the field of view."""
-    pts = shapely.points(poses[:, 0], poses[:, 1])
-    surface = shapely.distance(target, pts) - body.radius
+    """(n + 1,) whether the target was within range of the rim and within the field of view.
+
+    The distance (shapely, the costly part) is measured only at the poses whose bearing is in
+    the field of view: elementwise, so the same booleans as measuring it at every pose."""
     c = target.centroid
     bearing = _bearing(poses, c.x, c.y)
-    return np.asarray((surface <= body.sensor_range) & (np.abs(bearing) <= body.fov / 2.0))
+    out = np.abs(bearing) <= body.fov / 2.0
+    ahead = np.flatnonzero(out)
+    if ahead.size:
+        pts = shapely.points(poses[ahead, 0], poses[ahead, 1])
+        surface = shapely.distance(target, pts) - body.radius
+        out[ahead] = surface <= body.sensor_range
+    return np.asarray(out)
+
+
+VIEW_BLOCK = 256  # poses per `in_view` call in `first_in_view`
+
+
+def first_in_view(poses: FloatArray, target: BaseGeometry, body: Body) -> int:
+    """The first pose at which the target is `in_view` (-1: never), looked for a block of poses
+    at a time: most targets come into view early in a pass and the test is elementwise per
+    pose, so the blocks give the first index of the whole-pass call for a fraction of its
+    distance measurements (as `colornav.reproduce.hueworld.first_in_view`)."""
+    for start in range(0, poses.shape[0], VIEW_BLOCK):
+        hit = np.flatnonzero(in_view(poses[start : start + VIEW_BLOCK], target, body))
+        if hit.size:
+            return start + int(hit[0])
+    return -1
 
 
 def _bearing(poses: FloatArray, cx: float, cy: float) -> FloatArray:
@@ -158,8 +180,8 @@ def sight_to_capture(
     n = poses.shape[0] - 1
     durations, captured = [], []
     for geom, t_cap in targets:
-        seen = np.flatnonzero(in_view(poses[:n], geom, body))
-        first = int(seen[0]) if seen.size else None
+        k = first_in_view(poses[:n], geom, body)
+        first = k if k >= 0 else None
         if t_cap is not None:
             first = t_cap if first is None else min(first, t_cap)
             durations.append(t_cap - first + 1)
@@ -236,10 +258,10 @@ def approach_start(
     start = int(before[-1]) + 2 if before.size else 0  # after the reflex step of a contact
     if start > t_capture:
         return None
-    seen = np.flatnonzero(in_view(poses[start : t_capture + 1], target, body))
-    if seen.size == 0:
+    seen = first_in_view(poses[start : t_capture + 1], target, body)
+    if seen < 0:
         return None
-    t0 = start + int(seen[0])
+    t0 = start + seen
     return t0 if t0 < t_capture else None
 
 

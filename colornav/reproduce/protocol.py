@@ -33,7 +33,7 @@ from shapely.geometry import Point, Polygon, box
 from colornav.brain import Brain
 from colornav.brain.params import preset_params
 from colornav.reproduce.claims import reactive_capture
-from colornav.reproduce.controls import ControlStore, control_key
+from colornav.reproduce.controls import ControlStore, control_key, walk_key
 from colornav.reproduce.counterfactual import Start, sought_caused
 from colornav.reproduce.hueworld import views
 from colornav.reproduce.lifelong import LIFELONG, run_lifelong
@@ -238,34 +238,55 @@ def run_protocol(
             continue
         entries = []
         for st in sc.curriculum:
-            entry: dict[str, Any] = {"stage": st.name, **_targets_of(st, sc)}
+            # one world for the stage's passes: each pass resets it to the stage as written
+            # (a fresh World is the same bits, built in shapely again: 4 builds a stage before)
+            world = World(st, sc.classes, sc.robot)
+            entry: dict[str, Any] = {"stage": st.name, **_targets_of(world)}
             for who, b in (("trained", brain), ("control", control)):
                 saved = keep(f"{role}-{who}", st.name, 1, 1)
                 shared = None
                 if who == "control" and controls is not None and isinstance(b, Brain):
                     shared = controls, control_key(b, train[0].robot, sc, st)
-                entry[who], traj = _test_pass(b, sc, st, shared, read=not saved)
+                entry[who], traj = _test_pass(b, sc, st, shared, read=not saved, world=world)
                 if traj is not None and saved:
                     save(f"{role}_{who}_{st.name}", traj)
             if role in WALK_ROLES:  # the held-out avoidance claims' reference (D44)
-                entry[WALK] = run_walk(st, sc, seed)
+                entry[WALK] = _shared_walk(st, sc, seed, world, controls)
             entries.append(entry)
         tests[role] = entries
     return {"train": passes, "tests": tests}
 
 
-def run_walk(stage: StageSpec, scenario: Scenario, seed: int) -> dict[str, Any]:
+def run_walk(
+    stage: StageSpec, scenario: Scenario, seed: int, world: World | None = None
+) -> dict[str, Any]:
     """The counts of a pass of the seed's random walk in `stage`: a fresh walk each stage (its
     turns `SeedSequence([seed, RANDOM_STREAM])` from the first), so it depends on the seed and
     the world only, not on the variant, its training or the stages before it.
 
     Only the counts a reference needs (those of `run_pass`'s row, tests/reproduce/
-    test_heldavoid.py): the views, motion and reactive tests of a full row cost 4x the walk."""
+    test_heldavoid.py): the views, motion and reactive tests of a full row cost 4x the walk.
+    `world`: the stage's world already built (reset here), else built."""
     walk = make_null_agent("random", scenario.robot, seed)
-    world = World(stage, scenario.classes, scenario.robot)
+    if world is None:
+        world = World(stage, scenario.classes, scenario.robot)
     world.reset()
     tr = agent_trace(walk, world, stage.iterations)
     return {"iterations": tr.n, "collisions": tr.collisions, "captures": tr.captures}
+
+
+def _shared_walk(
+    stage: StageSpec, scenario: Scenario, seed: int, world: World, store: ControlStore | None
+) -> dict[str, Any]:
+    """`run_walk`'s counts, read from `store` when another job of the seed walked the stage
+    (the walk depends on the seed and the world only), else walked and stored."""
+    key = walk_key(scenario, stage, seed) if store is not None else ""
+    row = store.get_row(key) if store is not None else None
+    if row is None:
+        row = run_walk(stage, scenario, seed, world)
+        if store is not None:
+            store.put_row(key, row)
+    return row
 
 
 def _test_pass(
@@ -274,22 +295,25 @@ def _test_pass(
     st: StageSpec,
     shared: tuple[ControlStore, str] | None,
     read: bool,
+    world: World | None = None,
 ) -> tuple[dict[str, Any], dict[str, np.ndarray] | None]:
     """A test pass's row and trajectory, learning off; with `shared` (store, key) a control
     pass: read from the store when `read` and another job ran it (no trajectory then), else
-    run and stored."""
+    run and stored. `world`: the stage's world already built (`run_pass` resets it)."""
     if shared is not None and read and isinstance(b, Brain):
         row = shared[0].get(shared[1], b)
         if row is not None:
             return row, None
-    res = run_pass(b, World(st, sc.classes, sc.robot), st.iterations, learn=False)
+    if world is None:
+        world = World(st, sc.classes, sc.robot)
+    res = run_pass(b, world, st.iterations, learn=False)
     if shared is not None and isinstance(b, Brain):
         shared[0].put(shared[1], res["row"], b)
     return res["row"], res["traj"]
 
 
-def _targets_of(stage: StageSpec, scenario: Scenario) -> dict[str, Any]:
-    world = World(stage, scenario.classes, scenario.robot)
+def _targets_of(world: World) -> dict[str, Any]:
+    """The stage's targets and the one nearest the start (`world` as built or reset)."""
     return {
         "targets": int(world.objects.attractive.sum()),
         "nearest": nearest_target(world),

@@ -16,6 +16,7 @@ repeats are the reproduction's stage lengths, chosen to fit a few minutes on two
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
@@ -37,7 +38,13 @@ from colornav.reproduce.plan import LoadedProtocol, load_protocol, resolve_seeds
 from colornav.reproduce.protocol import run_protocol
 from colornav.reproduce.report import write_report
 from colornav.run import rundir
-from colornav.scenario import apply_overrides, dump_scenario_yaml, load_scenario, parse_scenario
+from colornav.scenario import (
+    Scenario,
+    apply_overrides,
+    dump_scenario_yaml,
+    load_scenario,
+    parse_scenario,
+)
 from colornav.store import atomic
 from colornav.sweep import run_jobs
 from colornav.sweep.job import JOB_JSON, RUNS, TMP, Job, make_job_id
@@ -217,13 +224,24 @@ def variant_spec(
 
 
 def make_jobs(
-    vs: list[Variant], seeds: list[int], out: Path, quick: bool, iterations_scale: float = 1.0
+    vs: list[Variant],
+    seeds: list[int],
+    out: Path,
+    quick: bool,
+    iterations_scale: float = 1.0,
+    specs: dict[str, dict[str, Any]] | None = None,
 ) -> list[Job]:
+    """The jobs of variants x seeds; `specs`: the variants' `variant_spec`s when the caller
+    has them already (resolving the scenarios to YAML text is most of the start-up's time)."""
     jobs = []
     root = str(out.resolve())
     for v in vs:
         # The scaled stage lengths are in the spec's texts: another scale gives other job ids.
-        spec = variant_spec(v, quick, iterations_scale=iterations_scale)
+        spec = (
+            specs[v.name]
+            if specs is not None
+            else variant_spec(v, quick, iterations_scale=iterations_scale)
+        )
         text = json.dumps(spec, sort_keys=True)
         digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
         limit = (v.lifelong or {}).get("seeds")
@@ -263,6 +281,13 @@ def spec_cost(spec: dict[str, Any]) -> int:
 # --------------------------------------------------------------------------- the job
 
 
+@functools.lru_cache(maxsize=256)
+def _parsed(text: str, source: str) -> Scenario:
+    """A job's scenario text validated, once a worker process: every seed of a variant runs
+    the same texts, and a Scenario is frozen (pydantic), so the seeds can share it."""
+    return parse_scenario(text, source)
+
+
 def run_reproduce_job(job: Job) -> dict[str, Any]:
     """One (variant, seed): run the protocol in a temp folder, then publish it complete."""
 
@@ -271,10 +296,8 @@ def run_reproduce_job(job: Job) -> dict[str, Any]:
         "brain": spec["brain"],
         "lifelong": spec.get("lifelong"),
         "agent": spec.get("agent", "brain"),
-        "train": [parse_scenario(t, f"{job.scenario_source}:train") for t in spec["train"]],
-        "tests": {
-            r: parse_scenario(t, f"{job.scenario_source}:{r}") for r, t in spec["tests"].items()
-        },
+        "train": [_parsed(t, f"{job.scenario_source}:train") for t in spec["train"]],
+        "tests": {r: _parsed(t, f"{job.scenario_source}:{r}") for r, t in spec["tests"].items()},
     }
     # Trajectories: every seed of the main variant (the report's median seed and its six-seed
     # gallery are chosen after all seeds ran; ~0.7 MB a seed), and seed 0 of the others.
@@ -362,8 +385,8 @@ def reproduce(
     scale = run_scale(quick, iterations_scale)  # a bad scale: ValueError before anything runs
     out.mkdir(parents=True, exist_ok=True)
     vs = variants(preset, brain, plan)
-    jobs = make_jobs(vs, seed_list, out, quick, iterations_scale)
     specs = {v.name: variant_spec(v, quick, iterations_scale=iterations_scale) for v in vs}
+    jobs = make_jobs(vs, seed_list, out, quick, iterations_scale, specs)
     cost = {name: spec_cost(spec) for name, spec in specs.items()}
     shared = controls(out.resolve())
     shared.clear()  # a cache of one invocation: nothing of an earlier (maybe older) run

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from colornav.reproduce.controls import ControlStore, control_key
-from colornav.reproduce.protocol import _test_pass, make_brain, run_pass
+from colornav.reproduce.controls import ControlStore, control_key, walk_key
+from colornav.reproduce.protocol import _shared_walk, _test_pass, make_brain, run_pass, run_walk
 from colornav.scenario import load_scenario
 from colornav.world.arena import World
 from tests.helpers import SCENARIOS
@@ -71,3 +71,28 @@ def test_an_unreadable_entry_is_run_again(tmp_path: Path) -> None:
     assert _states_equal(b.state_dict(), before)
     row, traj = _test_pass(b, sc, st, (store, key), read=True)
     assert traj is not None and store.get(key, copy.deepcopy(b)) is not None
+
+
+def test_a_shared_walk_is_the_walk_it_replaces(tmp_path: Path) -> None:
+    sc = load_scenario(SCENARIOS / "transfer.yaml")
+    st = sc.curriculum[0].model_copy(update={"iterations": 400})
+    store = ControlStore(tmp_path)
+    world = World(st, sc.classes, sc.robot)
+    alone = run_walk(st, sc, 5)
+    assert _shared_walk(st, sc, 5, world, store) == alone  # walked, then stored
+    assert store.get_row(walk_key(sc, st, 5)) == alone
+    assert _shared_walk(st, sc, 5, world, None) == alone  # no store: walked
+    # read back: what the store holds, the walk not run again
+    store.put_row(walk_key(sc, st, 5), {**alone, "captures": -1})
+    assert _shared_walk(st, sc, 5, world, store)["captures"] == -1
+
+
+def test_the_walk_key_tells_seeds_and_worlds_apart() -> None:
+    sc = load_scenario(SCENARIOS / "transfer.yaml")
+    st = sc.curriculum[0]
+    key = walk_key(sc, st, 5)
+    assert walk_key(sc, st, 6) != key
+    assert walk_key(sc, sc.curriculum[1], 5) != key
+    assert walk_key(sc, st.model_copy(update={"iterations": st.iterations + 1}), 5) != key
+    other = load_scenario(SCENARIOS / "targets.yaml")
+    assert walk_key(other, other.curriculum[0], 5) != key
