@@ -213,7 +213,10 @@ def run_protocol(
     (out_dir / TRAJ).mkdir(parents=True, exist_ok=True)
 
     def save(name: str, traj: dict[str, np.ndarray]) -> None:
-        npz.save_npz_reproducible(out_dir / TRAJ / f"{rundir.safe_name(name)}.npz", traj)
+        # not fsynced one by one: the job's folder is synced as a whole before it is marked
+        # complete (`colornav.reproduce.study.run_reproduce_job`)
+        path = out_dir / TRAJ / f"{rundir.safe_name(name)}.npz"
+        npz.save_npz_reproducible(path, traj, durable=False)
 
     passes: list[dict[str, Any]] = []
     total = sum(st.repeat for sc in train for st in sc.curriculum)

@@ -312,7 +312,7 @@ def run_reproduce_job(job: Job) -> dict[str, Any]:
         rec["variant"] = spec["variant"]
         rec["seed"] = job.seed
         rec["job_id"] = job.job_id
-        atomic.atomic_write_json(tmp / RECORD, rec)
+        atomic.atomic_write_json(tmp / RECORD, rec, durable=False)
         record = {
             "job": job.describe(),
             "status": "ok",
@@ -321,12 +321,17 @@ def run_reproduce_job(job: Job) -> dict[str, Any]:
             "run_dir": f"{RUNS}/{job.job_id}",
             "finished": rundir.timestamp(),
         }
-        atomic.atomic_write_json(tmp / JOB_JSON, record)
+        atomic.atomic_write_json(tmp / JOB_JSON, record, durable=False)
+        # One commit for the folder: every file made durable, then the marker (fsynced), then
+        # the folder moved into place (a crash before the move: the job is run again; after
+        # it: every file the marker promises is whole).
+        atomic.sync_tree(tmp)
         rundir.mark_complete(tmp)
         final = job.run_dir
         if final.exists():
             shutil.rmtree(final)
         os.replace(tmp, final)
+        atomic.fsync_path(final.parent)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return {**record, "reused": False}

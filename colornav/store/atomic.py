@@ -45,8 +45,11 @@ def check_target(path: Path) -> None:
         )
 
 
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write `data` to `path` so that readers see the old file or the new one, never a mix."""
+def atomic_write_bytes(path: Path, data: bytes, durable: bool = True) -> None:
+    """Write `data` to `path` so that readers see the old file or the new one, never a mix.
+
+    `durable=False` skips the fsync: for a file in a folder that is published later as a
+    whole, after `sync_tree` (one pass over the folder instead of a wait per file)."""
     path = Path(path)
     check_target(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
@@ -54,7 +57,8 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()
-            os.fsync(f.fileno())
+            if durable:
+                os.fsync(f.fileno())
         make_readable(Path(tmp))
         os.replace(tmp, path)
     except OSError as exc:
@@ -68,10 +72,44 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
         raise
 
 
-def atomic_write_text(path: Path, text: str) -> None:
-    atomic_write_bytes(path, text.encode("utf-8"))
+def atomic_write_text(path: Path, text: str, durable: bool = True) -> None:
+    atomic_write_bytes(path, text.encode("utf-8"), durable)
 
 
-def atomic_write_json(path: Path, obj: Any) -> None:
+def atomic_write_json(path: Path, obj: Any, durable: bool = True) -> None:
     """Sorted keys and a fixed indent, so equal objects give equal bytes."""
-    atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=True, allow_nan=False) + "\n")
+    text = json.dumps(obj, indent=2, sort_keys=True, allow_nan=False) + "\n"
+    atomic_write_text(path, text, durable)
+
+
+def fsync_path(path: Path) -> None:
+    """fsync a file or a folder (a folder: its entries, e.g. a rename into it); a platform
+    that cannot open a folder skips it."""
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        if Path(path).is_dir():
+            return
+        raise
+    try:
+        os.fsync(fd)
+    except OSError:
+        if not Path(path).is_dir():
+            raise
+    finally:
+        os.close(fd)
+
+
+def sync_tree(folder: Path) -> None:
+    """Make everything under `folder` durable: every file, then every folder, deepest first.
+
+    The commit of a folder written with `durable=False`: after it, a marker written (durably)
+    into the folder promises whole files, as a per-file fsync would have."""
+    folder = Path(folder)
+    dirs = [folder]
+    for root, subdirs, files in os.walk(folder):
+        for name in files:
+            fsync_path(Path(root) / name)
+        dirs += [Path(root) / d for d in subdirs]
+    for d in sorted(dirs, key=lambda p: len(p.parts), reverse=True):
+        fsync_path(d)

@@ -145,11 +145,14 @@ def _check_member(path: Path, zf: zipfile.ZipFile, info: zipfile.ZipInfo) -> Non
         )
 
 
-def save_npz_reproducible(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
+def save_npz_reproducible(
+    path: Path, arrays: Mapping[str, np.ndarray], durable: bool = True
+) -> None:
     """Write an .npz atomically and reproducibly: equal arrays give equal bytes.
 
     numpy.savez stamps every member with the current time, so two identical runs would differ; here
     every member carries a fixed date, and object arrays are refused (allow_pickle=False).
+    `durable=False`: no fsync (`atomic.atomic_write_bytes`; the folder's commit syncs it).
     """
     buf = io.BytesIO()
     with zipfile.ZipFile(buf, "w", compression=zipfile.ZIP_STORED) as zf:
@@ -159,4 +162,4 @@ def save_npz_reproducible(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
             info = zipfile.ZipInfo(f"{key}.npy", date_time=(1980, 1, 1, 0, 0, 0))
             info.external_attr = 0o644 << 16
             zf.writestr(info, member.getvalue())
-    atomic_write_bytes(path, buf.getvalue())
+    atomic_write_bytes(path, buf.getvalue(), durable)
