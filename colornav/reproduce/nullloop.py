@@ -21,10 +21,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from colornav.jit import jit
-from colornav.world import kernels
+from colornav.world import arena, kernels
 from colornav.world.arena import StepResult, World
 
-JIT_DEPENDS = ("colornav.world.kernels",)
+JIT_DEPENDS = ("colornav.world.kernels", "colornav.world.arena")
 
 FloatArray = NDArray[np.float64]
 
@@ -52,6 +52,24 @@ def run_turns(
     n = turns.shape[0]
     poses[0] = world.pose
     spans = available(world)
+    heading = float(world._pose[2])
+    if spans and -180.0 < heading <= 180.0:
+        # every iteration compiled, contacts too (`walk_all`); the contacts reported after
+        events = np.empty((n, 6), dtype=np.int64)
+        sensor, dirty = world.contact_state
+        x, y, heading, sensor, dirty, count = walk_all(
+            (float(world._pose[0]), float(world._pose[1]), heading),
+            (int(sensor), bool(dirty)),
+            world.max_turn,
+            turns,
+            (poses, moved, behaviour, events),
+            world._near,
+            (world._move_args, world._settle_args),
+        )
+        world.set_contact_state((x, y, heading), sensor, dirty)
+        for it, obj, side, code, collision, captured in events[:count].tolist():
+            on_contact(it, StepResult(obj, side, code, collision != 0, captured, float(moved[it])))
+        return
     i = 0
     while i < n:
         heading = float(world._pose[2])
@@ -83,6 +101,47 @@ def run_turns(
         if step.contact_obj >= 0 or step.captured >= 0:
             on_contact(i, step)
         i += 1
+
+
+@jit
+def walk_all(
+    pose: tuple[float, float, float],
+    contact: tuple[int, bool],
+    max_turn: float,
+    turns: FloatArray,
+    out: tuple[FloatArray, FloatArray, NDArray[np.int8], NDArray[np.int64]],
+    near: NDArray[np.int64],
+    world_args: tuple[Any, ...],
+) -> tuple[float, float, float, int, bool, int]:
+    """Every iteration of `turns` from `pose` and the world's contact state (sensor, touching
+    flag), quiet and contact ones alike: `World.step` is `kernels.turn_and_move` then
+    `arena.settle_jit` (as in `colornav.run.fastloop`'s spans), and the walk's turns do not
+    depend on what happens. `out` = (poses, moved, behaviour, events): an event row
+    (iteration, object, sensor, behaviour, collision, captured) per iteration that touched
+    something. Returns the pose, the contact state and the number of events."""
+    x, y, heading = pose
+    sensor, dirty = contact
+    poses, moved, behaviour, events = out
+    move_args, settle_args = world_args
+    count = 0
+    for t in range(turns.shape[0]):
+        mv, x, y, heading, win, touching, qx, qy = kernels.turn_and_move(
+            x, y, heading, turns[t], max_turn, near, move_args
+        )
+        obj, sensor, code, collision, captured, dirty = arena.settle_jit(
+            x, y, heading, win, touching, qx, qy, near, dirty, settle_args
+        )
+        if obj >= 0:
+            row = events[count]
+            row[0], row[1], row[2], row[3] = t, obj, sensor, code
+            row[4], row[5] = 1 if collision else 0, captured
+            count += 1
+        poses[t + 1, 0] = x
+        poses[t + 1, 1] = y
+        poses[t + 1, 2] = heading
+        moved[t] = mv
+        behaviour[t] = code
+    return x, y, heading, sensor, dirty, count
 
 
 @jit
