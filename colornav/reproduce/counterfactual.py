@@ -29,6 +29,7 @@ from shapely.geometry.base import BaseGeometry
 
 from colornav.brain import Brain
 from colornav.reproduce.metrics_motion import approach_start, body_of
+from colornav.reproduce.null_agents import RandomWalk
 from colornav.run.driver import Driver
 from colornav.world.arena import World
 
@@ -56,6 +57,12 @@ def replay_without(start: Start, world: World, t0: int, obj: int, n_after: int) 
         _remove(world, obj)
         tr = d.run(n_after)
         return tr.poses[: tr.n + 1].copy()
+    if isinstance(drv, RandomWalk):
+        # its turns do not depend on what happens: its compiled pass, in two parts (the same
+        # turns and steps as one at a time, tests/reproduce/test_nullloop.py)
+        drv.trace(world, t0)
+        _remove(world, obj)
+        return drv.trace(world, n_after).poses.copy()
     innate = 0
     for _ in range(t0):
         innate = _agent_step(drv, world, innate)

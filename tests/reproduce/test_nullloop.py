@@ -139,3 +139,22 @@ def test_spans_step_aside_for_a_patched_world_step() -> None:
     world = Counted(sc.curriculum[0], sc.classes, sc.robot)
     assert not nullloop.available(world)
     assert nullloop.available(World(sc.curriculum[0], sc.classes, sc.robot))
+
+
+def test_a_random_walk_replay_is_the_stepped_replay() -> None:
+    """claim 3a's counterfactual replay of the random walk (compiled, in two parts) gives the
+    poses of the replay stepped from Python."""
+    from colornav.reproduce.counterfactual import Start, replay_without
+
+    sc = load_scenario(SCENARIOS / "targets.yaml")
+    world = World(sc.curriculum[0], sc.classes, sc.robot)
+    k = int(np.flatnonzero(world.objects.behaviours > 0)[0])
+    for t0, n_after in ((0, 500), (700, 900), (2500, 1)):
+        got = []
+        for wrap in (False, True):
+            walk = null_agents.make_null_agent("random", sc.robot, 3)
+            agent = _Stepped(walk) if wrap else walk
+            poses = replay_without(Start(agent, False, None), world, t0, k, n_after)
+            got.append((poses.tobytes(), poses.shape, world.alive.tobytes(), world.pose.tobytes()))
+        assert got[0] == got[1]
+        assert got[0][1] == (n_after + 1, 3)
