@@ -135,7 +135,7 @@ def variants(
 # --------------------------------------------------------------------------- job descriptions
 
 
-def _scenario_text(
+def _resolved_text(
     path: Path,
     repeats: dict[str, int] | None,
     scale: float,
@@ -173,11 +173,31 @@ def run_scale(quick: bool, iterations_scale: float = 1.0) -> float:
 
 
 def variant_spec(
-    v: Variant, quick: bool, scenarios: Path = SCENARIOS, iterations_scale: float = 1.0
+    v: Variant,
+    quick: bool,
+    scenarios: Path = SCENARIOS,
+    iterations_scale: float = 1.0,
+    texts: dict[str, str] | None = None,
 ) -> dict[str, Any]:
     """JSON-able description of a variant's protocol (resolved scenario texts included); the
-    stages' lengths times `run_scale(quick, iterations_scale)`."""
+    stages' lengths times `run_scale(quick, iterations_scale)`. `texts`: resolved texts by
+    their arguments, shared by the variants of one run (most train and test on the same
+    files; resolving one to YAML was most of a run's start-up)."""
     scale = run_scale(quick, iterations_scale)
+
+    def text_of(
+        path: Path,
+        repeats: dict[str, int] | None,
+        scale: float,
+        stage: str | None,
+        robot: dict[str, Any] | None = None,
+    ) -> str:
+        if texts is None:
+            return _resolved_text(path, repeats, scale, stage, robot)
+        key = json.dumps([str(path), repeats, scale, stage, robot], sort_keys=True)
+        if key not in texts:
+            texts[key] = _resolved_text(path, repeats, scale, stage, robot)
+        return texts[key]
 
     block = dict(v.brain)
     resolved = preset_params(str(block.pop("preset", "default")), **block).model_dump()
@@ -188,9 +208,9 @@ def variant_spec(
         # The resolved parameters are part of the job's identity: a changed default must not
         # reuse jobs computed with the old one.
         "brain_resolved": resolved,
-        "train": [_scenario_text(scenarios / f, v.repeats, scale, None, v.robot) for f in v.train],
+        "train": [text_of(scenarios / f, v.repeats, scale, None, v.robot) for f in v.train],
         "tests": {
-            role: _scenario_text(
+            role: text_of(
                 scenarios / f,
                 # tests: one pass per stage (with learning off, passes are identical); the
                 # lifelong world is walked as written, repeats included
@@ -390,7 +410,10 @@ def reproduce(
     scale = run_scale(quick, iterations_scale)  # a bad scale: ValueError before anything runs
     out.mkdir(parents=True, exist_ok=True)
     vs = variants(preset, brain, plan)
-    specs = {v.name: variant_spec(v, quick, iterations_scale=iterations_scale) for v in vs}
+    texts: dict[str, str] = {}
+    specs = {
+        v.name: variant_spec(v, quick, iterations_scale=iterations_scale, texts=texts) for v in vs
+    }
     jobs = make_jobs(vs, seed_list, out, quick, iterations_scale, specs)
     cost = {name: spec_cost(spec) for name, spec in specs.items()}
     shared = controls(out.resolve())

@@ -46,6 +46,18 @@ WORKER_ENV = {
 
 Record = dict[str, Any]
 
+# A local cluster's housekeeping, slowed: every process of it (scheduler, nannies, workers)
+# wakes 50 times a second for the event-loop tick, 10 and 2 times for the memory and system
+# monitors, and each worker samples its own stack every 10 ms for the dashboard's profile:
+# about 6% of a core beside two busy workers (a sweep's jobs are seconds long, nothing here
+# needs a faster look). The profiler stays on with `dashboard`, which shows it.
+LOCAL_CONFIG = {
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "5s",
+    "distributed.worker.profile.enabled": False,
+}
+
 
 def default_workers() -> int:
     try:
@@ -161,6 +173,7 @@ def _run_dask(
     order: Sequence[int],
     dashboard: bool = False,
 ) -> None:
+    import dask
     import distributed
 
     # Failures are reported in the summary and job.json (with the traceback); distributed's own
@@ -169,6 +182,9 @@ def _run_dask(
     logging.getLogger("distributed").setLevel(logging.CRITICAL if quiet else logging.ERROR)
     with ExitStack() as stack:
         if scheduler is None:
+            # the nannies hand the config to the workers they start
+            local = {k: v for k, v in LOCAL_CONFIG.items() if not (dashboard and "profile" in k)}
+            stack.enter_context(dask.config.set(local))
             cluster = stack.enter_context(
                 distributed.LocalCluster(
                     n_workers=workers,

@@ -38,3 +38,28 @@ def test_tensorboard_runs_named_by_settings(tmp_path: Path) -> None:
     _write_boards(jobs, records, tmp_path / "tb")
     got = read_scalars(tmp_path / "tb" / board_name(jobs[0]))
     assert "window/collisions_per_1000" in got and "pass/collisions_per_1000" in got
+
+
+def _worker_config(job: object) -> dict[str, object]:
+    """A job function that reports the Dask config its worker runs under."""
+    import dask
+
+    keys = ("distributed.admin.tick.interval", "distributed.worker.profile.enabled")
+    return {"status": "ok", "config": {k: dask.config.get(k) for k in keys}}
+
+
+@pytest.mark.parametrize("dashboard", [False, True])
+def test_local_workers_run_with_slow_housekeeping(tmp_path: Path, dashboard: bool) -> None:
+    import dask
+
+    from colornav.sweep.engine import LOCAL_CONFIG
+
+    jobs = build_jobs([write_scenario(tmp_path, 40)], [0], [], tmp_path / "out")
+    (rec,) = run_jobs(
+        jobs, workers=1, progress=False, quiet=True, fn=_worker_config, dashboard=dashboard
+    )
+    tick = "distributed.admin.tick.interval"
+    assert rec["config"][tick] == LOCAL_CONFIG[tick]
+    # the profile (10 ms stack samples) only for the dashboard, which shows it
+    assert rec["config"]["distributed.worker.profile.enabled"] is dashboard
+    assert dask.config.get(tick) != LOCAL_CONFIG[tick]  # the caller's config is left as it was
