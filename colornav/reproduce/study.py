@@ -16,6 +16,7 @@ repeats are the reproduction's stage lengths, chosen to fit a few minutes on two
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
@@ -37,7 +38,13 @@ from colornav.reproduce.plan import LoadedProtocol, load_protocol, resolve_seeds
 from colornav.reproduce.protocol import run_protocol
 from colornav.reproduce.report import write_report
 from colornav.run import rundir
-from colornav.scenario import apply_overrides, dump_scenario_yaml, load_scenario, parse_scenario
+from colornav.scenario import (
+    Scenario,
+    apply_overrides,
+    dump_scenario_yaml,
+    load_scenario,
+    parse_scenario,
+)
 from colornav.store import atomic
 from colornav.sweep import run_jobs
 from colornav.sweep.job import JOB_JSON, RUNS, TMP, Job, make_job_id
@@ -128,7 +135,7 @@ def variants(
 # --------------------------------------------------------------------------- job descriptions
 
 
-def _scenario_text(
+def _resolved_text(
     path: Path,
     repeats: dict[str, int] | None,
     scale: float,
@@ -166,11 +173,31 @@ def run_scale(quick: bool, iterations_scale: float = 1.0) -> float:
 
 
 def variant_spec(
-    v: Variant, quick: bool, scenarios: Path = SCENARIOS, iterations_scale: float = 1.0
+    v: Variant,
+    quick: bool,
+    scenarios: Path = SCENARIOS,
+    iterations_scale: float = 1.0,
+    texts: dict[str, str] | None = None,
 ) -> dict[str, Any]:
     """JSON-able description of a variant's protocol (resolved scenario texts included); the
-    stages' lengths times `run_scale(quick, iterations_scale)`."""
+    stages' lengths times `run_scale(quick, iterations_scale)`. `texts`: resolved texts by
+    their arguments, shared by the variants of one run (most train and test on the same
+    files; resolving one to YAML was most of a run's start-up)."""
     scale = run_scale(quick, iterations_scale)
+
+    def text_of(
+        path: Path,
+        repeats: dict[str, int] | None,
+        scale: float,
+        stage: str | None,
+        robot: dict[str, Any] | None = None,
+    ) -> str:
+        if texts is None:
+            return _resolved_text(path, repeats, scale, stage, robot)
+        key = json.dumps([str(path), repeats, scale, stage, robot], sort_keys=True)
+        if key not in texts:
+            texts[key] = _resolved_text(path, repeats, scale, stage, robot)
+        return texts[key]
 
     block = dict(v.brain)
     resolved = preset_params(str(block.pop("preset", "default")), **block).model_dump()
@@ -181,9 +208,9 @@ def variant_spec(
         # The resolved parameters are part of the job's identity: a changed default must not
         # reuse jobs computed with the old one.
         "brain_resolved": resolved,
-        "train": [_scenario_text(scenarios / f, v.repeats, scale, None, v.robot) for f in v.train],
+        "train": [text_of(scenarios / f, v.repeats, scale, None, v.robot) for f in v.train],
         "tests": {
-            role: _scenario_text(
+            role: text_of(
                 scenarios / f,
                 # tests: one pass per stage (with learning off, passes are identical); the
                 # lifelong world is walked as written, repeats included
@@ -217,13 +244,24 @@ def variant_spec(
 
 
 def make_jobs(
-    vs: list[Variant], seeds: list[int], out: Path, quick: bool, iterations_scale: float = 1.0
+    vs: list[Variant],
+    seeds: list[int],
+    out: Path,
+    quick: bool,
+    iterations_scale: float = 1.0,
+    specs: dict[str, dict[str, Any]] | None = None,
 ) -> list[Job]:
+    """The jobs of variants x seeds; `specs`: the variants' `variant_spec`s when the caller
+    has them already (resolving the scenarios to YAML text is most of the start-up's time)."""
     jobs = []
     root = str(out.resolve())
     for v in vs:
         # The scaled stage lengths are in the spec's texts: another scale gives other job ids.
-        spec = variant_spec(v, quick, iterations_scale=iterations_scale)
+        spec = (
+            specs[v.name]
+            if specs is not None
+            else variant_spec(v, quick, iterations_scale=iterations_scale)
+        )
         text = json.dumps(spec, sort_keys=True)
         digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
         limit = (v.lifelong or {}).get("seeds")
@@ -263,6 +301,13 @@ def spec_cost(spec: dict[str, Any]) -> int:
 # --------------------------------------------------------------------------- the job
 
 
+@functools.lru_cache(maxsize=256)
+def _parsed(text: str, source: str) -> Scenario:
+    """A job's scenario text validated, once a worker process: every seed of a variant runs
+    the same texts, and a Scenario is frozen (pydantic), so the seeds can share it."""
+    return parse_scenario(text, source)
+
+
 def run_reproduce_job(job: Job) -> dict[str, Any]:
     """One (variant, seed): run the protocol in a temp folder, then publish it complete."""
 
@@ -271,10 +316,8 @@ def run_reproduce_job(job: Job) -> dict[str, Any]:
         "brain": spec["brain"],
         "lifelong": spec.get("lifelong"),
         "agent": spec.get("agent", "brain"),
-        "train": [parse_scenario(t, f"{job.scenario_source}:train") for t in spec["train"]],
-        "tests": {
-            r: parse_scenario(t, f"{job.scenario_source}:{r}") for r, t in spec["tests"].items()
-        },
+        "train": [_parsed(t, f"{job.scenario_source}:train") for t in spec["train"]],
+        "tests": {r: _parsed(t, f"{job.scenario_source}:{r}") for r, t in spec["tests"].items()},
     }
     # Trajectories: every seed of the main variant (the report's median seed and its six-seed
     # gallery are chosen after all seeds ran; ~0.7 MB a seed), and seed 0 of the others.
@@ -289,7 +332,7 @@ def run_reproduce_job(job: Job) -> dict[str, Any]:
         rec["variant"] = spec["variant"]
         rec["seed"] = job.seed
         rec["job_id"] = job.job_id
-        atomic.atomic_write_json(tmp / RECORD, rec)
+        atomic.atomic_write_json(tmp / RECORD, rec, durable=False)
         record = {
             "job": job.describe(),
             "status": "ok",
@@ -298,12 +341,17 @@ def run_reproduce_job(job: Job) -> dict[str, Any]:
             "run_dir": f"{RUNS}/{job.job_id}",
             "finished": rundir.timestamp(),
         }
-        atomic.atomic_write_json(tmp / JOB_JSON, record)
+        atomic.atomic_write_json(tmp / JOB_JSON, record, durable=False)
+        # One commit for the folder: every file made durable, then the marker (fsynced), then
+        # the folder moved into place (a crash before the move: the job is run again; after
+        # it: every file the marker promises is whole).
+        atomic.sync_tree(tmp)
         rundir.mark_complete(tmp)
         final = job.run_dir
         if final.exists():
             shutil.rmtree(final)
         os.replace(tmp, final)
+        atomic.fsync_path(final.parent)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return {**record, "reused": False}
@@ -362,8 +410,11 @@ def reproduce(
     scale = run_scale(quick, iterations_scale)  # a bad scale: ValueError before anything runs
     out.mkdir(parents=True, exist_ok=True)
     vs = variants(preset, brain, plan)
-    jobs = make_jobs(vs, seed_list, out, quick, iterations_scale)
-    specs = {v.name: variant_spec(v, quick, iterations_scale=iterations_scale) for v in vs}
+    texts: dict[str, str] = {}
+    specs = {
+        v.name: variant_spec(v, quick, iterations_scale=iterations_scale, texts=texts) for v in vs
+    }
+    jobs = make_jobs(vs, seed_list, out, quick, iterations_scale, specs)
     cost = {name: spec_cost(spec) for name, spec in specs.items()}
     shared = controls(out.resolve())
     shared.clear()  # a cache of one invocation: nothing of an earlier (maybe older) run
