@@ -32,7 +32,6 @@ PRESETS: dict[str, dict[str, Any]] = {
         "attract_target": "contact",
         "repel_target": "reflex",
         "actuator_inputs": "reasoning",
-        "reflex_hold": 0,
         "phi_ar": 1.1,
         "phi_rr": 1.1,
         "capture_input": "current",
@@ -234,8 +233,9 @@ class BrainParams(BaseModel):
     reflex_turn: float = Field(
         1.0, gt=0, le=1, description="innate turn magnitude as a fraction of max_turn"
     )
+    # D13 dropped (docs/notebook/decisions.md#d13): 1 never changed a run, so the paper's 0
     reflex_hold: int = Field(
-        1,
+        0,
         ge=0,
         le=1_000_000,
         description="keep the first turn-away direction while the previous repulsive contact "

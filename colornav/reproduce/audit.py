@@ -75,7 +75,7 @@ DECISIONS: tuple[Decision, ...] = (
     Decision("D10", "PI map self-organisation (superseded by D23)", (), False),
     Decision("D11", "credit assignment of (14)", ("repel_credit", "attract_credit"), True),
     Decision("D12", "teacher directions of (14)", ("attract_target", "repel_target"), False),
-    Decision("D13", "reflex hysteresis", ("reflex_hold",), True),
+    Decision("D13", "reflex hysteresis (dropped: the default is the paper's)", (), False),
     Decision("D14", "AR/RR outputs entering (14)", ("actuator_inputs",), False),
     Decision("D15", "initial actuator weights", ("actuator_init_max",), False),
     Decision("D16", "separate AR and RR thresholds (values: D25, D26)", (), False),
