@@ -17,10 +17,12 @@ version: 1
 
 seeds:
   tuning: "0:40"
-  # 200:240 since the metrics of 3a (D43) and held-out avoidance (D44) and the targets repeats
-  # (D45) changed after the first confirmation run (100:140, docs/records/confirmation-2026-12-17*)
-  confirmation: "200:240"
-  retired: ["100:140"]  # earlier confirmation sets ("START:STOP"): the confirmation may not reuse them
+  # 300:340 since the default reflex_hold changed (D13 dropped) after the second confirmation
+  # run (200:240, docs/records/confirmation-2026-12-17b*); 200:240 replaced 100:140 when the
+  # metrics of 3a (D43) and held-out avoidance (D44) and the targets repeats (D45) changed
+  confirmation: "300:340"
+  # earlier confirmation sets ("START:STOP"): the confirmation may not reuse them
+  retired: ["100:140", "200:240"]
 
 bootstrap:
   resamples: 4000

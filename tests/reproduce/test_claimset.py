@@ -319,7 +319,7 @@ def test_shipped_protocol_registers_the_claims() -> None:
     got = {c.id: (c.metric, c.variant, c.threshold, c.direction) for c in p.claims}
     assert got == REGISTERED
     assert PROTOCOL.seed_set("tuning") == list(range(40))
-    assert PROTOCOL.seed_set("confirmation") == list(range(200, 240))
+    assert PROTOCOL.seed_set("confirmation") == list(range(300, 340))
     assert (p.bootstrap.resamples, p.bootstrap.seed, p.bootstrap.confidence) == (
         4000,
         20240605,

@@ -32,10 +32,10 @@ def _problems(text: str) -> list[str]:
             "claims[0].metric",
             "unknown metric",
         ),
-        ('confirmation: "200:240"', 'confirmation: "30:60"', "seeds.confirmation", "overlaps"),
+        ('confirmation: "300:340"', 'confirmation: "30:60"', "seeds.confirmation", "overlaps"),
         (
-            'retired: ["100:140"]',
-            'retired: ["220:230"]',
+            'retired: ["100:140", "200:240"]',
+            'retired: ["320:330"]',
             "seeds.retired[0]",
             "reuses these retired",
         ),
@@ -84,10 +84,11 @@ def test_seeds_argument() -> None:
     from colornav.reproduce.plan import load_protocol
 
     p = load_protocol()
-    assert resolve_seeds("confirmation", p) == ("confirmation", list(range(200, 240)))
+    assert resolve_seeds("confirmation", p) == ("confirmation", list(range(300, 340)))
     assert resolve_seeds("tuning", p) == ("tuning", list(range(40)))
     assert resolve_seeds("0:40", p) == ("0:40", list(range(40)))
-    assert resolve_seeds("200:240", p) == ("confirmation", list(range(200, 240)))
+    assert resolve_seeds("300:340", p) == ("confirmation", list(range(300, 340)))
+    assert resolve_seeds("200:240", p) == ("200:240", list(range(200, 240)))  # retired
     assert resolve_seeds("100:140", p) == ("100:140", list(range(100, 140)))  # a retired set
     assert resolve_seeds("3", p) == ("tuning[:3]", [0, 1, 2])
     assert resolve_seeds("0,3,7", p) == ("0,3,7", [0, 3, 7])  # lists, as every command reads them
@@ -127,6 +128,6 @@ def test_protocol_worlds_resolve_beside_the_file(tmp_path: Path) -> None:
 
 def test_adjacent_seed_sets_do_not_overlap() -> None:
     # half-open ranges: 0:40 and 40:80 share no seed
-    p = parse_protocol(SHIPPED.replace('confirmation: "200:240"', 'confirmation: "40:80"'), "p")
+    p = parse_protocol(SHIPPED.replace('confirmation: "300:340"', 'confirmation: "40:80"'), "p")
     assert p.seed_set("confirmation") == list(range(40, 80))
     assert p.seed_set("tuning")[-1] == 39
