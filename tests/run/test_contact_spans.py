@@ -29,6 +29,19 @@ pytestmark = pytest.mark.skipif(not HAVE_NUMBA, reason="numba not installed")
 MODES = ("compiled", "python", "numpy")
 
 
+@pytest.fixture(scope="module", autouse=True)
+def _spans_compiled_first() -> None:
+    """Compile the spans before any test swaps `cc.apply` for its counting wrapper: numba
+    types a compiled caller against the `cc.apply` it finds when it first compiles, and on a
+    cold cache that would be the Python wrapper (a TypingError, not a wrong number)."""
+    sc = load_scenario(SCENARIOS / "targets.yaml")
+    stage = sc.curriculum[0]
+    brain = make_brain(sc, {}, 0)
+    world = World(stage, sc.classes, sc.robot, kernel="numba")
+    for learn in (True, False):
+        run_pass(brain, world, 200, learn)
+
+
 def _run(
     name: str, block: dict[str, Any], seed: int, plan: list[tuple[int, int, bool]], mode: str
 ) -> tuple[list[dict[str, np.ndarray]], dict[str, np.ndarray], int]:
