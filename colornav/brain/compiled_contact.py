@@ -21,8 +21,9 @@ flag missing, a near-tie of (8), a NaN of (11), a head-on repulsive contact of a
 more than 2 * PAIRWISE_BLOCK + 1 sensors (`innate.clearance_side`'s NumPy means, which
 `clearance_side_jit` repeats in NumPy's summation order up to that size). Options:
 `contact_supported` (every quiet option, and CONTACT_OPTIONS for the fields that act only on
-contacts, including surprise_turn and u_depression); teacher "bump", actuator_budget > 0 and
-ci_acceptance_distance "after" keep the NumPy step (np.exp, np.sum: CPU-dependent rounding).
+contacts, including surprise_turn, u_depression and attract_pi_rate); teacher "bump",
+actuator_budget > 0 and ci_acceptance_distance "after" keep the NumPy step (np.exp, np.sum:
+CPU-dependent rounding).
 """
 
 from __future__ import annotations
@@ -74,6 +75,7 @@ CONTACT_OPTIONS: dict[str, tuple[Any, ...] | None] = {
     "actuator_budget": (0.0,),
     "surprise_turn": None,
     "u_depression": None,
+    "attract_pi_rate": None,
 }
 CREDIT = {"all_active": 0, "contact": 1, "learning": 2, "near": 3}
 PI_MODES = {"contact": 0, "hue": 1, "near": 2}
@@ -89,7 +91,7 @@ ABLATIONS = {
 }
 
 # Packed parameters (floats, switches) and the scalar outputs of `decide`.
-F_MAG, F_ETA, F_HUE_TOL, F_NEAR, F_SURPRISE, F_U_DEP, F_MAX_TURN = range(7)
+F_MAG, F_ETA, F_HUE_TOL, F_NEAR, F_SURPRISE, F_U_DEP, F_MAX_TURN, F_ATTRACT_PI = range(8)
 (
     I_RUN_LESSONS,
     I_HOLD,
@@ -165,7 +167,7 @@ def packed(params: BrainParams, max_turn: float) -> tuple[FloatArray, IntArray]:
     p = params
     cfpar = np.array(
         [p.reflex_turn * max_turn, p.eta, p.hue_match_tol, p.near_distance, p.surprise_turn]
-        + [p.u_depression, max_turn],
+        + [p.u_depression, max_turn, p.attract_pi_rate],
         dtype=np.float64,
     )
     cipar = np.array(
@@ -569,8 +571,9 @@ def _learn(
     cb: ContactBuffers,
 ) -> None:
     """`Brain._learn` once the winners are decided: (9)-(10), u_depression, the proximity
-    ablations, (12), (13), (14)."""
-    _pi_step(eta, ablation, cw.cfpar[F_U_DEP], wr.h, st, cb)
+    ablations, (12), (13), (14). PI learning runs at Brain._pi_eta's rate (D46)."""
+    pi_eta = eta * cw.cfpar[F_ATTRACT_PI] if innate > 0 else eta
+    _pi_step(pi_eta, ablation, cw.cfpar[F_U_DEP], wr.h, st, cb)
     if ablation != 4:
         _ci_step(innate, eta, d, st, cb)
     # (14): the innate repertoire imposes the actuator's activation

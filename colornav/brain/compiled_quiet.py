@@ -97,6 +97,7 @@ LEARNING_ONLY = frozenset(
         "actuator_budget",
         "surprise_turn",
         "u_depression",
+        "attract_pi_rate",
     }
 )
 """BrainParams fields that act only on contact iterations (innate != 0)."""

@@ -91,8 +91,9 @@ class _Observed:
 @dataclass(frozen=True)
 class _Touch:
     """The contact being learned from: its sensor, column and angle, the innate behaviour
-    (+1 attraction, -1 repulsion), the reflex turn and the lesson's learning rate (eta, or less
-    under surprise_turn)."""
+    (+1 attraction, -1 repulsion), the reflex turn, the lesson's learning rate (eta, or less
+    under surprise_turn) and PI learning's (8)-(10) rate (eta, or eta * attract_pi_rate for an
+    attractive contact, D46)."""
 
     sensor: int
     column: int
@@ -100,6 +101,7 @@ class _Touch:
     behaviour: int
     turn: float
     eta: float
+    pi_eta: float
 
 
 class _Buffered:
@@ -478,7 +480,7 @@ class Brain:
                 # Surprise gate: a contact the learned turn was already avoiding teaches little.
                 away = self._learned_turn * self._reflex_dir / self.max_turn
                 eta *= min(max(1.0 - away / p.surprise_turn, 0.0), 1.0)
-        touch = _Touch(sensor, contact_col, angle, innate, turn, eta)
+        touch = _Touch(sensor, contact_col, angle, innate, turn, eta, self._pi_eta(innate, eta))
         none = np.zeros(0, dtype=np.int64)
         if learn and innate > 0 and self._keep_prev and self._steps > 0:
             # The world removed the captured target before this observation: learn from the
@@ -492,6 +494,13 @@ class Brain:
         else:
             cols = none, none
         return turn, contact_col, cols[0], cols[1]
+
+    def _pi_eta(self, behaviour: int, eta: float) -> float:
+        """PI learning's (8)-(10) rate for a lesson of rate `eta` (D46): eta, or for an
+        attractive contact eta_PI = eta * attract_pi_rate, so that captures teach CI, AR and
+        the actuator (11)-(14) at eta but move the PI map (9) and u (10), which RR reads too,
+        at the reduced rate (the same product `compiled_contact._learn` forms)."""
+        return eta * self.params.attract_pi_rate if behaviour > 0 else eta
 
     def _map_step(self, x_d: FloatArray, pi_win: IntArray, pi_cols: IntArray) -> None:
         """(9) at a small rate: the map orders itself by distance. Columns that ran PI learning
@@ -564,12 +573,12 @@ class Brain:
 
         u_before = self._pi_u[pi_cols].copy() if p.ablation != "none" else None
         pi_win = (cl.pi_learn if self._compiled else rep.pi_learn)(
-            self._pi_w, self._pi_u, self._pi_e, e_before, x_d, pi_cols, touch.eta, self._h
-        )  # (8)-(10)
+            self._pi_w, self._pi_u, self._pi_e, e_before, x_d, pi_cols, touch.pi_eta, self._h
+        )  # (8)-(10), at eta_PI (D46)
         if p.u_depression > 0.0:
             # Heterosynaptic depression: u falls for neurons far from the winner in the map.
             far = 1.0 - self._h[pi_win]
-            self._pi_u[pi_cols] -= touch.eta * p.u_depression * far * self._pi_u[pi_cols]
+            self._pi_u[pi_cols] -= touch.pi_eta * p.u_depression * far * self._pi_u[pi_cols]
         if u_before is not None and p.ablation == "proximity_frozen":
             self._pi_u[pi_cols] = u_before  # ablation: (10) off
         elif u_before is not None and p.ablation == "proximity_flat":

@@ -224,6 +224,16 @@ class BrainParams(BaseModel):
         "potentiation, every neuron j of a learning column loses eta kappa (1 - h(i, j)) u_j, "
         "so u falls for prototypes far (in the map) from the contact winner (0: off)",
     )
+    attract_pi_rate: float = Field(
+        1.0,
+        ge=0,
+        le=1,
+        description="lifelong extension, attraction spares the proximity map: an attractive "
+        "contact runs PI learning (8)-(10) at eta * attract_pi_rate (CI, AR and the actuator "
+        "(11)-(14) at eta), so captures no longer pull the PI map and its u, which RR reads "
+        "too, towards target patterns (1: off, the paper's rule; 0: attraction never moves "
+        "the map or u) (D46)",
+    )
     actuator_inputs: Literal["after_learning", "reasoning"] = Field(
         "after_learning",
         description="AR/RR outputs x_i used in eq. (14): recomputed after PI/CI/AR/RR learned "

@@ -89,6 +89,8 @@ OPTIONS: list[dict[str, Any]] = [
     {"repel_target": "reflex", "attract_target": "contact", "actuator_inputs": "reasoning"},
     {"colour_learning": "contact", "ci_empty": "argmin", "contact_run_lessons": 0},
     {"surprise_turn": 0.5, "u_depression": 0.3},
+    {"attract_pi_rate": 0.25, "u_depression": 0.3},
+    {"attract_pi_rate": 0.0, "contact_run_lessons": 1},
     {"capture_input": "current", "pi_map_rate": 0.05, "reflex_hold": 3},
     {"ablation": "proximity_flat"},
     {"ablation": "proximity_frozen", "ci_reasoning": "argmin"},

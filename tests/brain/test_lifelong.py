@@ -1,4 +1,5 @@
-"""Lifelong-learning extensions of the brain (issue 16): surprise-gated lessons, u depression."""
+"""Lifelong-learning extensions of the brain (issue 16): surprise-gated lessons, u depression,
+attraction that spares the PI map (attract_pi_rate, D46)."""
 
 from __future__ import annotations
 
@@ -132,3 +133,56 @@ def test_u_depression_hand_worked() -> None:
     # other columns are untouched
     others = np.delete(np.arange(p.columns), col)
     np.testing.assert_array_equal(b.pi_u[others], 0.5)
+
+
+def test_attract_pi_rate_hand_worked() -> None:
+    # D46: an attractive contact at sensor 33 (the whole view a target at distance 0.05) with
+    # attract_pi_rate r = 0.5 and eta = 0.4. PI (8)-(10) runs at eta r = 0.2 in the contact
+    # column: winner i = the prototype nearest the window (all 0.05), h(i, j) = exp(-(j-i)^2 / l),
+    # w_j' = w_j + 0.2 h (0.05 - w_j), u_j' = 0.5 + 0.2 h (1 - 0.5) e0 / 3 with e0 = 0.06, e' = 1;
+    # AR (13) at the full eta: its weight from the CI winner w' = w + 0.4 (1 - w).
+    eta, r = 0.4, 0.5
+    kw = {"u0": 0.5, "eta": eta, "capture_input": "current"}
+    p = BrainParams(attract_pi_rate=r, **kw)
+    b = Brain(p, N, MAX_TURN, np.random.default_rng(0))
+    before = Brain(BrainParams(**kw), N, MAX_TURN, np.random.default_rng(0))
+    b.step(*pressed(33), 1)
+    trace = b.last
+    assert trace is not None
+    col = trace.contact_column
+    x = np.full(p.window, 0.05)
+    w0 = before.pi_weights[col]
+    i = int(np.argmin(((w0 - x) ** 2).sum(axis=1)))
+    hrow = np.exp(-((np.arange(p.neurons) - i) ** 2) / p.neurons)
+    g = eta * r * hrow
+    np.testing.assert_allclose(b.pi_weights[col], w0 + g[:, None] * (x - w0), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(b.pi_u[col], 0.5 + g * 0.5 * 0.06 / 3.0, rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(b.pi_e[col], 1.0)
+    moved = np.flatnonzero(b.ar_weights[col] != before.ar_weights[col])
+    assert moved.size == 1
+    k = int(moved[0])
+    a0 = before.ar_weights[col, k]
+    assert b.ar_weights[col, k] == pytest.approx(a0 + eta * (1.0 - a0), abs=1e-15)
+
+
+def test_attract_pi_rate_zero_leaves_the_map_and_u_and_spares_repulsion() -> None:
+    kw = {"u0": 0.5, "capture_input": "current"}
+    spared = Brain(BrainParams(attract_pi_rate=0.0, **kw), N, MAX_TURN, np.random.default_rng(1))
+    plain = Brain(BrainParams(**kw), N, MAX_TURN, np.random.default_rng(1))
+    w, u = spared.pi_weights, spared.pi_u
+    spared.step(*pressed(20), 1)  # attraction: PI untouched (e reset by (10) all the same)
+    np.testing.assert_array_equal(spared.pi_weights, w)
+    np.testing.assert_array_equal(spared.pi_u, u)
+    assert not np.array_equal(spared.ar_weights, plain.ar_weights)  # AR learnt at eta
+    # a repulsive contact teaches PI at the full eta, as without the option
+    a = Brain(BrainParams(attract_pi_rate=0.0, **kw), N, MAX_TURN, np.random.default_rng(2))
+    c = Brain(BrainParams(**kw), N, MAX_TURN, np.random.default_rng(2))
+    a.step(*pressed(20), -1)
+    c.step(*pressed(20), -1)
+    for key, v in c.state_dict().items():
+        np.testing.assert_array_equal(a.state_dict()[key], v, err_msg=key)
+
+
+def test_attract_pi_rate_off_by_default_and_in_literal() -> None:
+    assert BrainParams().attract_pi_rate == 1.0
+    assert BrainParams(preset="literal").attract_pi_rate == 1.0
