@@ -98,7 +98,11 @@ def test_eval_untrained_is_the_reference(name: str, seed: int) -> None:
 
 @pytest.mark.parametrize(
     ("block", "seed"),
-    [({}, 1), ({"surprise_turn": 0.5, "u_depression": 0.2, "pi_learning": "near"}, 3)],
+    [
+        ({}, 1),
+        ({"surprise_turn": 0.5, "u_depression": 0.2, "pi_learning": "near"}, 3),
+        ({"attract_pi_rate": 0.25, "u_depression": 0.2}, 1),
+    ],
 )
 def test_a_short_lifelong_run_is_the_reference(block: dict[str, Any], seed: int) -> None:
     """One brain learning across the paper curriculum, walked twice (stages cut short)."""
