@@ -141,10 +141,17 @@ def _resolved_text(
     scale: float,
     stage: str | None,
     robot: dict[str, Any] | None = None,
+    memo: dict[str, str] | None = None,
 ) -> str:
     """The resolved scenario with the given repeats (None: every stage once), scaled lengths,
-    optionally only one stage and robot-block overrides."""
+    optionally only one stage and robot-block overrides. `memo`: texts already resolved, keyed
+    by these arguments (filled in here)."""
 
+    if memo is not None:
+        key = json.dumps([str(path), repeats, scale, stage, robot], sort_keys=True)
+        if key not in memo:
+            memo[key] = _resolved_text(path, repeats, scale, stage, robot)
+        return memo[key]
     s = load_scenario(path)
     over: dict[str, Any] = {f"robot.{k}": v for k, v in (robot or {}).items()}
     for i, st in enumerate(s.curriculum):
@@ -185,19 +192,7 @@ def variant_spec(
     files; resolving one to YAML was most of a run's start-up)."""
     scale = run_scale(quick, iterations_scale)
 
-    def text_of(
-        path: Path,
-        repeats: dict[str, int] | None,
-        scale: float,
-        stage: str | None,
-        robot: dict[str, Any] | None = None,
-    ) -> str:
-        if texts is None:
-            return _resolved_text(path, repeats, scale, stage, robot)
-        key = json.dumps([str(path), repeats, scale, stage, robot], sort_keys=True)
-        if key not in texts:
-            texts[key] = _resolved_text(path, repeats, scale, stage, robot)
-        return texts[key]
+    text_of = functools.partial(_resolved_text, memo=texts)
 
     block = dict(v.brain)
     resolved = preset_params(str(block.pop("preset", "default")), **block).model_dump()
