@@ -12,8 +12,9 @@ tests (`compiled`, `compiled_quiet`, `compiled_learn`'s rules, `equations`' `_ji
 2. the CI distances (11) by NumPy's `einsum` on the same rows as `repertoires.ci_learn`: the
    acceptance radii store them, and einsum's summation order is the CPU's (`equations`);
 3. `apply`: the CI winners (11), then every change, in `Brain.step`'s order: activity (3), PI
-   learning (9)-(10) with u_depression and the proximity ablations, CI (12), AR or RR (13), the
-   teacher and the actuator (14), the map step (9) at pi_map_rate, the kept observation.
+   learning (9)-(10) in the contact neighbourhood (contact_width) with u_depression and the
+   proximity ablations, CI (12), AR or RR (13) with RR's budget (rr_budget), the teacher and
+   the actuator (14), the map step (9) at pi_map_rate, the kept observation.
 
 Whatever the kernels cannot decide exactly makes them return FALLBACK *before any state
 changes*, and the Brain runs the NumPy step for that iteration: a non-finite input, a contact
@@ -76,6 +77,8 @@ CONTACT_OPTIONS: dict[str, tuple[Any, ...] | None] = {
     "surprise_turn": None,
     "u_depression": None,
     "attract_pi_rate": None,
+    "contact_width": None,
+    "rr_budget": None,
 }
 CREDIT = {"all_active": 0, "contact": 1, "learning": 2, "near": 3}
 PI_MODES = {"contact": 0, "hue": 1, "near": 2}
@@ -91,7 +94,9 @@ ABLATIONS = {
 }
 
 # Packed parameters (floats, switches) and the scalar outputs of `decide`.
-F_MAG, F_ETA, F_HUE_TOL, F_NEAR, F_SURPRISE, F_U_DEP, F_MAX_TURN, F_ATTRACT_PI = range(8)
+F_MAG, F_ETA, F_HUE_TOL, F_NEAR, F_SURPRISE, F_U_DEP, F_MAX_TURN, F_ATTRACT_PI, F_RR_BUDGET = range(
+    9
+)
 (
     I_RUN_LESSONS,
     I_HOLD,
@@ -134,6 +139,7 @@ class ContactWiring(NamedTuple):
     window_centre: IntArray  # (q,) position of the centre sensor in each window
     cfpar: FloatArray  # packed floats (F_*)
     cipar: IntArray  # packed switches (I_*)
+    h_contact: FloatArray  # (l, l) the contact lessons' neighbourhood (contact_width, D47)
 
 
 class ContactBuffers(NamedTuple):
@@ -167,7 +173,7 @@ def packed(params: BrainParams, max_turn: float) -> tuple[FloatArray, IntArray]:
     p = params
     cfpar = np.array(
         [p.reflex_turn * max_turn, p.eta, p.hue_match_tol, p.near_distance, p.surprise_turn]
-        + [p.u_depression, max_turn, p.attract_pi_rate],
+        + [p.u_depression, max_turn, p.attract_pi_rate, p.rr_budget],
         dtype=np.float64,
     )
     cipar = np.array(
@@ -573,9 +579,9 @@ def _learn(
     """`Brain._learn` once the winners are decided: (9)-(10), u_depression, the proximity
     ablations, (12), (13), (14). PI learning runs at Brain._pi_eta's rate (D46)."""
     pi_eta = eta * cw.cfpar[F_ATTRACT_PI] if innate > 0 else eta
-    _pi_step(pi_eta, ablation, cw.cfpar[F_U_DEP], wr.h, st, cb)
+    _pi_step(pi_eta, ablation, cw.cfpar[F_U_DEP], cw.h_contact, st, cb)
     if ablation != 4:
-        _ci_step(innate, eta, d, st, cb)
+        _ci_step(innate, eta, d, cw.cfpar[F_RR_BUDGET], st, cb)
     # (14): the innate repertoire imposes the actuator's activation
     ci = cw.cipar
     outputs = b.out
@@ -631,8 +637,11 @@ def _pi_step(
 
 
 @jit_inline
-def _ci_step(innate: int, eta: float, d: FloatArray, st: cq.QuietState, cb: ContactBuffers) -> None:
-    """(12) with the radius before the update, and (13) to AR (attraction) or RR."""
+def _ci_step(
+    innate: int, eta: float, d: FloatArray, budget: float, st: cq.QuietState, cb: ContactBuffers
+) -> None:
+    """(12) with the radius before the update, and (13) to AR (attraction) or RR, then RR's
+    budget (D48) in each column that learnt RR (columns are independent rows)."""
     assoc = st.ar_w if innate > 0 else st.rr_w
     for i in range(cb.iout[O_N_COLOUR]):
         c, bw = cb.colour[i], cb.ci_lwin[i]
@@ -642,3 +651,5 @@ def _ci_step(innate: int, eta: float, d: FloatArray, st: cq.QuietState, cb: Cont
             st.ci_w[c, bw, k] = eq.eq12_ci_prototype_step_jit(st.ci_w[c, bw, k], cb.lx_h[c, k], eta)
         st.ci_m[c, bw] = d[i, bw]
         assoc[c, bw] = eq.eq13_association_step_jit(assoc[c, bw], eta)
+        if innate < 0 and budget > 0.0:
+            eq.eq13_rr_budget_row_jit(assoc, c, budget)

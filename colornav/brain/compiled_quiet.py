@@ -98,6 +98,8 @@ LEARNING_ONLY = frozenset(
         "surprise_turn",
         "u_depression",
         "attract_pi_rate",
+        "contact_width",
+        "rr_budget",
     }
 )
 """BrainParams fields that act only on contact iterations (innate != 0)."""

@@ -345,6 +345,29 @@ def eq13_association_step(w: Value, eta: float) -> Value:
 eq13_association_step_jit = jit_inline(eq13_association_step)
 
 
+def eq13_rr_budget_row(w: FloatArray, c: int, budget: float) -> None:
+    """RR's heterosynaptic normalisation after eq. (13) (D48, `rr_budget`), column c in place:
+    S = sum_k w_ck (left to right); if S > budget, w_ck <- w_ck * (budget / S) for every k.
+
+    Eq. (13) only ever raises a weight towards 1, and eq. (5) then fires RR wherever
+    u_winner > phi_rr - w: a saturated weight compares u against phi_rr - 1 at any distance.
+    With the column's weights sharing one budget, potentiating the winner's weight depresses the
+    others, and a lone repulsive hue's weight tends to `budget` (the others to 0), so RR needs
+    u_winner > phi_rr - budget. The sum runs left to right in NumPy and numba alike (np.sum's
+    pairwise order is not repeated by a loop), so both paths give the same bits.
+    """
+    total = 0.0
+    for k in range(w.shape[1]):
+        total += w[c, k]
+    if total > budget:
+        factor = budget / total
+        for k in range(w.shape[1]):
+            w[c, k] = w[c, k] * factor
+
+
+eq13_rr_budget_row_jit = jit_inline(eq13_rr_budget_row)
+
+
 def eq14_actuator_step(w: Value, eta: float, y: Value, x: Value) -> Value:
     """Eq. (14): w_ji(n+1) = w_ji + eta y_j x_i (1 - w_ji), y the teacher's activation of
     actuator neuron j, x the credited input i's output."""

@@ -33,6 +33,7 @@ from colornav.brain.wiring import (
     actuator_directions,
     column_centres,
     column_windows,
+    contact_neighbourhood,
     neighbourhood,
     sensor_angles_deg,
     sensor_to_column,
@@ -162,6 +163,7 @@ class Brain:
         self.column_angles: FloatArray = self._sensor_angles[self._centres]
         self.directions: FloatArray = actuator_directions(r, self.max_turn, p.directions)
         self._h = neighbourhood(n_neur)
+        self._hc = contact_neighbourhood(n_neur, p.contact_width)  # contact lessons' h (D47)
         self._mag = p.reflex_turn * self.max_turn
         self._acceptance_in_reasoning = p.ci_reasoning == "accepted"
         self._rr_inhibits = p.ar_rr == "rr_inhibits"
@@ -206,6 +208,7 @@ class Brain:
                 self.column_angles,
                 self._window_centre.astype(np.int64),
                 *cc.packed(p, self.max_turn),
+                self._hc,
             )
         )
         self._cbuf = cc.buffers(q, n_neur, m, r)
@@ -573,11 +576,11 @@ class Brain:
 
         u_before = self._pi_u[pi_cols].copy() if p.ablation != "none" else None
         pi_win = (cl.pi_learn if self._compiled else rep.pi_learn)(
-            self._pi_w, self._pi_u, self._pi_e, e_before, x_d, pi_cols, touch.pi_eta, self._h
-        )  # (8)-(10), at eta_PI (D46)
+            self._pi_w, self._pi_u, self._pi_e, e_before, x_d, pi_cols, touch.pi_eta, self._hc
+        )  # (8)-(10), at eta_PI (D46), with the contact lessons' neighbourhood (D47)
         if p.u_depression > 0.0:
             # Heterosynaptic depression: u falls for neurons far from the winner in the map.
-            far = 1.0 - self._h[pi_win]
+            far = 1.0 - self._hc[pi_win]
             self._pi_u[pi_cols] -= touch.pi_eta * p.u_depression * far * self._pi_u[pi_cols]
         if u_before is not None and p.ablation == "proximity_frozen":
             self._pi_u[pi_cols] = u_before  # ablation: (10) off
@@ -598,6 +601,11 @@ class Brain:
             assoc = self._ar_w if behaviour > 0 else self._rr_w
             assoc_learn = cl.association_learn if self._compiled else rep.association_learn
             assoc_learn(assoc, colour_cols, ci_win, touch.eta)  # (13)
+            if behaviour < 0 and p.rr_budget > 0.0:
+                # D48: a column's RR weights share one budget, so RR cannot saturate at 1.
+                scale = eq.eq13_rr_budget_row_jit if self._compiled else eq.eq13_rr_budget_row
+                for c in colour_cols[ci_win >= 0]:
+                    scale(self._rr_w, int(c), p.rr_budget)
 
         # (14): the innate repertoire imposes the activation y_j of the actuator neurons.
         if p.actuator_inputs == "after_learning":

@@ -233,6 +233,26 @@ class BrainParams(BaseModel):
         "too, towards target patterns (1: off, the paper's rule; 0: attraction never moves "
         "the map or u) (D46)",
     )
+    contact_width: float = Field(
+        1.0,
+        gt=0,
+        le=1,
+        description="lifelong extension, a narrow neighbourhood for contact lessons: PI "
+        "learning (9)-(10) at a contact (and u_depression's 1 - h) uses h_c(i, j) = "
+        "exp(-(i - j)^2 / (contact_width l)) instead of eq. (9)'s h, so the winner and its "
+        "close neighbours move towards the contact pattern while far prototypes keep covering "
+        "far views (1: off, the paper's h) (D47)",
+    )
+    rr_budget: float = Field(
+        0.0,
+        ge=0,
+        le=1000,
+        description="lifelong extension, heterosynaptic normalisation of eq. (13) for RR: after "
+        "a repulsive contact potentiates a column's RR weight, the column's RR weights are "
+        "scaled by one factor so that they sum to at most rr_budget (potentiating one "
+        "depresses the others; a lone repulsive hue's weight tends to rr_budget, so RR fires "
+        "only where u_winner > phi_rr - rr_budget) (0: off, the paper's eq. 13) (D48)",
+    )
     actuator_inputs: Literal["after_learning", "reasoning"] = Field(
         "after_learning",
         description="AR/RR outputs x_i used in eq. (14): recomputed after PI/CI/AR/RR learned "

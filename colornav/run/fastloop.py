@@ -185,11 +185,11 @@ def _run_quiet(
 ) -> tuple[Any, ...]:
     """`_loop` handing every contact iteration back (flags[3] false: a learning pass). The
     contact kernels' arrays are never read then, so empty arrays of their types stand in:
-    unboxing their 27 arrays on every call cost more than a short span runs."""
+    unboxing their 28 arrays on every call cost more than a short span runs."""
     f8, i8, b1 = np.float64, np.int64, np.bool_
     wiring = (
         np.empty(0, i8), np.empty(0, f8), np.empty(0, f8), np.empty(0, i8),
-        np.empty(0, f8), np.empty(0, i8),
+        np.empty(0, f8), np.empty(0, i8), np.empty((0, 0), f8),
     )  # fmt: skip
     buffers = (
         np.empty((0, 0), f8), np.empty((0, 0), f8), np.empty(0, b1), np.empty(0, i8),

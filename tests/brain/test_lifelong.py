@@ -1,5 +1,6 @@
 """Lifelong-learning extensions of the brain (issue 16): surprise-gated lessons, u depression,
-attraction that spares the PI map (attract_pi_rate, D46)."""
+attraction that spares the PI map (attract_pi_rate, D46), the contact lessons' narrow
+neighbourhood (contact_width, D47) and RR's budget (rr_budget, D48)."""
 
 from __future__ import annotations
 
@@ -186,3 +187,85 @@ def test_attract_pi_rate_zero_leaves_the_map_and_u_and_spares_repulsion() -> Non
 def test_attract_pi_rate_off_by_default_and_in_literal() -> None:
     assert BrainParams().attract_pi_rate == 1.0
     assert BrainParams(preset="literal").attract_pi_rate == 1.0
+
+
+def test_contact_width_hand_worked() -> None:
+    # D47: a repulsive contact at sensor 33 (the whole view a wall at distance 0.05) with
+    # contact_width s = 0.25, eta = 0.4, l = 12. PI (8)-(10) in the contact column uses
+    # h_c(i, j) = exp(-(j - i)^2 / (0.25 * 12)) = exp(-(j - i)^2 / 3): one neuron away
+    # exp(-1/3) = 0.7165, three away exp(-3) = 0.0498 (the paper's h: exp(-9/12) = 0.472).
+    # w_j' = w_j + 0.4 h_c (0.05 - w_j), u_j' = 0.5 + 0.4 h_c (1 - 0.5) e0 / 3, e0 = 0.06.
+    eta, s = 0.4, 0.25
+    kw = {"u0": 0.5, "eta": eta}
+    b = Brain(BrainParams(contact_width=s, **kw), N, MAX_TURN, np.random.default_rng(0))
+    before = Brain(BrainParams(**kw), N, MAX_TURN, np.random.default_rng(0))
+    b.step(*pressed(33), -1)
+    trace = b.last
+    assert trace is not None
+    col = trace.contact_column
+    x = np.full(b.params.window, 0.05)
+    w0 = before.pi_weights[col]
+    i = int(np.argmin(((w0 - x) ** 2).sum(axis=1)))
+    hrow = np.exp(-((np.arange(12) - i) ** 2) / 3.0)
+    j3 = i + 3 if i + 3 < 12 else i - 3
+    assert hrow[j3] == pytest.approx(0.0498, abs=1e-4)
+    g = eta * hrow
+    np.testing.assert_allclose(b.pi_weights[col], w0 + g[:, None] * (x - w0), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(b.pi_u[col], 0.5 + g * 0.5 * 0.06 / 3.0, rtol=0, atol=1e-15)
+    # the winner moves by eta as with the paper's h; a neuron 3 away by 0.4 * 0.0498 only
+    np.testing.assert_allclose(b.pi_weights[col, i], w0[i] + eta * (x - w0[i]), atol=1e-15)
+
+
+def test_contact_width_one_is_the_paper_neighbourhood() -> None:
+    from colornav.brain.wiring import contact_neighbourhood, neighbourhood
+
+    np.testing.assert_array_equal(contact_neighbourhood(12, 1.0), neighbourhood(12))
+    assert contact_neighbourhood(12, 0.25)[0, 1] == pytest.approx(np.exp(-1.0 / 3.0), abs=1e-15)
+
+
+def test_rr_budget_hand_worked() -> None:
+    # D48: one column's RR weights (0.5, 0.3, 0.2, 0, ...) with budget 0.6. A repulsive lesson
+    # on the first neuron at eta 0.4 (eq. 13): 0.5 + 0.4 (1 - 0.5) = 0.7; the sum is
+    # 0.7 + 0.3 + 0.2 = 1.2 > 0.6, so every weight is scaled by 0.6 / 1.2 = 0.5:
+    # (0.35, 0.15, 0.1, 0, ...): the row sums to the budget, and the potentiated weight's share
+    # rose (0.5 / 1.0 -> 0.35 / 0.6) while the others fell by half.
+    from colornav.brain import equations as eq
+
+    w = np.zeros((2, 12))
+    w[0, :3] = 0.5, 0.3, 0.2
+    w[1, :] = 0.01  # another column, within its budget: untouched
+    w[0, 0] = eq.eq13_association_step(w[0, 0], 0.4)
+    for scale in (eq.eq13_rr_budget_row, eq.eq13_rr_budget_row_jit):
+        v = w.copy()
+        scale(v, 0, 0.6)
+        scale(v, 1, 0.6)
+        np.testing.assert_allclose(v[0, :3], [0.35, 0.15, 0.1], rtol=0, atol=1e-15)
+        np.testing.assert_array_equal(v[0, 3:], 0.0)
+        assert v[0].sum() == pytest.approx(0.6, abs=1e-15)
+        np.testing.assert_array_equal(v[1], w[1])
+
+
+def test_rr_budget_in_a_repulsive_contact_and_not_in_an_attractive_one() -> None:
+    kw = {"u0": 0.5, "capture_input": "current"}
+    b = Brain(BrainParams(rr_budget=0.6, **kw), N, MAX_TURN, np.random.default_rng(3))
+    state = b.state_dict()
+    state["rr_w"] = np.full_like(state["rr_w"], 0.2)  # 12 x 0.2 = 2.4: over the budget
+    state["ar_w"] = np.full_like(state["ar_w"], 0.2)
+    b.load_state_dict(state)
+    b.step(*pressed(20), 1)  # attraction: AR learns, RR and its budget untouched
+    np.testing.assert_array_equal(b.state_dict()["rr_w"], 0.2)
+    assert b.state_dict()["ar_w"].sum(axis=1).max() > 2.4
+    b.step(*pressed(20), -1)
+    rr = b.state_dict()["rr_w"]
+    learnt = np.flatnonzero(np.abs(rr.sum(axis=1) - 2.4) > 1e-12)
+    assert learnt.size >= 1  # the contact column (and, colour_learning hue, its hue's columns)
+    np.testing.assert_allclose(rr[learnt].sum(axis=1), 0.6, rtol=0, atol=1e-12)
+    for c in learnt:  # the potentiated weight is the largest: 0.2 + 0.4 (1 - 0.2) = 0.52 scaled
+        k = int(np.argmax(rr[c]))
+        assert rr[c, k] == pytest.approx(0.52 * 0.6 / (0.52 + 11 * 0.2), abs=1e-12)
+
+
+def test_contact_width_and_rr_budget_off_by_default_and_in_literal() -> None:
+    for p in (BrainParams(), BrainParams(preset="literal")):
+        assert p.contact_width == 1.0
+        assert p.rr_budget == 0.0
