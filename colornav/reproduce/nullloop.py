@@ -114,33 +114,18 @@ def walk_all(
     world_args: tuple[Any, ...],
 ) -> tuple[float, float, float, int, bool, int]:
     """Every iteration of `turns` from `pose` and the world's contact state (sensor, touching
-    flag), quiet and contact ones alike: `World.step` is `kernels.turn_and_move` then
-    `arena.settle_jit` (as in `colornav.run.fastloop`'s spans), and the walk's turns do not
-    depend on what happens. `out` = (poses, moved, behaviour, events): an event row
-    (iteration, object, sensor, behaviour, collision, captured) per iteration that touched
-    something. Returns the pose, the contact state and the number of events."""
+    flag), quiet and contact ones alike: `World.step` is `arena.step_jit` (as in
+    `colornav.run.fastloop`'s spans), and the walk's turns do not depend on what happens. `out`
+    = (poses, moved, behaviour, events): an event row (iteration, object, sensor, behaviour,
+    collision, captured) per iteration that touched something. Returns the pose, the contact
+    state and the number of events."""
     x, y, heading = pose
     sensor, dirty = contact
-    poses, moved, behaviour, events = out
-    move_args, settle_args = world_args
     count = 0
     for t in range(turns.shape[0]):
-        mv, x, y, heading, win, touching, qx, qy = kernels.turn_and_move(
-            x, y, heading, turns[t], max_turn, near, move_args
+        x, y, heading, sensor, _, dirty, count = arena.step_jit(
+            t, (x, y, heading), turns[t], (dirty, count), max_turn, near, world_args, out
         )
-        obj, sensor, code, collision, captured, dirty = arena.settle_jit(
-            x, y, heading, win, touching, qx, qy, near, dirty, settle_args
-        )
-        if obj >= 0:
-            row = events[count]
-            row[0], row[1], row[2], row[3] = t, obj, sensor, code
-            row[4], row[5] = 1 if collision else 0, captured
-            count += 1
-        poses[t + 1, 0] = x
-        poses[t + 1, 1] = y
-        poses[t + 1, 2] = heading
-        moved[t] = mv
-        behaviour[t] = code
     return x, y, heading, sensor, dirty, count
 
 

@@ -1,11 +1,11 @@
 """Iterations back to back in one compiled call: sense -> brain -> turn -> move -> contacts.
 
-The paper's loop (`world.sense()`, `brain.step(...)`, `world.step(turn)`) needs no Python when
-the brain and the world have compiled kernels: `run_span` runs iterations in one numba call,
-made of the very kernels the step-by-step path calls (`kernels.sense`, `compiled_quiet.quiet_core`
-for a quiet iteration, `compiled_contact.decide` / `apply` for a contact iteration, `kernels.move`,
-`arena.settle_jit` for the contact resolution and capture) plus the turn clamp and the heading
-wrap of `World.step`, and records what a loop needs (poses, turns, moved distances, behaviours,
+The paper's loop (`world.sense()`, `brain.step(...)`, `world.step(turn)`) needs no Python when the
+brain and the world have compiled kernels: `run_span` runs iterations in one numba call, made of the
+very kernels the step-by-step path calls (`kernels.sense`, `compiled_quiet.quiet_core` for a quiet
+iteration, `compiled_contact.decide` / `apply` for a contact iteration, then `arena.step_jit`:
+`World.step`'s turn clamp, heading wrap and `kernels.move`, and `arena.settle_jit` for the contact
+resolution and capture), and records what a loop needs (poses, turns, moved distances, behaviours,
 the AR-active bits, every contact) into the caller's arrays. It hands back to Python:
 
 - before a contact iteration when the span runs quiet iterations only (`contacts` false: a
@@ -269,24 +269,12 @@ def _loop(
             if b.out[c] > 0.0:
                 a += bits[c]
         attract[t] = a
-        # world.step(turn): clamp, wrap, move (kernels.turn_and_move), then its contacts
-        mv, x, y, heading, win, count, qx, qy = kernels.turn_and_move(
-            x, y, heading, turn, max_turn, near, move_args
-        )
-        obj, sensor, innate, collision, captured, dirty = arena.settle_jit(
-            x, y, heading, win, count, qx, qy, near, dirty, settle_args
-        )
-        if obj >= 0:
-            row = events[n_events]
-            row[0], row[1], row[2], row[3] = t, obj, sensor, innate
-            row[4], row[5] = 1 if collision else 0, captured
-            n_events += 1
-        poses[t + 1, 0] = x
-        poses[t + 1, 1] = y
-        poses[t + 1, 2] = heading
+        # world.step(turn): clamp, wrap, move, then its contacts (arena.step_jit)
+        x, y, heading, sensor, innate, dirty, n_events = arena.step_jit(
+            t, (x, y, heading), turn, (dirty, n_events), max_turn, near,
+            (move_args, settle_args), (poses, moved_out, behaviour, events),
+        )  # fmt: skip
         turns[t] = turn
-        moved_out[t] = mv
-        behaviour[t] = innate
         t += 1
     return (
         t, status, x, y, heading, innate, sensor, dirty, n_events,

@@ -36,7 +36,7 @@ if TYPE_CHECKING:
 
 FloatArray = NDArray[np.float64]
 
-JIT_DEPENDS = ("colornav.world.sensors",)
+JIT_DEPENDS = ("colornav.world.sensors", "colornav.world.kernels")
 
 MAX_GRID_CELLS = 1 << 16
 """Upper bound on grid cells, so a huge arena with a short sensor range stays small in memory."""
@@ -493,3 +493,44 @@ def settle_jit(
         touching[obj] = False
         edge_active[obj_edges[obj] : obj_edges[obj + 1]] = False
     return obj, sensor, code, collision, captured, True
+
+
+@jit_inline
+def step_jit(
+    t: int,
+    pose: tuple[float, float, float],
+    turn: float,
+    state: tuple[bool, int],
+    max_turn: float,
+    near: NDArray[np.int64],
+    world_args: tuple[Any, ...],
+    out: tuple[Any, ...],
+) -> tuple[float, float, float, int, int, bool, int]:
+    """`World.step(turn)` as iteration `t` of a compiled loop (`colornav.run.fastloop`'s spans,
+    `colornav.reproduce.nullloop.walk_all`): `kernels.turn_and_move` then `settle_jit` from
+    `pose` (x, y, heading) and `state` = (touching flag, events written so far), with
+    `world_args` = (`World._move_args`, `World._settle_args`). Writes row t + 1 of `poses`,
+    `moved[t]`, `behaviour[t]` and, when the step touched something, an event row (iteration,
+    object, sensor, behaviour, collision, captured) of `out` = (poses, moved, behaviour,
+    events). Returns (x, y, heading, contact sensor, behaviour, touching flag, events)."""
+    x, y, heading = pose
+    dirty, n_events = state
+    move_args, settle_args = world_args
+    poses, moved, behaviour, events = out
+    mv, x, y, heading, win, count, qx, qy = kernels.turn_and_move(
+        x, y, heading, turn, max_turn, near, move_args
+    )
+    obj, sensor, code, collision, captured, dirty = settle_jit(
+        x, y, heading, win, count, qx, qy, near, dirty, settle_args
+    )
+    if obj >= 0:
+        row = events[n_events]
+        row[0], row[1], row[2], row[3] = t, obj, sensor, code
+        row[4], row[5] = 1 if collision else 0, captured
+        n_events += 1
+    poses[t + 1, 0] = x
+    poses[t + 1, 1] = y
+    poses[t + 1, 2] = heading
+    moved[t] = mv
+    behaviour[t] = code
+    return x, y, heading, sensor, code, dirty, n_events
