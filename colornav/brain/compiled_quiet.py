@@ -190,23 +190,93 @@ def quiet_groups(
     return QuietWiring(*wiring), QuietState(*state), QuietBuffers(*buf)
 
 
+class Kept(NamedTuple):
+    """Winners a compiled span keeps from one quiet iteration to the next (`kept_empty`),
+    valid while the weights they were found with do not move: a column's winner is a function
+    of its input window and its weights alone, so the same input finds the same winner. Empty
+    arrays: nothing kept (every search runs)."""
+
+    pi_far: IntArray  # (q,) PI winner (2) of an all-1.0 (nothing in range) window; -3: unknown
+    ci_x: FloatArray  # (q, m) the CI input ci_win was found for
+    ci_win: IntArray  # (q,) CI winner (4) of ci_x; -3: none kept
+
+
+NOT_KEPT = -3
+
+
+@jit_inline
+def kept_empty(q: int, m: int, keep: bool) -> Kept:
+    """A `Kept` for q columns of m sensors with nothing kept yet; zero-size when not `keep`."""
+    if not keep:
+        q = 0
+    return Kept(np.full(q, NOT_KEPT, np.int64), np.empty((q, m)), np.full(q, NOT_KEPT, np.int64))
+
+
+@jit_inline
+def forget(kept: Kept) -> None:
+    """Drop every kept winner (the weights may have moved: after a contact iteration)."""
+    kept.pi_far[:] = NOT_KEPT
+    kept.ci_win[:] = NOT_KEPT
+
+
+@jit_inline
+def _all_far(x: FloatArray, c: int) -> bool:
+    for k in range(x.shape[1]):
+        if x[c, k] != 1.0:
+            return False
+    return True
+
+
+@jit_inline
+def _same_input(x: FloatArray, kept: FloatArray, c: int) -> bool:
+    """Row c of x equals the kept row (==: a signed zero gives the same squared distances)."""
+    for k in range(x.shape[1]):
+        if x[c, k] != kept[c, k]:
+            return False
+    return True
+
+
 @jit_inline
 def reason_into(st: QuietState, fpar: FloatArray, use_accept: bool, b: QuietBuffers) -> bool:
     """`Brain._reason`'s (1)-(5) from b.x_d, b.x_h, b.silent: winners into b.pi_win / b.ci_win
     (-1: silent or none accepted), AR then RR outputs into b.out; False on a NaN distance."""
+    return reason_kept(st, fpar, use_accept, b, kept_empty(0, 0, False), False)
+
+
+@jit_inline
+def reason_kept(
+    st: QuietState, fpar: FloatArray, use_accept: bool, b: QuietBuffers, kept: Kept, pi_kept: bool
+) -> bool:
+    """`reason_into`, reusing the winners in `kept` (and keeping the new ones) when it is not
+    empty: the CI winner of an input seen last time, and, when `pi_kept` (no PI weight moves
+    between the calls), the PI winner of an all-1.0 window. The searches skipped would return
+    exactly the kept winners (tests/brain/test_compiled_quiet.py, tests/run/test_eval_spans.py)."""
     q = st.pi_w.shape[0]
-    if use_accept:
-        for c in range(q):
-            for j in range(st.ci_w.shape[1]):
-                b.thresh[c, j] = st.ci_m[c, j] * st.ci_m[c, j]
+    keep = kept.ci_win.shape[0] > 0
+    pi_kept = pi_kept and keep
     alpha, phi_ar, phi_rr = fpar[F_ALPHA], fpar[F_PHI_AR], fpar[F_PHI_RR]
     for c in range(q):
-        pw = eq.eq2_eq4_winner_jit(st.pi_w, b.x_d, c, b.thresh, False)  # (2)
+        far = pi_kept and _all_far(b.x_d, c)
+        pw = kept.pi_far[c] if far else NOT_KEPT
+        if pw == NOT_KEPT:
+            pw = eq.eq2_eq4_winner_jit(st.pi_w, b.x_d, c, b.thresh, False)  # (2)
+            if far and pw >= 0:
+                kept.pi_far[c] = pw
         # A silent column has no CI winner whatever its distances, NaN included (the reference's
         # eq4_ci_winners overwrites them with -1): its CI search is skipped, the same bits.
         cw = -1
         if not b.silent[c]:
-            cw = eq.eq2_eq4_winner_jit(st.ci_w, b.x_h, c, b.thresh, use_accept)  # (4)
+            cw = NOT_KEPT
+            if keep and kept.ci_win[c] != NOT_KEPT and _same_input(b.x_h, kept.ci_x, c):
+                cw = kept.ci_win[c]
+            if cw == NOT_KEPT:
+                if use_accept:  # the squared acceptance radii of this column's search
+                    for j in range(st.ci_w.shape[1]):
+                        b.thresh[c, j] = st.ci_m[c, j] * st.ci_m[c, j]
+                cw = eq.eq2_eq4_winner_jit(st.ci_w, b.x_h, c, b.thresh, use_accept)  # (4)
+                if keep and cw != -2:
+                    kept.ci_x[c, :] = b.x_h[c, :]
+                    kept.ci_win[c] = cw
         if pw == -2 or cw == -2:
             return False
         b.pi_win[c] = pw
@@ -288,8 +358,10 @@ def quiet_core(
     wr: QuietWiring,
     st: QuietState,
     b: QuietBuffers,
+    kept: Kept,
 ) -> float:
-    """`Brain.step` for innate == 0; the turn, or NaN (nothing changed) to let NumPy decide."""
+    """`Brain.step` for innate == 0; the turn, or NaN (nothing changed) to let NumPy decide.
+    `kept`: winners kept by the iterations before (`reason_kept`; `kept_empty`: none)."""
     if not compiled.all_finite(distance, hue, contact):
         return np.nan  # the reference step raises its error
     fpar, ipar = wr.fpar, wr.ipar
@@ -304,7 +376,8 @@ def quiet_core(
         b.x_h,
         b.silent,
     )
-    if not reason_into(st, fpar, ipar[I_ACCEPT] != 0, b):  # (1)-(5)
+    # (1)-(5); no PI weight moves between two quiet iterations without the map step (9)
+    if not reason_kept(st, fpar, ipar[I_ACCEPT] != 0, b, kept, ipar[I_MAP] == 0):
         return np.nan  # a NaN distance: the reference reasoning decides this iteration
     q = st.pi_w.shape[0]
     if ipar[I_AR_FLAT] != 0:
@@ -344,4 +417,4 @@ def quiet_step(
     """One quiet iteration (see `quiet_core`); `wiring`, `state` and `buf` are
     `Brain.quiet_args(learn)`: `QuietWiring`, `QuietState` and `QuietBuffers` as plain tuples."""
     wr, st, b = quiet_groups(wiring, state, buf)
-    return quiet_core(distance, hue, contact, wr, st, b)
+    return quiet_core(distance, hue, contact, wr, st, b, kept_empty(0, 0, False))

@@ -232,6 +232,8 @@ def _loop(
     wr, st, b = cq.quiet_groups(quiet[0], quiet[1], quiet[2])
     cw, cb = cc.contact_groups(cwiring, cbuf)
     q = st.pi_w.shape[0]
+    # winners kept from one quiet iteration to the next, dropped after a contact iteration
+    kept = cq.kept_empty(q, wr.windows.shape[1], True)
     turn, column, n_events, status = learned, -1, 0, END
     while t < stop:
         if innate != 0 and not inside:
@@ -242,7 +244,7 @@ def _loop(
         kernels.sense(x, y, math.cos(hr), math.sin(hr), sensor, distance, hue, contact, *sense_args)
         if innate == 0:
             # brain.step(..., innate=0)
-            tq = cq.quiet_core(distance, hue, contact, wr, st, b)
+            tq = cq.quiet_core(distance, hue, contact, wr, st, b, kept)
             if tq != tq:
                 status = BRAIN
                 break
@@ -263,6 +265,7 @@ def _loop(
                 break
             since, run, column = io[cc.O_SINCE], io[cc.O_RUN], io[cc.O_COLUMN]
             held, turn, learned = fo[cc.O_REFLEX_DIR], fo[cc.O_TURN], fo[cc.O_LEARNED_TURN]
+            cq.forget(kept)
         steps += 1
         a = np.int64(0)
         for c in range(q):

@@ -182,3 +182,75 @@ def test_a_copied_or_pickled_brain_keeps_its_last_trace() -> None:
         assert got is not None
         for field in want.__dataclass_fields__:
             assert np.array_equal(getattr(got, field), getattr(want, field)), field
+
+
+def _kept_walk() -> Any:
+    """A compiled loop of quiet iterations sharing one `Kept` (as fastloop's spans do), the
+    winners of each iteration into rows of pi and ci; `forget_at` drops what is kept before
+    that iteration. Returns the kept winners as they were just before."""
+    from numba import njit
+
+    from colornav.jit import _compile_module
+
+    _compile_module(cq.__name__)  # the module's kernels as numba dispatchers, for njit to call
+
+    @njit(cache=False)
+    def walk(d, h, c, wiring, state, buf, pi, ci, forget_at):  # type: ignore[no-untyped-def]
+        wr, st, b = cq.quiet_groups(wiring, state, buf)
+        kept = cq.kept_empty(st.pi_w.shape[0], wr.windows.shape[1], True)
+        before = kept.pi_far.copy(), kept.ci_win.copy()
+        for t in range(d.shape[0]):
+            if t == forget_at:
+                before = kept.pi_far.copy(), kept.ci_win.copy()
+                cq.forget(kept)
+            cq.quiet_core(d[t], h[t], c, wr, st, b, kept)
+            pi[t, :] = b.pi_win
+            ci[t, :] = b.ci_win
+        return before
+
+    return walk
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        {},
+        {"ci_reasoning": "accepted", "ci_silent": "window_empty"},
+        {"ci_silent": "centre_empty", "no_hue_value": 0.0},
+    ],
+)
+def test_winners_kept_between_quiet_iterations_are_the_searched_ones(
+    overrides: dict[str, Any],
+) -> None:
+    """With learning off a span keeps each column's CI winner for the input it was found for and
+    the PI winner of an all-far window: iterations that repeat a window (the same hues at other
+    distances, nothing in range, one column changed at a time) get the reference's winners,
+    iteration by iteration, and the kept ones are really reused."""
+    fast, ref = _brains(BrainParams(**overrides), 5)
+    base_d, base_h, contact = _observation(5)
+    rows_d, rows_h = [], []
+    rng = np.random.default_rng(6)
+    for t in range(12):
+        d, h = base_d.copy(), base_h.copy()
+        if t % 3 == 1:  # the same hues, other distances: only the CI inputs repeat
+            seen = d < 1.0
+            d[seen] = rng.random(int(seen.sum())) * 0.99
+        if t % 4 == 2:  # one column's window changes hue
+            w = fast.column_windows[t]
+            d[w], h[w] = 0.5, 0.75
+        if t in (7, 8):  # nothing in range anywhere
+            d[:], h[:] = 1.0, -1.0
+        rows_d.append(d)
+        rows_h.append(h)
+    d_all, h_all = np.array(rows_d), np.array(rows_h)
+    pi = np.empty((12, 25), dtype=np.int64)
+    ci = np.empty((12, 25), dtype=np.int64)
+    probe = copy.deepcopy(fast)
+    pi_far, ci_kept = _kept_walk()(d_all, h_all, contact, *probe.quiet_args(False), pi, ci, 10)
+    assert (pi_far >= 0).any() and (ci_kept >= -1).any()  # something was kept
+    for t in range(12):
+        ref.step(d_all[t], h_all[t], contact, 0, learn=False)
+        got = ref.last
+        assert got is not None
+        assert np.array_equal(pi[t], got.pi_winner), t
+        assert np.array_equal(ci[t], got.ci_winner), t
