@@ -29,14 +29,20 @@ import numpy as np
 from numpy.typing import NDArray
 
 from colornav.brain import compiled
+from colornav.brain import compiled_kept as ck
 from colornav.brain import equations as eq
+from colornav.brain.compiled_kept import NOT_KEPT, Kept
 from colornav.brain.params import BrainParams
 from colornav.jit import jit, jit_inline
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
-JIT_DEPENDS = ("colornav.brain.equations", "colornav.brain.compiled")
+JIT_DEPENDS = (
+    "colornav.brain.equations",
+    "colornav.brain.compiled",
+    "colornav.brain.compiled_kept",
+)
 
 QUIET_OPTIONS: dict[str, tuple[Any, ...] | None] = {
     # field -> the values the kernel implements (None: every value; numbers and sizes)
@@ -190,57 +196,11 @@ def quiet_groups(
     return QuietWiring(*wiring), QuietState(*state), QuietBuffers(*buf)
 
 
-class Kept(NamedTuple):
-    """Winners a compiled span keeps from one quiet iteration to the next (`kept_empty`),
-    valid while the weights they were found with do not move: a column's winner is a function
-    of its input window and its weights alone, so the same input finds the same winner. Empty
-    arrays: nothing kept (every search runs)."""
-
-    pi_far: IntArray  # (q,) PI winner (2) of an all-1.0 (nothing in range) window; -3: unknown
-    ci_x: FloatArray  # (q, m) the CI input ci_win was found for
-    ci_win: IntArray  # (q,) CI winner (4) of ci_x; -3: none kept
-
-
-NOT_KEPT = -3
-
-
-@jit_inline
-def kept_empty(q: int, m: int, keep: bool) -> Kept:
-    """A `Kept` for q columns of m sensors with nothing kept yet; zero-size when not `keep`."""
-    if not keep:
-        q = 0
-    return Kept(np.full(q, NOT_KEPT, np.int64), np.empty((q, m)), np.full(q, NOT_KEPT, np.int64))
-
-
-@jit_inline
-def forget(kept: Kept) -> None:
-    """Drop every kept winner (the weights may have moved: after a contact iteration)."""
-    kept.pi_far[:] = NOT_KEPT
-    kept.ci_win[:] = NOT_KEPT
-
-
-@jit_inline
-def _all_far(x: FloatArray, c: int) -> bool:
-    for k in range(x.shape[1]):
-        if x[c, k] != 1.0:
-            return False
-    return True
-
-
-@jit_inline
-def _same_input(x: FloatArray, kept: FloatArray, c: int) -> bool:
-    """Row c of x equals the kept row (==: a signed zero gives the same squared distances)."""
-    for k in range(x.shape[1]):
-        if x[c, k] != kept[c, k]:
-            return False
-    return True
-
-
 @jit_inline
 def reason_into(st: QuietState, fpar: FloatArray, use_accept: bool, b: QuietBuffers) -> bool:
     """`Brain._reason`'s (1)-(5) from b.x_d, b.x_h, b.silent: winners into b.pi_win / b.ci_win
     (-1: silent or none accepted), AR then RR outputs into b.out; False on a NaN distance."""
-    return reason_kept(st, fpar, use_accept, b, kept_empty(0, 0, False), False)
+    return reason_kept(st, fpar, use_accept, b, ck.kept_empty(0, 0, False), False)
 
 
 @jit_inline
@@ -249,43 +209,58 @@ def reason_kept(
 ) -> bool:
     """`reason_into`, reusing the winners in `kept` (and keeping the new ones) when it is not
     empty: the CI winner of an input seen last time, and, when `pi_kept` (no PI weight moves
-    between the calls), the PI winner of an all-1.0 window. The searches skipped would return
-    exactly the kept winners (tests/brain/test_compiled_quiet.py, tests/run/test_eval_spans.py)."""
-    q = st.pi_w.shape[0]
-    keep = kept.ci_win.shape[0] > 0
+    between the calls), the PI winner of an all-1.0 window or of an input close enough to the
+    one last searched (`compiled_kept.reach_sq`). The searches skipped would return exactly
+    the kept winners (tests/brain/test_compiled_kept.py, tests/brain/test_compiled_quiet.py,
+    tests/run/test_eval_spans.py)."""
+    # The arrays once, outside the column loop: each field read of a NamedTuple of arrays
+    # costs numba a reference count increment and decrement, every time it is read.
+    pi_w, ci_w, ci_m, pi_u, ar_w, rr_w = st.pi_w, st.ci_w, st.ci_m, st.pi_u, st.ar_w, st.rr_w
+    x_d, x_h, silent, thresh, out = b.x_d, b.x_h, b.silent, b.thresh, b.out
+    far_win, pi_x, pi_win, pi_reach, ci_x, ci_win = kept
+    q = pi_w.shape[0]
+    keep = ci_win.shape[0] > 0
     pi_kept = pi_kept and keep
     alpha, phi_ar, phi_rr = fpar[F_ALPHA], fpar[F_PHI_AR], fpar[F_PHI_RR]
     for c in range(q):
-        far = pi_kept and _all_far(b.x_d, c)
-        pw = kept.pi_far[c] if far else NOT_KEPT
-        if pw == NOT_KEPT:
-            pw = eq.eq2_eq4_winner_jit(st.pi_w, b.x_d, c, b.thresh, False)  # (2)
-            if far and pw >= 0:
-                kept.pi_far[c] = pw
+        if not pi_kept:
+            pw = eq.eq2_eq4_winner_jit(pi_w, x_d, c, thresh, False)  # (2)
+        elif far_win[c] != NOT_KEPT and ck.all_far(x_d, c):
+            pw = far_win[c]
+        elif pi_win[c] >= 0 and ck.moved_sq(x_d, pi_x, c) < pi_reach[c]:
+            pw = pi_win[c]
+        else:
+            pw, best, second = ck.pi_search(pi_w, x_d, c)  # (2), as eq2_eq4_winner_jit
+            if pw >= 0:  # kept: this search's input, winner and how far the input may move
+                pi_x[c, :] = x_d[c, :]
+                pi_win[c] = pw
+                pi_reach[c] = ck.reach_sq(best, second)
+                if ck.all_far(x_d, c):
+                    far_win[c] = pw
         # A silent column has no CI winner whatever its distances, NaN included (the reference's
         # eq4_ci_winners overwrites them with -1): its CI search is skipped, the same bits.
         cw = -1
-        if not b.silent[c]:
+        if not silent[c]:
             cw = NOT_KEPT
-            if keep and kept.ci_win[c] != NOT_KEPT and _same_input(b.x_h, kept.ci_x, c):
-                cw = kept.ci_win[c]
+            if keep and ci_win[c] != NOT_KEPT and ck.same_input(x_h, ci_x, c):
+                cw = ci_win[c]
             if cw == NOT_KEPT:
                 if use_accept:  # the squared acceptance radii of this column's search
-                    for j in range(st.ci_w.shape[1]):
-                        b.thresh[c, j] = st.ci_m[c, j] * st.ci_m[c, j]
-                cw = eq.eq2_eq4_winner_jit(st.ci_w, b.x_h, c, b.thresh, use_accept)  # (4)
+                    for j in range(ci_w.shape[1]):
+                        thresh[c, j] = ci_m[c, j] * ci_m[c, j]
+                cw = eq.eq2_eq4_winner_jit(ci_w, x_h, c, thresh, use_accept)  # (4)
                 if keep and cw != -2:
-                    kept.ci_x[c, :] = b.x_h[c, :]
-                    kept.ci_win[c] = cw
+                    ci_x[c, :] = x_h[c, :]
+                    ci_win[c] = cw
         if pw == -2 or cw == -2:
             return False
         b.pi_win[c] = pw
         b.ci_win[c] = cw
-        u = st.pi_u[c, pw]  # (1): the winner's output
-        s_ar = eq.eq5_association_sum_jit(u, st.ar_w, c, cw)
-        s_rr = eq.eq5_association_sum_jit(u, st.rr_w, c, cw)
-        b.out[c] = eq.eq5_association_output_jit(s_ar, alpha, phi_ar)
-        b.out[q + c] = eq.eq5_association_output_jit(s_rr, alpha, phi_rr)
+        u = pi_u[c, pw]  # (1): the winner's output
+        s_ar = eq.eq5_association_sum_jit(u, ar_w, c, cw)
+        s_rr = eq.eq5_association_sum_jit(u, rr_w, c, cw)
+        out[c] = eq.eq5_association_output_jit(s_ar, alpha, phi_ar)
+        out[q + c] = eq.eq5_association_output_jit(s_rr, alpha, phi_rr)
     return True
 
 
@@ -417,4 +392,4 @@ def quiet_step(
     """One quiet iteration (see `quiet_core`); `wiring`, `state` and `buf` are
     `Brain.quiet_args(learn)`: `QuietWiring`, `QuietState` and `QuietBuffers` as plain tuples."""
     wr, st, b = quiet_groups(wiring, state, buf)
-    return quiet_core(distance, hue, contact, wr, st, b, kept_empty(0, 0, False))
+    return quiet_core(distance, hue, contact, wr, st, b, ck.kept_empty(0, 0, False))

@@ -32,6 +32,7 @@ from numpy.typing import NDArray
 
 from colornav.brain import Brain
 from colornav.brain import compiled_contact as cc
+from colornav.brain import compiled_kept as ck
 from colornav.brain import compiled_quiet as cq
 from colornav.jit import jit, jit_inline
 from colornav.world import arena, kernels
@@ -42,6 +43,7 @@ JIT_DEPENDS = (
     "colornav.world.arena",
     "colornav.brain.compiled_quiet",
     "colornav.brain.compiled_contact",
+    "colornav.brain.compiled_kept",
 )
 
 FloatArray = NDArray[np.float64]
@@ -233,7 +235,7 @@ def _loop(
     cw, cb = cc.contact_groups(cwiring, cbuf)
     q = st.pi_w.shape[0]
     # winners kept from one quiet iteration to the next, dropped after a contact iteration
-    kept = cq.kept_empty(q, wr.windows.shape[1], True)
+    kept = ck.kept_empty(q, wr.windows.shape[1], True)
     turn, column, n_events, status = learned, -1, 0, END
     while t < stop:
         if innate != 0 and not inside:
@@ -265,7 +267,7 @@ def _loop(
                 break
             since, run, column = io[cc.O_SINCE], io[cc.O_RUN], io[cc.O_COLUMN]
             held, turn, learned = fo[cc.O_REFLEX_DIR], fo[cc.O_TURN], fo[cc.O_LEARNED_TURN]
-            cq.forget(kept)
+            ck.forget(kept)
         steps += 1
         a = np.int64(0)
         for c in range(q):

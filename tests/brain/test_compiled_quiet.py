@@ -17,6 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from colornav.brain import Brain, BrainParams
+from colornav.brain import compiled_kept as ck
 from colornav.brain import compiled_quiet as cq
 from colornav.brain import equations as eq
 from colornav.jit import ENV_VAR, HAVE_NUMBA
@@ -197,12 +198,12 @@ def _kept_walk() -> Any:
     @njit(cache=False)
     def walk(d, h, c, wiring, state, buf, pi, ci, forget_at):  # type: ignore[no-untyped-def]
         wr, st, b = cq.quiet_groups(wiring, state, buf)
-        kept = cq.kept_empty(st.pi_w.shape[0], wr.windows.shape[1], True)
-        before = kept.pi_far.copy(), kept.ci_win.copy()
+        kept = ck.kept_empty(st.pi_w.shape[0], wr.windows.shape[1], True)
+        before = kept.far_win.copy(), kept.ci_win.copy()
         for t in range(d.shape[0]):
             if t == forget_at:
-                before = kept.pi_far.copy(), kept.ci_win.copy()
-                cq.forget(kept)
+                before = kept.far_win.copy(), kept.ci_win.copy()
+                ck.forget(kept)
             cq.quiet_core(d[t], h[t], c, wr, st, b, kept)
             pi[t, :] = b.pi_win
             ci[t, :] = b.ci_win
