@@ -29,14 +29,20 @@ import numpy as np
 from numpy.typing import NDArray
 
 from colornav.brain import compiled
+from colornav.brain import compiled_kept as ck
 from colornav.brain import equations as eq
+from colornav.brain.compiled_kept import NOT_KEPT, Kept
 from colornav.brain.params import BrainParams
 from colornav.jit import jit, jit_inline
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
-JIT_DEPENDS = ("colornav.brain.equations", "colornav.brain.compiled")
+JIT_DEPENDS = (
+    "colornav.brain.equations",
+    "colornav.brain.compiled",
+    "colornav.brain.compiled_kept",
+)
 
 QUIET_OPTIONS: dict[str, tuple[Any, ...] | None] = {
     # field -> the values the kernel implements (None: every value; numbers and sizes)
@@ -196,28 +202,67 @@ def quiet_groups(
 def reason_into(st: QuietState, fpar: FloatArray, use_accept: bool, b: QuietBuffers) -> bool:
     """`Brain._reason`'s (1)-(5) from b.x_d, b.x_h, b.silent: winners into b.pi_win / b.ci_win
     (-1: silent or none accepted), AR then RR outputs into b.out; False on a NaN distance."""
-    q = st.pi_w.shape[0]
-    if use_accept:
-        for c in range(q):
-            for j in range(st.ci_w.shape[1]):
-                b.thresh[c, j] = st.ci_m[c, j] * st.ci_m[c, j]
+    return reason_kept(st, fpar, use_accept, b, ck.kept_empty(0, 0, False), False)
+
+
+@jit_inline
+def reason_kept(
+    st: QuietState, fpar: FloatArray, use_accept: bool, b: QuietBuffers, kept: Kept, pi_kept: bool
+) -> bool:
+    """`reason_into`, reusing the winners in `kept` (and keeping the new ones) when it is not
+    empty: the CI winner of an input seen last time, and, when `pi_kept` (no PI weight moves
+    between the calls), the PI winner of an all-1.0 window or of an input close enough to the
+    one last searched (`compiled_kept.reach_sq`). The searches skipped would return exactly
+    the kept winners (tests/brain/test_compiled_kept.py, tests/brain/test_compiled_quiet.py,
+    tests/run/test_eval_spans.py)."""
+    # The arrays once, outside the column loop: each field read of a NamedTuple of arrays
+    # costs numba a reference count increment and decrement, every time it is read.
+    pi_w, ci_w, ci_m, pi_u, ar_w, rr_w = st.pi_w, st.ci_w, st.ci_m, st.pi_u, st.ar_w, st.rr_w
+    x_d, x_h, silent, thresh, out = b.x_d, b.x_h, b.silent, b.thresh, b.out
+    far_win, pi_x, pi_win, pi_reach, ci_x, ci_win = kept
+    q = pi_w.shape[0]
+    keep = ci_win.shape[0] > 0
+    pi_kept = pi_kept and keep
     alpha, phi_ar, phi_rr = fpar[F_ALPHA], fpar[F_PHI_AR], fpar[F_PHI_RR]
     for c in range(q):
-        pw = eq.eq2_eq4_winner_jit(st.pi_w, b.x_d, c, b.thresh, False)  # (2)
+        if not pi_kept:
+            pw = eq.eq2_eq4_winner_jit(pi_w, x_d, c, thresh, False)  # (2)
+        elif far_win[c] != NOT_KEPT and ck.all_far(x_d, c):
+            pw = far_win[c]
+        elif pi_win[c] >= 0 and ck.moved_sq(x_d, pi_x, c) < pi_reach[c]:
+            pw = pi_win[c]
+        else:
+            pw, best, second = ck.pi_search(pi_w, x_d, c)  # (2), as eq2_eq4_winner_jit
+            if pw >= 0:  # kept: this search's input, winner and how far the input may move
+                pi_x[c, :] = x_d[c, :]
+                pi_win[c] = pw
+                pi_reach[c] = ck.reach_sq(best, second)
+                if ck.all_far(x_d, c):
+                    far_win[c] = pw
         # A silent column has no CI winner whatever its distances, NaN included (the reference's
         # eq4_ci_winners overwrites them with -1): its CI search is skipped, the same bits.
         cw = -1
-        if not b.silent[c]:
-            cw = eq.eq2_eq4_winner_jit(st.ci_w, b.x_h, c, b.thresh, use_accept)  # (4)
+        if not silent[c]:
+            cw = NOT_KEPT
+            if keep and ci_win[c] != NOT_KEPT and ck.same_input(x_h, ci_x, c):
+                cw = ci_win[c]
+            if cw == NOT_KEPT:
+                if use_accept:  # the squared acceptance radii of this column's search
+                    for j in range(ci_w.shape[1]):
+                        thresh[c, j] = ci_m[c, j] * ci_m[c, j]
+                cw = eq.eq2_eq4_winner_jit(ci_w, x_h, c, thresh, use_accept)  # (4)
+                if keep and cw != -2:
+                    ci_x[c, :] = x_h[c, :]
+                    ci_win[c] = cw
         if pw == -2 or cw == -2:
             return False
         b.pi_win[c] = pw
         b.ci_win[c] = cw
-        u = st.pi_u[c, pw]  # (1): the winner's output
-        s_ar = eq.eq5_association_sum_jit(u, st.ar_w, c, cw)
-        s_rr = eq.eq5_association_sum_jit(u, st.rr_w, c, cw)
-        b.out[c] = eq.eq5_association_output_jit(s_ar, alpha, phi_ar)
-        b.out[q + c] = eq.eq5_association_output_jit(s_rr, alpha, phi_rr)
+        u = pi_u[c, pw]  # (1): the winner's output
+        s_ar = eq.eq5_association_sum_jit(u, ar_w, c, cw)
+        s_rr = eq.eq5_association_sum_jit(u, rr_w, c, cw)
+        out[c] = eq.eq5_association_output_jit(s_ar, alpha, phi_ar)
+        out[q + c] = eq.eq5_association_output_jit(s_rr, alpha, phi_rr)
     return True
 
 
@@ -290,8 +335,10 @@ def quiet_core(
     wr: QuietWiring,
     st: QuietState,
     b: QuietBuffers,
+    kept: Kept,
 ) -> float:
-    """`Brain.step` for innate == 0; the turn, or NaN (nothing changed) to let NumPy decide."""
+    """`Brain.step` for innate == 0; the turn, or NaN (nothing changed) to let NumPy decide.
+    `kept`: winners kept by the iterations before (`reason_kept`; `kept_empty`: none)."""
     if not compiled.all_finite(distance, hue, contact):
         return np.nan  # the reference step raises its error
     fpar, ipar = wr.fpar, wr.ipar
@@ -306,7 +353,8 @@ def quiet_core(
         b.x_h,
         b.silent,
     )
-    if not reason_into(st, fpar, ipar[I_ACCEPT] != 0, b):  # (1)-(5)
+    # (1)-(5); no PI weight moves between two quiet iterations without the map step (9)
+    if not reason_kept(st, fpar, ipar[I_ACCEPT] != 0, b, kept, ipar[I_MAP] == 0):
         return np.nan  # a NaN distance: the reference reasoning decides this iteration
     q = st.pi_w.shape[0]
     if ipar[I_AR_FLAT] != 0:
@@ -346,4 +394,4 @@ def quiet_step(
     """One quiet iteration (see `quiet_core`); `wiring`, `state` and `buf` are
     `Brain.quiet_args(learn)`: `QuietWiring`, `QuietState` and `QuietBuffers` as plain tuples."""
     wr, st, b = quiet_groups(wiring, state, buf)
-    return quiet_core(distance, hue, contact, wr, st, b)
+    return quiet_core(distance, hue, contact, wr, st, b, ck.kept_empty(0, 0, False))
