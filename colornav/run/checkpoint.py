@@ -15,6 +15,8 @@ size or version mismatches with a one-line CheckpointError.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -78,6 +80,10 @@ class _RunState(_Strict):
     checkpoint_every: int = Field(ge=0)
     window_size: int = Field(ge=1)
     rng: dict[str, dict[str, Any]]
+    # Any 128-bit number is a valid PCG64 state and any count below the iterations a valid
+    # tally, so an edited one cannot be told from a real one by its value: the digest of those
+    # parts catches it (absent in checkpoints written before it).
+    digest: str | None = None
     logs: dict[str, tuple[Count, Count]]  # (bytes, rows) of metrics.csv and events.csv
     trajectory_bytes: int | None = Field(ge=0)
     window: _TallyState
@@ -86,6 +92,16 @@ class _RunState(_Strict):
     # has no class columns, rundir.metrics_columns).
     window_classes: dict[str, _ClassState] | None = None
     pass_classes: dict[str, _ClassState] | None = None
+
+
+DIGESTED = ("rng", "window", "pass", "window_classes", "pass_classes")
+
+
+def state_digest(state: dict[str, Any]) -> str:
+    """run/state_json's `digest`: sha256 of the parts no plausibility check can judge (the
+    random generators' states and the tallies), as canonical JSON."""
+    part = {k: state.get(k) for k in DIGESTED}
+    return hashlib.sha256(json.dumps(part, sort_keys=True).encode()).hexdigest()
 
 
 def _state_problem(text: str, scenario: Scenario) -> str | None:
@@ -100,6 +116,8 @@ def _state_problem(text: str, scenario: Scenario) -> str | None:
         return f"{where}: {err['msg']}"
     if set(st.rng) != {"brain", "world"} or set(st.logs) != {"metrics", "events"}:
         return "rng / logs: wrong keys"
+    if st.digest is not None and st.digest != state_digest(json.loads(text)):
+        return "digest: the random generators' states or the tallies do not match it"
     c, stages = st.cursor, scenario.curriculum
     if c.finished:
         return None if c.stage_index == len(stages) else "cursor: finished before the last stage"

@@ -22,6 +22,7 @@ from colornav.run.checkpoint import (
     newest_checkpoint,
     read_checkpoint,
     run_arrays,
+    state_digest,
     world_state,
     write_checkpoint,
 )
@@ -198,6 +199,7 @@ class Run:
             "window_classes": self.window.class_state(),
             "pass_classes": self.pass_tally.class_state(),
         }
+        state["digest"] = state_digest(state)
         arrays: dict[str, np.ndarray] = {
             "run/format": np.array(FORMAT),
             "run/scenario_yaml": np.array(self.scenario_yaml),

@@ -210,6 +210,13 @@ DAMAGE: dict[str, Callable[..., None]] = {
     "state-without-logs": lambda p: _state(p, lambda s: s.pop("logs")),
     "state-cursor-past-end": lambda p: _state(p, lambda s: s["cursor"].update(stage_index=9)),
     "state-bad-rng": lambda p: _state(p, lambda s: s["rng"]["brain"].update(state="garbage")),
+    # a valid PCG64 state or count, only not this run's: only the digest tells (the tamper
+    # fuzzer's finds)
+    "state-rng-replaced": lambda p: _state(
+        p, lambda s: s["rng"]["brain"]["state"].update(inc=10**30)
+    ),
+    "state-tally-raised": lambda p: _state(p, lambda s: s["pass"].update(collisions=10**30)),
+    "state-digest": lambda p: _state(p, lambda s: s.update(digest="0" * 64)),
     "state-logs-too-long": lambda p: _state(
         p, lambda s: s["logs"]["metrics"].__setitem__(0, 10**9)
     ),
