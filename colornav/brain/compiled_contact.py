@@ -14,7 +14,9 @@ tests (`compiled`, `compiled_quiet`, `compiled_learn`'s rules, `equations`' `_ji
 3. `apply`: the CI winners (11), then every change, in `Brain.step`'s order: activity (3), PI
    learning (9)-(10) in the contact neighbourhood (contact_width) with u_depression and the
    proximity ablations, CI (12), AR or RR (13) with RR's budget (rr_budget), the teacher and
-   the actuator (14), the map step (9) at pi_map_rate, the kept observation.
+   the actuator (14), the map step (9) at pi_map_rate, the kept observation, and the contact
+   column's count of contacts (consolidation_contacts, D49: `ContactWiring.experience`, the
+   one wiring array that changes; `decide` reads the experience m before this contact).
 
 Whatever the kernels cannot decide exactly makes them return FALLBACK *before any state
 changes*, and the Brain runs the NumPy step for that iteration: a non-finite input, a contact
@@ -22,9 +24,9 @@ flag missing, a near-tie of (8), a NaN of (11), a head-on repulsive contact of a
 more than 2 * PAIRWISE_BLOCK + 1 sensors (`innate.clearance_side`'s NumPy means, which
 `clearance_side_jit` repeats in NumPy's summation order up to that size). Options:
 `contact_supported` (every quiet option, and CONTACT_OPTIONS for the fields that act only on
-contacts, including surprise_turn, u_depression and attract_pi_rate); teacher "bump",
-actuator_budget > 0 and ci_acceptance_distance "after" keep the NumPy step (np.exp, np.sum:
-CPU-dependent rounding).
+contacts, including surprise_turn, u_depression, attract_pi_rate and consolidation_contacts);
+teacher "bump", actuator_budget > 0 and ci_acceptance_distance "after" keep the NumPy step
+(np.exp, np.sum: CPU-dependent rounding).
 """
 
 from __future__ import annotations
@@ -79,6 +81,8 @@ CONTACT_OPTIONS: dict[str, tuple[Any, ...] | None] = {
     "attract_pi_rate": None,
     "contact_width": None,
     "rr_budget": None,
+    "consolidation_contacts": None,
+    "consolidation_scope": None,
 }
 CREDIT = {"all_active": 0, "contact": 1, "learning": 2, "near": 3}
 PI_MODES = {"contact": 0, "hue": 1, "near": 2}
@@ -94,9 +98,18 @@ ABLATIONS = {
 }
 
 # Packed parameters (floats, switches) and the scalar outputs of `decide`.
-F_MAG, F_ETA, F_HUE_TOL, F_NEAR, F_SURPRISE, F_U_DEP, F_MAX_TURN, F_ATTRACT_PI, F_RR_BUDGET = range(
-    9
-)
+(
+    F_MAG,
+    F_ETA,
+    F_HUE_TOL,
+    F_NEAR,
+    F_SURPRISE,
+    F_U_DEP,
+    F_MAX_TURN,
+    F_ATTRACT_PI,
+    F_RR_BUDGET,
+    F_CONSOLIDATION,
+) = range(10)
 (
     I_RUN_LESSONS,
     I_HOLD,
@@ -111,9 +124,10 @@ F_MAG, F_ETA, F_HUE_TOL, F_NEAR, F_SURPRISE, F_U_DEP, F_MAX_TURN, F_ATTRACT_PI, 
     I_CI_ARGMIN,
     I_KEEP_PREV,
     I_MAP,
-) = range(13)
+    I_CONSOLIDATE_MAP,
+) = range(14)
 O_SENSOR, O_COLUMN, O_MODE, O_N_COLOUR, O_N_NEAR, O_N_PI, O_SINCE, O_RUN = range(8)
-O_TURN, O_LEARNED_TURN, O_REFLEX_DIR, O_ETA, O_ANGLE = range(5)
+O_TURN, O_LEARNED_TURN, O_REFLEX_DIR, O_ETA, O_ANGLE, O_EXPERIENCE = range(6)
 
 
 def contact_supported(params: BrainParams) -> bool:
@@ -140,6 +154,7 @@ class ContactWiring(NamedTuple):
     cfpar: FloatArray  # packed floats (F_*)
     cipar: IntArray  # packed switches (I_*)
     h_contact: FloatArray  # (l, l) the contact lessons' neighbourhood (contact_width, D47)
+    experience: IntArray  # (q,) contacts so far per column (D49): changed by `apply`, in place
 
 
 class ContactBuffers(NamedTuple):
@@ -165,7 +180,7 @@ class ContactBuffers(NamedTuple):
     memo: IntArray  # (l,)
     rate: FloatArray  # (q,) the map step's rates
     iout: IntArray  # (8,) O_SENSOR .. O_RUN
-    fout: FloatArray  # (5,) O_TURN .. O_ANGLE
+    fout: FloatArray  # (6,) O_TURN .. O_EXPERIENCE
 
 
 def packed(params: BrainParams, max_turn: float) -> tuple[FloatArray, IntArray]:
@@ -173,7 +188,8 @@ def packed(params: BrainParams, max_turn: float) -> tuple[FloatArray, IntArray]:
     p = params
     cfpar = np.array(
         [p.reflex_turn * max_turn, p.eta, p.hue_match_tol, p.near_distance, p.surprise_turn]
-        + [p.u_depression, max_turn, p.attract_pi_rate, p.rr_budget],
+        + [p.u_depression, max_turn, p.attract_pi_rate, p.rr_budget]
+        + [float(p.consolidation_contacts)],
         dtype=np.float64,
     )
     cipar = np.array(
@@ -191,6 +207,7 @@ def packed(params: BrainParams, max_turn: float) -> tuple[FloatArray, IntArray]:
             int(p.ci_empty == "argmin"),
             int(p.capture_input == "previous"),
             int(p.pi_map_rate > 0.0),
+            int(p.consolidation_contacts > 0 and p.consolidation_scope == "all"),
         ],
         dtype=np.int64,
     )
@@ -221,7 +238,7 @@ def buffers(q: int, neurons: int, window: int, actuators: int) -> ContactBuffers
         memo=np.empty(neurons, dtype=i64),
         rate=np.empty(q),
         iout=np.zeros(8, dtype=i64),
-        fout=np.zeros(5),
+        fout=np.zeros(6),
     )
 
 
@@ -361,12 +378,13 @@ def _reflex(
     since: int,
     run: int,
     learned_turn: float,
+    m: float,
     cf: FloatArray,
     ci: IntArray,
 ) -> tuple[int, float, float, int, int, float, bool]:
     """`Brain._contact`'s reflex: (status, turn, reflex direction, since, run length, the
     lesson's eta, whether the run is past its lessons); FALLBACK for a head-on repulsion
-    `clearance_side_jit` cannot decide."""
+    `clearance_side_jit` cannot decide. `m`: the contact column's experience (D49)."""
     since = min(since + 1, SINCE_MAX)
     mag, eta = cf[F_MAG], cf[F_ETA]
     if innate > 0:
@@ -383,9 +401,16 @@ def _reflex(
             if side == 0.0:
                 return FALLBACK, 0.0, held, since, run, eta, past
             held = side
+    consolidating = cf[F_CONSOLIDATION] > 0.0
     if cf[F_SURPRISE] > 0.0:  # the surprise gate
         away = learned_turn * held / cf[F_MAX_TURN]
-        eta *= min(max(1.0 - away / cf[F_SURPRISE], 0.0), 1.0)
+        gate = min(max(1.0 - away / cf[F_SURPRISE], 0.0), 1.0)
+        if consolidating:
+            gate = eq.d49_consolidated_jit(1.0, gate, m)
+        eta *= gate
+    if past and consolidating:  # D49: a naive column learns every contact of a run
+        eta *= eq.d49_consolidated_jit(1.0, 0.0, m)
+        past = False
     return OK, held * mag, held, 0, run, eta, past
 
 
@@ -436,8 +461,11 @@ def decide(
         return FALLBACK  # the reference raises: innate set but no contact sensor
     ccol = cw.sensor_column[sensor]
     angle = cw.sensor_angles[sensor]
+    m = 0.0
+    if cf[F_CONSOLIDATION] > 0.0:  # D49: the contact column's experience, before this contact
+        m = eq.d49_experience_jit(cw.experience[ccol], int(cf[F_CONSOLIDATION]))
     status, turn, held, since, run, eta, past = _reflex(
-        innate, angle, distance, held, since, run, learned_turn, cf, ci
+        innate, angle, distance, held, since, run, learned_turn, m, cf, ci
     )
     if status != OK:
         return status
@@ -469,7 +497,7 @@ def decide(
     io[O_SINCE], io[O_RUN] = since, run
     cb.contact[0] = ccol
     fo[O_TURN], fo[O_LEARNED_TURN], fo[O_REFLEX_DIR] = turn, res_turn, held
-    fo[O_ETA], fo[O_ANGLE] = eta, angle
+    fo[O_ETA], fo[O_ANGLE], fo[O_EXPERIENCE] = eta, angle, m
     return OK
 
 
@@ -561,6 +589,8 @@ def apply(
         compiled.map_update(st.pi_w, b.x_d, wr.h, cb.rate, b.pi_win)
     if ipar[cq.I_KEEP_PREV] != 0:
         cq.keep_previous(st, distance, hue)
+    if learn and cw.cfpar[F_CONSOLIDATION] > 0.0:
+        cw.experience[io[O_COLUMN]] += 1  # D49: one more contact of the contact column
     return OK
 
 
@@ -577,9 +607,18 @@ def _learn(
     cb: ContactBuffers,
 ) -> None:
     """`Brain._learn` once the winners are decided: (9)-(10), u_depression, the proximity
-    ablations, (12), (13), (14). PI learning runs at Brain._pi_eta's rate (D46)."""
-    pi_eta = eta * cw.cfpar[F_ATTRACT_PI] if innate > 0 else eta
-    _pi_step(pi_eta, ablation, cw.cfpar[F_U_DEP], cw.h_contact, st, cb)
+    ablations, (12), (13), (14). PI learning runs at Brain._pi_eta's rate (D46); under D49
+    attract_pi_rate, u_depression and the neighbourhood consolidated by the experience m
+    (consolidation_scope "all")."""
+    cf = cw.cfpar
+    rate, u_dep = cf[F_ATTRACT_PI], cf[F_U_DEP]
+    m = cb.fout[O_EXPERIENCE]
+    consolidating = cw.cipar[I_CONSOLIDATE_MAP] != 0  # D49 on, scope "all"
+    if consolidating:
+        rate = eq.d49_consolidated_jit(1.0, rate, m)
+        u_dep = eq.d49_consolidated_jit(0.0, u_dep, m)
+    pi_eta = eta * rate if innate > 0 else eta
+    _pi_step(pi_eta, ablation, u_dep, (wr.h, cw.h_contact), m, consolidating, st, cb)
     if ablation != 4:
         _ci_step(innate, eta, d, cw.cfpar[F_RR_BUDGET], st, cb)
     # (14): the innate repertoire imposes the actuator's activation
@@ -605,10 +644,20 @@ def _learn(
 
 @jit_inline
 def _pi_step(
-    eta: float, ablation: int, u_dep: float, h: FloatArray, st: cq.QuietState, cb: ContactBuffers
+    eta: float,
+    ablation: int,
+    u_dep: float,
+    hs: tuple[FloatArray, FloatArray],
+    m: float,
+    consolidating: bool,
+    st: cq.QuietState,
+    cb: ContactBuffers,
 ) -> None:
     """(9)-(10) in the PI columns (compiled_learn._pi_learn's loop), then u_depression and the
-    proximity ablations as Brain._learn applies them (columns are independent rows)."""
+    proximity ablations as Brain._learn applies them (columns are independent rows). `hs` =
+    (eq. 9's h, the contact lessons' h_c); the neighbourhood is h_c, or under D49 h + m (h_c - h)
+    element by element, as NumPy forms the matrix."""
+    h_paper, h = hs
     n = st.pi_u.shape[1]
     n_pi = cb.iout[O_N_PI]
     if ablation != 0:
@@ -618,14 +667,20 @@ def _pi_step(
     for i in range(n_pi):
         c, win = cb.pi[i], cb.pi_lwin[i]
         for j in range(n):
-            g = eta * h[win, j]
+            hj = h[win, j]
+            if consolidating:
+                hj = eq.d49_consolidated_jit(h_paper[win, j], hj, m)
+            g = eta * hj
             for k in range(st.pi_w.shape[2]):
                 st.pi_w[c, j, k] = eq.eq9_prototype_step_jit(st.pi_w[c, j, k], cb.lx_d[c, k], g)
             st.pi_u[c, j] = eq.eq10_potential_step_jit(st.pi_u[c, j], g, cb.e_before[c, j])
             st.pi_e[c, j] = 1.0
         if u_dep > 0.0:  # heterosynaptic depression: eta * u_depression * far * u, left to right
             for j in range(n):
-                far = 1.0 - h[win, j]
+                hj = h[win, j]
+                if consolidating:
+                    hj = eq.d49_consolidated_jit(h_paper[win, j], hj, m)
+                far = 1.0 - hj
                 st.pi_u[c, j] -= eta * u_dep * far * st.pi_u[c, j]
         if ablation == 2:  # proximity_frozen: (10) off
             for j in range(n):

@@ -100,6 +100,8 @@ LEARNING_ONLY = frozenset(
         "attract_pi_rate",
         "contact_width",
         "rr_budget",
+        "consolidation_contacts",
+        "consolidation_scope",
     }
 )
 """BrainParams fields that act only on contact iterations (innate != 0)."""

@@ -375,3 +375,23 @@ def eq14_actuator_step(w: Value, eta: float, y: Value, x: Value) -> Value:
 
 
 eq14_actuator_step_jit = jit_inline(eq14_actuator_step)
+
+
+def d49_experience(count: int, contacts: int) -> float:
+    """A column's experience (D49, `consolidation_contacts`): m = min(n / N, 1) for its n
+    contacts learnt from so far and N = consolidation_contacts > 0; 0 while naive, 1 once it
+    has learnt from N contacts."""
+    return min(count / contacts, 1.0)
+
+
+d49_experience_jit = jit_inline(d49_experience)
+
+
+def d49_consolidated(paper: Value, protective: Value, m: float) -> Value:
+    """A protective option's value for a column of experience m (D49): v = a + m (b - a), the
+    paper's value a (no gate, no depression, the paper's h) while naive (m = 0), the option's
+    value b once experienced (m = 1), linear between. Elementwise for arrays (h)."""
+    return paper + m * (protective - paper)
+
+
+d49_consolidated_jit = jit_inline(d49_consolidated)

@@ -94,7 +94,7 @@ class _Touch:
     """The contact being learned from: its sensor, column and angle, the innate behaviour
     (+1 attraction, -1 repulsion), the reflex turn, the lesson's learning rate (eta, or less
     under surprise_turn) and PI learning's (8)-(10) rate (eta, or eta * attract_pi_rate for an
-    attractive contact, D46)."""
+    attractive contact, D46), and the contact column's experience m (D49; 0 when off)."""
 
     sensor: int
     column: int
@@ -103,6 +103,7 @@ class _Touch:
     turn: float
     eta: float
     pi_eta: float
+    experience: float
 
 
 class _Buffered:
@@ -201,6 +202,10 @@ class Brain:
         self._qbuf_args = tuple(self._qbuf)  # what quiet_step takes (see quiet_args)
         # A contact iteration in two compiled calls (compiled_contact) when the options allow.
         self._contact_fast = self._quiet and cc.contact_supported(p)
+        # Contacts so far of each column while learning (D49): the one array of the contact
+        # wiring that changes (in place, at contacts only; load_state_dict writes into it).
+        self._experience: IntArray = np.zeros(q, dtype=np.int64)
+        self._consolidate_map = p.consolidation_contacts > 0 and p.consolidation_scope == "all"
         self._cwiring = tuple(
             cc.ContactWiring(
                 self._sensor_column,
@@ -209,6 +214,7 @@ class Brain:
                 self._window_centre.astype(np.int64),
                 *cc.packed(p, self.max_turn),
                 self._hc,
+                self._experience,
             )
         )
         self._cbuf = cc.buffers(q, n_neur, m, r)
@@ -468,6 +474,10 @@ class Brain:
         angle = float(self._sensor_angles[sensor])
         past_lessons = False
         eta = p.eta
+        consolidating = p.consolidation_contacts > 0
+        m = 0.0
+        if consolidating:  # D49: the contact column's experience, before this contact
+            m = eq.d49_experience(int(self._experience[contact_col]), p.consolidation_contacts)
         if innate > 0:
             turn = reflex.attraction_turn(angle, self._mag)
         else:
@@ -482,8 +492,17 @@ class Brain:
             if p.surprise_turn > 0.0:
                 # Surprise gate: a contact the learned turn was already avoiding teaches little.
                 away = self._learned_turn * self._reflex_dir / self.max_turn
-                eta *= min(max(1.0 - away / p.surprise_turn, 0.0), 1.0)
-        touch = _Touch(sensor, contact_col, angle, innate, turn, eta, self._pi_eta(innate, eta))
+                gate = min(max(1.0 - away / p.surprise_turn, 0.0), 1.0)
+                if consolidating:
+                    gate = eq.d49_consolidated(1.0, gate, m)
+                eta *= gate
+            if past_lessons and consolidating:
+                # D49: a naive column learns every contact of a run, an experienced one the first
+                eta *= eq.d49_consolidated(1.0, 0.0, m)
+                past_lessons = False
+        touch = _Touch(
+            sensor, contact_col, angle, innate, turn, eta, self._pi_eta(innate, eta, m), m
+        )
         none = np.zeros(0, dtype=np.int64)
         if learn and innate > 0 and self._keep_prev and self._steps > 0:
             # The world removed the captured target before this observation: learn from the
@@ -496,14 +515,20 @@ class Brain:
             cols = self._learn(obs.x_d, obs.x_h, obs.silent, obs.hue, e_before, touch, res)
         else:
             cols = none, none
+        if learn and consolidating:
+            self._experience[contact_col] += 1
         return turn, contact_col, cols[0], cols[1]
 
-    def _pi_eta(self, behaviour: int, eta: float) -> float:
+    def _pi_eta(self, behaviour: int, eta: float, m: float) -> float:
         """PI learning's (8)-(10) rate for a lesson of rate `eta` (D46): eta, or for an
         attractive contact eta_PI = eta * attract_pi_rate, so that captures teach CI, AR and
         the actuator (11)-(14) at eta but move the PI map (9) and u (10), which RR reads too,
-        at the reduced rate (the same product `compiled_contact._learn` forms)."""
-        return eta * self.params.attract_pi_rate if behaviour > 0 else eta
+        at the reduced rate (the same product `compiled_contact._learn` forms); under D49 the
+        rate consolidated by the contact column's experience m."""
+        rate = self.params.attract_pi_rate
+        if self._consolidate_map:
+            rate = eq.d49_consolidated(1.0, rate, m)
+        return eta * rate if behaviour > 0 else eta
 
     def _map_step(self, x_d: FloatArray, pi_win: IntArray, pi_cols: IntArray) -> None:
         """(9) at a small rate: the map orders itself by distance. Columns that ran PI learning
@@ -575,13 +600,17 @@ class Brain:
         )
 
         u_before = self._pi_u[pi_cols].copy() if p.ablation != "none" else None
+        hc, kappa = self._hc, p.u_depression
+        if self._consolidate_map:  # D49: the map's options as consolidated by experience
+            hc = eq.d49_consolidated(self._h, self._hc, touch.experience)
+            kappa = eq.d49_consolidated(0.0, kappa, touch.experience)
         pi_win = (cl.pi_learn if self._compiled else rep.pi_learn)(
-            self._pi_w, self._pi_u, self._pi_e, e_before, x_d, pi_cols, touch.pi_eta, self._hc
+            self._pi_w, self._pi_u, self._pi_e, e_before, x_d, pi_cols, touch.pi_eta, hc
         )  # (8)-(10), at eta_PI (D46), with the contact lessons' neighbourhood (D47)
-        if p.u_depression > 0.0:
+        if kappa > 0.0:
             # Heterosynaptic depression: u falls for neurons far from the winner in the map.
-            far = 1.0 - self._hc[pi_win]
-            self._pi_u[pi_cols] -= touch.pi_eta * p.u_depression * far * self._pi_u[pi_cols]
+            far = 1.0 - hc[pi_win]
+            self._pi_u[pi_cols] -= touch.pi_eta * kappa * far * self._pi_u[pi_cols]
         if u_before is not None and p.ablation == "proximity_frozen":
             self._pi_u[pi_cols] = u_before  # ablation: (10) off
         elif u_before is not None and p.ablation == "proximity_flat":
@@ -815,6 +844,8 @@ class Brain:
             out["run_length"] = np.array(self._run, dtype=np.int64)
         if self.params.surprise_turn > 0.0:
             out["learned_turn"] = np.array(self._learned_turn, dtype=np.float64)
+        if self.params.consolidation_contacts > 0:
+            out["experience"] = self._experience.copy()
         return out
 
     def load_state_dict(self, state: dict[str, NDArray[np.generic]]) -> None:
@@ -839,6 +870,8 @@ class Brain:
             self._run = int(new["run_length"])
         if self.params.surprise_turn > 0.0:
             self._learned_turn = float(new["learned_turn"])
+        if self.params.consolidation_contacts > 0:
+            self._experience[:] = new["experience"]  # in place: the contact wiring holds it
         self._last = None
 
     def config_hash(self) -> str:

@@ -253,6 +253,24 @@ class BrainParams(BaseModel):
         "depresses the others; a lone repulsive hue's weight tends to rr_budget, so RR fires "
         "only where u_winner > phi_rr - rr_budget) (0: off, the paper's eq. 13) (D48)",
     )
+    consolidation_contacts: int = Field(
+        0,
+        ge=0,
+        le=1_000_000,
+        description="lifelong extension, metaplasticity: a column learns with the paper's rules "
+        "while it is naive and with the protective options set here (surprise_turn, "
+        "contact_run_lessons, u_depression, attract_pi_rate, contact_width) once it is "
+        "experienced; each of them takes paper + m (set - paper) with the contact column's "
+        "experience m = min(n / consolidation_contacts, 1), n its contacts learnt from so far "
+        "(0: off, the options act at full strength from the first contact) (D49)",
+    )
+    consolidation_scope: Literal["all", "gates"] = Field(
+        "all",
+        description="what consolidation_contacts (D49) anneals: all (the gates surprise_turn "
+        "and contact_run_lessons, and u_depression, attract_pi_rate, contact_width) or gates "
+        "(surprise_turn and contact_run_lessons only: the map's options act from the first "
+        "contact)",
+    )
     actuator_inputs: Literal["after_learning", "reasoning"] = Field(
         "after_learning",
         description="AR/RR outputs x_i used in eq. (14): recomputed after PI/CI/AR/RR learned "

@@ -45,6 +45,9 @@ def state_spec(
     if params.surprise_turn > 0.0:
         # The learned turn (eq. 7) of the last iteration: what gates the next contact's lesson.
         spec["learned_turn"] = ((), _F64)
+    if params.consolidation_contacts > 0:
+        # Each column's contacts so far while learning: its experience (D49).
+        spec["experience"] = ((params.columns,), _I64)
     return spec
 
 
@@ -63,6 +66,7 @@ def _ranges(params: BrainParams) -> dict[str, tuple[float, float]]:
         "prev_distance": (0.0, 1.0),
         "run_length": (0.0, np.inf),
         "learned_turn": (-180.0, 180.0),
+        "experience": (0.0, np.inf),
     }
 
 

@@ -189,7 +189,7 @@ def _run_quiet(
     f8, i8, b1 = np.float64, np.int64, np.bool_
     wiring = (
         np.empty(0, i8), np.empty(0, f8), np.empty(0, f8), np.empty(0, i8),
-        np.empty(0, f8), np.empty(0, i8), np.empty((0, 0), f8),
+        np.empty(0, f8), np.empty(0, i8), np.empty((0, 0), f8), np.empty(0, i8),
     )  # fmt: skip
     buffers = (
         np.empty((0, 0), f8), np.empty((0, 0), f8), np.empty(0, b1), np.empty(0, i8),

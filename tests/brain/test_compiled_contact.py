@@ -94,6 +94,10 @@ OPTIONS: list[dict[str, Any]] = [
     {"contact_width": 0.25, "u_depression": 0.3},
     {"rr_budget": 0.6, "colour_learning": "contact"},
     {"contact_width": 0.1, "rr_budget": 0.5, "attract_pi_rate": 0.0, "surprise_turn": 0.5},
+    {"consolidation_contacts": 3, "contact_width": 0.15, "u_depression": 0.5, "surprise_turn": 0.5},
+    {"consolidation_contacts": 5, "contact_run_lessons": 1, "attract_pi_rate": 0.0},
+    {"consolidation_contacts": 4, "consolidation_scope": "gates", "contact_width": 0.15}
+    | {"u_depression": 0.5, "surprise_turn": 0.5, "contact_run_lessons": 1},
     {"capture_input": "current", "pi_map_rate": 0.05, "reflex_hold": 3},
     {"ablation": "proximity_flat"},
     {"ablation": "proximity_frozen", "ci_reasoning": "argmin"},

@@ -1,6 +1,7 @@
 """Lifelong-learning extensions of the brain (issue 16): surprise-gated lessons, u depression,
 attraction that spares the PI map (attract_pi_rate, D46), the contact lessons' narrow
-neighbourhood (contact_width, D47) and RR's budget (rr_budget, D48)."""
+neighbourhood (contact_width, D47), RR's budget (rr_budget, D48) and metaplasticity
+(consolidation_contacts, D49)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ import numpy as np
 import pytest
 
 from colornav.brain import Brain, BrainParams
+from colornav.store.npz import CheckpointError
 
 N = 67
 WALL = 0.667
@@ -269,3 +271,150 @@ def test_contact_width_and_rr_budget_off_by_default_and_in_literal() -> None:
     for p in (BrainParams(), BrainParams(preset="literal")):
         assert p.contact_width == 1.0
         assert p.rr_budget == 0.0
+
+
+def test_consolidation_equations_hand_worked() -> None:
+    # D49: experience m = min(n / N, 1): 3 contacts of N = 4 give 0.75, 10 give 1, 0 give 0.
+    # A protective value b = 0.2 whose paper value is a = 1 (a gate): a + m (b - a) at
+    # m = 0.75 is 1 + 0.75 (0.2 - 1) = 0.4; at m = 0 the paper's 1, at m = 1 b itself.
+    from colornav.brain import equations as eq
+
+    for exp_f, cons_f in (
+        (eq.d49_experience, eq.d49_consolidated),
+        (eq.d49_experience_jit, eq.d49_consolidated_jit),
+    ):
+        assert exp_f(3, 4) == 0.75
+        assert exp_f(10, 4) == 1.0
+        assert exp_f(0, 4) == 0.0
+        assert cons_f(1.0, 0.2, 0.75) == pytest.approx(0.4, abs=1e-15)
+        assert cons_f(1.0, 0.2, 0.0) == 1.0
+        assert cons_f(1.0, 0.2, 1.0) == pytest.approx(0.2, abs=1e-15)
+    h, hc = np.array([1.0, 0.5]), np.array([1.0, 0.1])
+    np.testing.assert_allclose(eq.d49_consolidated(h, hc, 0.5), [1.0, 0.3], rtol=0, atol=1e-15)
+
+
+PROTECTIVE = {
+    "contact_width": 0.25,
+    "u_depression": 0.5,
+    "surprise_turn": 0.5,
+    "contact_run_lessons": 1,
+    "attract_pi_rate": 0.0,
+}
+
+
+def test_consolidation_naive_column_learns_by_the_papers_rules() -> None:
+    # A naive column (m = 0) takes the lesson of a brain without any protective option, bit for
+    # bit, and its count of contacts becomes 1; no other column's count moves.
+    kw = {"u0": 0.5, "eta": 0.4}
+    b = Brain(
+        BrainParams(consolidation_contacts=4, **PROTECTIVE, **kw),
+        N,
+        MAX_TURN,
+        np.random.default_rng(0),
+    )
+    plain = Brain(BrainParams(**kw), N, MAX_TURN, np.random.default_rng(0))
+    b.step(*pressed(33), -1)
+    plain.step(*pressed(33), -1)
+    got, ref = b.state_dict(), plain.state_dict()
+    for key in ("pi_w", "pi_u", "pi_e", "ci_w", "ci_m", "rr_w", "act_w"):
+        np.testing.assert_array_equal(got[key], ref[key], err_msg=key)
+    trace = b.last
+    assert trace is not None
+    count = np.zeros(b.params.columns, dtype=np.int64)
+    count[trace.contact_column] = 1
+    np.testing.assert_array_equal(got["experience"], count)
+
+
+def test_consolidation_half_experienced_column_hand_worked() -> None:
+    # N = 2 and a column with one contact so far: m = 0.5. With contact_width 0.25 (h_c =
+    # exp(-(j - i)^2 / 3)) and u_depression 0.5, PI learning uses h_m = h + 0.5 (h_c - h),
+    # h = exp(-(j - i)^2 / 12), and the depression kappa_m = 0 + 0.5 * 0.5 = 0.25:
+    # u' = 0.5 + 0.4 h_m (1 - 0.5) 0.06 / 3, u'' = u' - 0.4 * 0.25 (1 - h_m) u'.
+    eta = 0.4
+    kw = {"u0": 0.5, "eta": eta, "contact_width": 0.25, "u_depression": 0.5}
+    p = BrainParams(consolidation_contacts=2, **kw)
+    probe = Brain(p, N, MAX_TURN, np.random.default_rng(0))
+    probe.step(*pressed(33), -1)
+    trace = probe.last
+    assert trace is not None
+    col = trace.contact_column
+    b = Brain(p, N, MAX_TURN, np.random.default_rng(0))
+    state = b.state_dict()
+    state["experience"][col] = 1
+    b.load_state_dict(state)
+    x = np.full(p.window, 0.05)
+    w0 = b.pi_weights[col]
+    i = int(np.argmin(((w0 - x) ** 2).sum(axis=1)))
+    b.step(*pressed(33), -1)
+    d2 = (np.arange(12) - i) ** 2
+    hm = np.exp(-d2 / 12.0) + 0.5 * (np.exp(-d2 / 3.0) - np.exp(-d2 / 12.0))
+    g = eta * hm
+    u1 = 0.5 + g * 0.5 * 0.06 / 3.0
+    np.testing.assert_allclose(b.pi_weights[col], w0 + g[:, None] * (x - w0), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(b.pi_u[col], u1 - eta * 0.25 * (1.0 - hm) * u1, rtol=0, atol=1e-15)
+    assert b.state_dict()["experience"][col] == 2
+
+
+def test_consolidation_run_lessons_scaled_by_experience() -> None:
+    # contact_run_lessons 1: the second contact of a run teaches nothing once experienced; a
+    # column of experience m teaches it at eta (1 - m): with N = 4 and 3 contacts so far
+    # (m = 0.75) the second contact's lesson is that of eta 0.4 * 0.25 = 0.1.
+    kw = {"u0": 0.5, "contact_run_lessons": 1}
+    p = BrainParams(consolidation_contacts=4, **kw)
+    b = Brain(p, N, MAX_TURN, np.random.default_rng(5))
+    plain = Brain(BrainParams(eta=0.1), N, MAX_TURN, np.random.default_rng(5))
+    b.step(*pressed(33), -1)  # the run's first contact (m = 0: the paper's lesson)
+    trace = b.last
+    assert trace is not None
+    col = trace.contact_column
+    state = b.state_dict()
+    state["experience"][col] = 3
+    b.load_state_dict(state)
+    ref = state.copy()
+    del ref["experience"]  # the rest, the run so far included (run_length, reflex_since)
+    plain.load_state_dict(ref)
+    b.step(*pressed(33), -1)
+    plain.step(*pressed(33), -1)
+    for key in ("pi_w", "pi_u", "ci_w", "ci_m", "rr_w", "act_w"):
+        np.testing.assert_array_equal(b.state_dict()[key], plain.state_dict()[key], err_msg=key)
+
+
+def test_consolidation_off_by_default_and_in_literal_and_checkpointed() -> None:
+    for p in (BrainParams(), BrainParams(preset="literal")):
+        assert p.consolidation_contacts == 0
+        assert "experience" not in Brain(p, N, MAX_TURN, np.random.default_rng(0)).state_dict()
+    p = BrainParams(consolidation_contacts=3, **PROTECTIVE)
+    a = Brain(p, N, MAX_TURN, np.random.default_rng(4))
+    for sensor in (33, 10, 33, 50):
+        a.step(*pressed(sensor), -1)
+        a.step(np.ones(N), np.full(N, -1.0), np.zeros(N), 0)
+    b = Brain(p, N, MAX_TURN, np.random.default_rng(8))
+    b.load_state_dict(a.state_dict())
+    assert a.state_dict()["experience"].sum() == 4
+    for sensor in (20, 33):
+        a.step(*pressed(sensor), -1)
+        b.step(*pressed(sensor), -1)
+    for k, v in a.state_dict().items():
+        np.testing.assert_array_equal(v, b.state_dict()[k], err_msg=k)
+    bad = a.state_dict()
+    bad["experience"][0] = -1
+    with pytest.raises(CheckpointError):
+        b.load_state_dict(bad)
+
+
+def test_consolidation_scope_gates_leaves_the_maps_options_at_full_strength() -> None:
+    # consolidation_scope "gates": a naive column (m = 0) learns in the narrow neighbourhood
+    # with u depression at full strength, i.e. as a brain with those options and no D49.
+    kw = {"u0": 0.5, "contact_width": 0.25, "u_depression": 0.5}
+    p = BrainParams(consolidation_contacts=4, consolidation_scope="gates", **kw)
+    b = Brain(p, N, MAX_TURN, np.random.default_rng(0))
+    ref = Brain(BrainParams(**kw), N, MAX_TURN, np.random.default_rng(0))
+    b.step(*pressed(33), -1)
+    ref.step(*pressed(33), -1)
+    for key in ("pi_w", "pi_u", "pi_e", "ci_w", "ci_m", "rr_w", "act_w"):
+        np.testing.assert_array_equal(b.state_dict()[key], ref.state_dict()[key], err_msg=key)
+    every = Brain(
+        BrainParams(consolidation_contacts=4, **kw), N, MAX_TURN, np.random.default_rng(0)
+    )
+    every.step(*pressed(33), -1)  # scope "all": the paper's h, no depression, for m = 0
+    assert not np.array_equal(every.pi_u, b.pi_u)

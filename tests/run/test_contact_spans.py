@@ -116,6 +116,17 @@ def test_eval_untrained_is_the_reference(name: str, seed: int) -> None:
         ({"surprise_turn": 0.5, "u_depression": 0.2, "pi_learning": "near"}, 3),
         ({"attract_pi_rate": 0.25, "u_depression": 0.2}, 1),
         ({"contact_width": 0.25, "rr_budget": 0.6, "u_depression": 0.2}, 2),
+        (
+            {
+                "consolidation_contacts": 4,
+                "contact_width": 0.15,
+                "contact_run_lessons": 1,
+                "surprise_turn": 0.5,
+                "u_depression": 0.5,
+                "attract_pi_rate": 0.0,
+            },
+            3,
+        ),
     ],
 )
 def test_a_short_lifelong_run_is_the_reference(block: dict[str, Any], seed: int) -> None:
