@@ -6,7 +6,9 @@ One brain learns as in `lifelong_probe.py` (the curriculum cycled, learning on).
 the repulsive hue, then of the attractive hue, at distances 0.05-0.8 filling every sensor, and
 an object of that hue on the left third at 0.3. Printed: the share of PI prototypes far (mean
 > 0.5), mean u, the share of RR / AR weights above 0.9, per distance the mean u of the columns'
-PI winners and how many columns fire AR and RR, and the turn for the object on the left.
+PI winners and how many columns fire AR and RR, and the turn for the object on the left; and the
+actuator's eq. (14) weights: the share above 0.9 from AR and from RR inputs, and per input how
+much they differ across the actuator directions (max - min: 0 = a column that points nowhere).
 """
 
 from __future__ import annotations
@@ -56,10 +58,15 @@ def main() -> None:
         collisions += len(run_pass(brain, world, n, learn=True)["traj"]["collision_iterations"])
         if t0 + n in checks:
             far = (brain.pi_weights.mean(axis=2) > 0.5).mean()
+            act, q = brain.actuator_weights, brain.params.columns
             print(
                 f"t={t0 + n} far prototypes {far:.2f}, collisions {collisions}, mean u "
                 f"{brain.pi_u.mean():.3f}, RR w > 0.9 {np.mean(brain.rr_weights > 0.9):.2f}, "
-                f"AR w > 0.9 {np.mean(brain.ar_weights > 0.9):.2f}"
+                f"AR w > 0.9 {np.mean(brain.ar_weights > 0.9):.2f}, actuator w > 0.9 from AR "
+                f"{np.mean(act[:, :q] > 0.9):.2f} / from RR {np.mean(act[:, q:] > 0.9):.2f}, "
+                f"actuator w spread over directions (max - min per input, mean) AR "
+                f"{np.ptp(act[:, :q], axis=0).mean():.2f} / RR "
+                f"{np.ptp(act[:, q:], axis=0).mean():.2f}"
             )
             for behaviour in ("repulsive", "attractive"):
                 print(f"  {behaviour:10s} {readout(brain, hues[behaviour])}")
