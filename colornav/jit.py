@@ -59,8 +59,11 @@ def _compile_module(name: str) -> None:
         importlib.import_module(dep)
         _compile_module(dep)
     for attr, obj in list(vars(module).items()):
-        if isinstance(obj, _Lazy) and obj.dispatcher is None:
-            obj.dispatcher = _njit(obj.f, obj.inline)
+        if isinstance(obj, _Lazy):
+            # A lazy kernel already compiled can still be a module attribute: put back by a
+            # monkeypatch that replaced it before the module compiled (numba cannot type it).
+            if obj.dispatcher is None:
+                obj.dispatcher = _njit(obj.f, obj.inline)
             setattr(module, attr, obj.dispatcher)
 
 
