@@ -18,6 +18,7 @@ file and os.replace); a short table is printed. No timing is asserted anywhere: 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import platform
@@ -27,7 +28,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -295,9 +296,33 @@ def bench_lifelong(quick: bool, seeds: int = 1) -> dict[str, Any]:
 IRSIM_RULE = (
     "median of {n} interleaved passes per side (IR-SIM pass, colornav pass, repeated), each pass "
     "{steps} steps from its reset on the same world, CPU seconds of each side's own process "
-    "(the other side blocked on a pipe meanwhile); best-of-{n} kept beside it"
+    "(the other side blocked on a pipe meanwhile), both processes on one CPU ({cpu}); "
+    "best-of-{n} kept beside it"
 )
 """How `bench_irsim` summarises both sides of `eval --untrained` against IR-SIM (one rule)."""
+
+
+@contextlib.contextmanager
+def one_cpu() -> Iterator[str]:
+    """Both sides of the IR-SIM comparison on the same CPU (the child inherits the affinity).
+
+    With the two processes free to move between this virtual machine's two CPUs, colornav's
+    18 ms passes fell into two groups (about 75,000 and 110,000 steps/s, pass by pass in one
+    run) while IR-SIM's 2 s passes did not; most likely a process woken on a CPU that sat idle
+    (the other side's pass) runs its first milliseconds slowly. On one CPU, which never idles
+    between the passes, every pass of both sides ran in one group (2026-12-17, 23:40 UTC:
+    colornav 112,000-113,400 steps/s, IR-SIM 1,009-1,025). The same CPU for both: no side
+    gets a condition the other lacks."""
+    if not hasattr(os, "sched_setaffinity"):  # pragma: no cover - not Linux
+        yield "not pinned: no sched_setaffinity"
+        return
+    before = os.sched_getaffinity(0)
+    cpu = min(before)
+    os.sched_setaffinity(0, {cpu})
+    try:
+        yield f"CPU {cpu}"
+    finally:
+        os.sched_setaffinity(0, before)
 
 
 class IrsimServer:
@@ -383,7 +408,7 @@ def bench_irsim(quick: bool) -> dict[str, Any]:
     ev = EvalPass(stage, steps)
     ir_times: list[tuple[float, float]] = []
     ev_times: list[tuple[float, float]] = []
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as tmp, one_cpu() as pinned:
         path = Path(tmp) / "world.json"
         path.write_text(json.dumps(desc), encoding="utf-8")
         try:
@@ -422,7 +447,7 @@ def bench_irsim(quick: bool) -> dict[str, Any]:
         **slow,
         **cn,
         **ir,
-        "rule": IRSIM_RULE.format(n=repeats, steps=steps),
+        "rule": IRSIM_RULE.format(n=repeats, steps=steps, cpu=pinned),
         "steps": steps,
         "repeats": repeats,
         "eval_step_s": 1.0 / cn["eval_steps_per_s"],
