@@ -33,10 +33,13 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from colornav.brain import equations as eq
 from colornav.jit import jit_inline
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
+
+JIT_DEPENDS = ("colornav.brain.equations",)
 
 NOT_KEPT = -3
 """A kept winner's value when nothing is kept."""
@@ -104,10 +107,7 @@ def pi_search(w: FloatArray, x: FloatArray, c: int) -> tuple[int, float, float]:
     bv = np.inf
     second = np.inf
     for j in range(w.shape[1]):
-        acc = 0.0
-        for k in range(x.shape[1]):
-            d = w[c, j, k] - x[c, k]
-            acc += d * d
+        acc = eq.squared_distance_jit(w, x, c, j)
         if acc != acc:
             return -2, bv, second
         second = min(second, max(acc, bv))  # the smallest but one, without a branch
