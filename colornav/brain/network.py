@@ -33,7 +33,6 @@ from colornav.brain.wiring import (
     actuator_directions,
     column_centres,
     column_windows,
-    contact_neighbourhood,
     neighbourhood,
     sensor_angles_deg,
     sensor_to_column,
@@ -164,7 +163,7 @@ class Brain:
         self.column_angles: FloatArray = self._sensor_angles[self._centres]
         self.directions: FloatArray = actuator_directions(r, self.max_turn, p.directions)
         self._h = neighbourhood(n_neur)
-        self._hc = contact_neighbourhood(n_neur, p.contact_width)  # contact lessons' h (D47)
+        self._hc = neighbourhood(n_neur, p.contact_width)  # contact lessons' h (D47)
         self._mag = p.reflex_turn * self.max_turn
         self._acceptance_in_reasoning = p.ci_reasoning == "accepted"
         self._rr_inhibits = p.ar_rr == "rr_inhibits"

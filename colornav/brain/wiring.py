@@ -68,22 +68,15 @@ def actuator_directions(actuators: int, max_turn: float, kind: str) -> FloatArra
     raise ValueError(f"unknown actuator direction set {kind!r}")
 
 
-def neighbourhood(neurons: int) -> FloatArray:
-    """(l, l) neighbourhood h(i, j) = exp(-(i - j)^2 / l) of eqs. (9)-(10)."""
-    idx = np.arange(neurons, dtype=np.float64)
-    return np.exp(-((idx[:, None] - idx[None, :]) ** 2) / neurons)
-
-
-def contact_neighbourhood(neurons: int, width: float) -> FloatArray:
-    """(l, l) neighbourhood of contact lessons (D47, `contact_width`): h_c(i, j) =
-    exp(-(i - j)^2 / (width l)); width 1 is eq. (9)'s h (`neighbourhood`), bit for bit.
+def neighbourhood(neurons: int, width: float = 1.0) -> FloatArray:
+    """(l, l) neighbourhood h(i, j) = exp(-(i - j)^2 / (width l)) of eqs. (9)-(10): width 1 is
+    the paper's h; a width below 1 is the contact lessons' narrower h_c (D47, `contact_width`).
 
     Eq. (9) at contacts with the paper's h moves every prototype of the column towards the
     contact pattern (h = 0.47 three neurons away with l = 12), and only contacts move the map,
     so the map collapses onto contact patterns and u stops carrying distance. With a narrow
     h_c only the winner and its close neighbours learn; far prototypes keep covering far views.
+    (width * l is exact for width 1, so h_c at width 1 is h bit for bit.)
     """
-    if width == 1.0:
-        return neighbourhood(neurons)
     idx = np.arange(neurons, dtype=np.float64)
     return np.exp(-((idx[:, None] - idx[None, :]) ** 2) / (width * neurons))

@@ -219,10 +219,13 @@ def test_contact_width_hand_worked() -> None:
 
 
 def test_contact_width_one_is_the_paper_neighbourhood() -> None:
-    from colornav.brain.wiring import contact_neighbourhood, neighbourhood
+    from colornav.brain.wiring import neighbourhood
 
-    np.testing.assert_array_equal(contact_neighbourhood(12, 1.0), neighbourhood(12))
-    assert contact_neighbourhood(12, 0.25)[0, 1] == pytest.approx(np.exp(-1.0 / 3.0), abs=1e-15)
+    idx = np.arange(12, dtype=np.float64)
+    i, j = idx[:, None], idx[None, :]
+    # width 1: the paper's h(i, j) = exp(-(i - j)^2 / l), bit for bit
+    np.testing.assert_array_equal(neighbourhood(12, 1.0), np.exp(-((i - j) ** 2) / 12))
+    assert neighbourhood(12, 0.25)[0, 1] == pytest.approx(np.exp(-1.0 / 3.0), abs=1e-15)
 
 
 def test_rr_budget_hand_worked() -> None:
