@@ -108,7 +108,13 @@ def judge(brain: dict[str, Any], rand: dict[str, Any], kind: str) -> list[tuple[
             p, lo, hi = bootstrap(bc[:, i])
             verdicts.append(verdict(lo, hi, EVERY_TENTH_MAX, "<="))
             cells.append(f"{p:.1f} [{lo:.1f}, {hi:.1f}]")
-        v = "fail" if "fail" in verdicts else "pass" if set(verdicts) == {"pass"} else "inconclusive"
+        v = (
+            "fail"
+            if "fail" in verdicts
+            else "pass"
+            if set(verdicts) == {"pass"}
+            else "inconclusive"
+        )
         out.append((f"every tenth after the first <= {EVERY_TENTH_MAX:g}", "; ".join(cells), v))
     out.append(
         (
