@@ -2,7 +2,8 @@
 
 Every number and every choice the paper leaves open is a field here. Field defaults are the
 `default` preset (the configuration that learns); `preset: literal` selects the paper's values and
-the most literal reading of each open choice. A preset fills only the fields the block does not
+the most literal reading of each open choice; `preset: lifelong` the lifelong study's options for
+learning left on (issue 16). A preset fills only the fields the block does not
 give, so `brain: {preset: literal, eta: 0.2}` is the literal model with eta 0.2.
 See docs/model.md for the reason behind each default.
 """
@@ -13,7 +14,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-PresetName = Literal["default", "literal"]
+PresetName = Literal["default", "literal", "lifelong"]
 
 # Values a preset changes relative to the field defaults (which are the `default` preset).
 PRESETS: dict[str, dict[str, Any]] = {
@@ -37,6 +38,17 @@ PRESETS: dict[str, dict[str, Any]] = {
         "capture_input": "current",
         "ar_rr": "independent",
         "contact_run_lessons": 0,
+    },
+    # Opt-in, for learning left on for long: the lifelong study's best brain on its tuning set
+    # (issue 16, round 5's near miss "V5"), D30-D32 and D46-D47 together. Not the default: it
+    # holds the lifelong targets on tuning seeds but lowers claims learnt within the
+    # reproduction's short training (docs/notebook/lifelong-learning.md, rounds 6-7).
+    "lifelong": {
+        "contact_width": 0.15,
+        "contact_run_lessons": 3,
+        "surprise_turn": 0.5,
+        "u_depression": 0.25,
+        "attract_pi_rate": 0.0,
     },
 }
 
@@ -328,7 +340,7 @@ class BrainParams(BaseModel):
 
 
 def preset_params(name: str, **overrides: Any) -> BrainParams:
-    """The preset `name` (`default` or `literal`) with `overrides` applied, validated."""
+    """The preset `name` (`default`, `literal` or `lifelong`) with `overrides` applied, validated."""
     if name not in PRESETS:
         raise ValueError(f"unknown brain preset {name!r}; known: {', '.join(PRESETS)}")
     return BrainParams.model_validate({"preset": name, **overrides})

@@ -11,7 +11,7 @@ from pathlib import Path
 import typer
 
 from colornav import __version__
-from colornav.brain.params import preset_params
+from colornav.brain.params import PRESETS, preset_params
 from colornav.cli import baselines, runs, studies
 from colornav.cli.options import ITERATIONS_SCALE_HELP, SEEDS_HELP, STUDY_SEEDS_HELP, check_scale
 from colornav.cli.sweeps import run_plot_sweep, run_sweep
@@ -208,8 +208,8 @@ def reproduce(
     from colornav.reproduce.study import reproduce as run
 
     check_scale(iterations_scale)
-    if preset not in ("default", "literal"):
-        fail(f"--preset {preset}: unknown preset (default, literal)")
+    if preset not in PRESETS:
+        fail(f"--preset {preset}: unknown preset ({', '.join(PRESETS)})")
     brain: dict[str, object] = {}
     for item in sets:
         try:  # the project's loader: tags, huge numbers and bad YAML are one line, like train's

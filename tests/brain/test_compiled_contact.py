@@ -84,6 +84,7 @@ def _same_brains(fast: Brain, ref: Brain) -> None:
 OPTIONS: list[dict[str, Any]] = [
     {},
     {"preset": "literal"},
+    {"preset": "lifelong"},
     {"pi_learning": "hue", "repel_credit": "all_active", "attract_credit": "contact"},
     {"pi_learning": "near", "repel_credit": "near", "repel_target": "away_from_column"},
     {"repel_target": "reflex", "attract_target": "contact", "actuator_inputs": "reasoning"},

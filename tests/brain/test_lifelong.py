@@ -421,3 +421,26 @@ def test_consolidation_scope_gates_leaves_the_maps_options_at_full_strength() ->
     )
     every.step(*pressed(33), -1)  # scope "all": the paper's h, no depression, for m = 0
     assert not np.array_equal(every.pi_u, b.pi_u)
+
+
+def test_lifelong_preset_is_the_studys_v5_and_yields_to_explicit_fields() -> None:
+    # round 5's near miss V5 (docs/notebook/lifelong-learning.md, rounds 6-7): five options
+    v5 = {
+        "contact_width": 0.15,
+        "contact_run_lessons": 3,
+        "surprise_turn": 0.5,
+        "u_depression": 0.25,
+        "attract_pi_rate": 0.0,
+    }
+    p = BrainParams(preset="lifelong")
+    default = BrainParams()
+    for k, v in v5.items():
+        assert getattr(p, k) == v, k
+        assert getattr(default, k) != v, k  # each is a change from the defaults
+    rest = set(BrainParams.model_fields) - set(v5) - {"preset"}
+    assert all(getattr(p, k) == getattr(default, k) for k in rest)
+    assert BrainParams(preset="lifelong", u_depression=0.5).u_depression == 0.5
+    # the literal preset keeps every lifelong option off
+    lit = BrainParams(preset="literal")
+    assert (lit.contact_width, lit.surprise_turn, lit.u_depression) == (1.0, 0.0, 0.0)
+    assert lit.attract_pi_rate == 1.0
