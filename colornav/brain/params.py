@@ -340,7 +340,7 @@ class BrainParams(BaseModel):
 
 
 def preset_params(name: str, **overrides: Any) -> BrainParams:
-    """The preset `name` (`default`, `literal` or `lifelong`) with `overrides` applied, validated."""
+    """The preset `name` (one of PRESETS) with `overrides` applied, validated."""
     if name not in PRESETS:
         raise ValueError(f"unknown brain preset {name!r}; known: {', '.join(PRESETS)}")
     return BrainParams.model_validate({"preset": name, **overrides})
