@@ -38,7 +38,13 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
-from colornav.reproduce.claims import BOOTSTRAP_SEED, bootstrap, verdict
+from colornav.reproduce.claims import (
+    BOOTSTRAP_RESAMPLES,
+    BOOTSTRAP_SEED,
+    CONFIDENCE,
+    bootstrap,
+    verdict,
+)
 
 EVERY_TENTH_MAX = 2.0  # collisions per 1000, every tenth after the first (paper.yaml)
 LAST_VS_RANDOM_MAX = 0.2  # last tenth's collisions over the random walk's
@@ -85,7 +91,8 @@ def halving(first: np.ndarray, second: np.ndarray, floor: float) -> tuple[float,
         stat,
         paired=True,
         vectorized=True,
-        n_resamples=4000,
+        n_resamples=BOOTSTRAP_RESAMPLES,
+        confidence_level=CONFIDENCE,
         method="percentile",
         rng=np.random.default_rng(BOOTSTRAP_SEED),
     )
