@@ -11,9 +11,8 @@ study's characterisation (docs/notebook/lifelong-learning.md) is drawn by this s
 from __future__ import annotations
 
 import argparse
-import json
+import sys
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -21,21 +20,14 @@ from matplotlib.figure import Figure
 from colornav.plotting.runs import save_figure
 from colornav.scenario import load_scenario
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from lifelong_targets import records  # noqa: E402  (one reader of the probe's records)
+
 STYLE = {  # label -> (colour, line style); unknown labels cycle through COLOURS
     "random": ((0.45, 0.45, 0.45), "--"),
     "default": ((0.80, 0.25, 0.20), "-"),
 }
 COLOURS = [(0.15, 0.40, 0.75), (0.20, 0.60, 0.30), (0.55, 0.30, 0.65), (0.85, 0.55, 0.10)]
-
-
-def records(path: Path) -> dict[str, dict[str, Any]]:
-    """label -> the last record with that label in the file."""
-    out: dict[str, dict[str, Any]] = {}
-    for line in path.read_text().splitlines():
-        if line.strip():
-            rec = json.loads(line)
-            out[rec["label"]] = rec
-    return out
 
 
 def style(label: str, i: int) -> tuple[tuple[float, float, float], str]:

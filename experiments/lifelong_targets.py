@@ -52,14 +52,19 @@ CAPTURES_VS_RANDOM_MIN = 1.5  # last tenth's captures over the random walk's
 HALVING = 0.5  # second tenth over the first
 
 
-def load(path: Path, label: str) -> dict[str, Any]:
-    """The last record in `path` with this label (a rerun appends a newer one)."""
-    found = None
+def records(path: Path) -> dict[str, dict[str, Any]]:
+    """label -> the last record in `path` with that label (a rerun appends a newer one)."""
+    out: dict[str, dict[str, Any]] = {}
     for line in path.read_text().splitlines():
         if line.strip():
             rec = json.loads(line)
-            if rec["label"] == label:
-                found = rec
+            out[rec["label"]] = rec
+    return out
+
+
+def load(path: Path, label: str) -> dict[str, Any]:
+    """The last record in `path` with this label."""
+    found = records(path).get(label)
     if found is None:
         sys.exit(f"{path}: no record labelled {label!r}")
     return found
